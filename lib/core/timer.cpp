@@ -1,0 +1,13 @@
+#include "core/timer.hpp"
+
+#include <ctime>
+
+namespace mlsale {
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+}  // namespace mlsale

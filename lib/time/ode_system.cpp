@@ -1,0 +1,19 @@
+#include "time/ode_system.hpp"
+
+#include "core/errors.hpp"
+
+namespace mlsale {
+
+void OdeSystem::rhs_implicit(Real, const Real*, Real*) {
+  throw Error("OdeSystem::rhs_implicit called on a system without an implicit part");
+}
+
+const CsrMatrix& OdeSystem::jacobian_pattern() const {
+  throw Error("OdeSystem::jacobian_pattern called on a system without an implicit part");
+}
+
+void OdeSystem::jacobian_implicit(Real, const Real*, CsrMatrix&) {
+  throw Error("OdeSystem::jacobian_implicit called on a system without an implicit part");
+}
+
+}  // namespace mlsale

@@ -1,0 +1,59 @@
+#pragma once
+// The contract between a semidiscretization and the time integrator. The integrator (ARKODE,
+// in integrator.cpp) is the only code that sees SUNDIALS; everything else sees this interface.
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "core/types.hpp"
+
+namespace mlsale {
+
+// Compressed sparse row matrix. The pattern (row_ptr, col) stays fixed between neighbour
+// rebuilds; values are rewritten on every Jacobian evaluation, including explicit zeros, so
+// the factorisation's symbolic analysis can be reused.
+struct CsrMatrix {
+  Index rows = 0;
+  Index cols = 0;
+  std::vector<Index> row_ptr;  // size rows + 1
+  std::vector<Index> col;      // sorted within each row, diagonal always present
+  std::vector<Real> val;       // size row_ptr.back()
+  Index nnz() const { return row_ptr.empty() ? 0 : row_ptr.back(); }
+};
+
+// y' = f_E(t, y) + f_I(t, y). f_E is treated explicitly (advective fluxes, sources, particle
+// motion), f_I implicitly (viscous and heat fluxes) with its exact sparse Jacobian.
+class OdeSystem {
+ public:
+  virtual ~OdeSystem() = default;
+
+  virtual Index size() const = 0;
+
+  virtual void rhs_explicit(Real t, const Real* y, Real* ydot) = 0;
+
+  // A system without an implicit part is integrated by ERKStep: no Jacobian, no linear solver.
+  virtual bool has_implicit() const { return false; }
+  virtual void rhs_implicit(Real t, const Real* y, Real* ydot);
+
+  // Pattern of d f_I / d y. pattern_version() changes whenever the pattern changes (neighbour
+  // rebuild), which makes the integrator redo KLU's symbolic analysis and reset ARKStep.
+  virtual const CsrMatrix& jacobian_pattern() const;
+  virtual std::uint64_t pattern_version() const { return 0; }
+  // Writes d f_I / d y at (t, y) into J, whose pattern equals jacobian_pattern().
+  virtual void jacobian_implicit(Real t, const Real* y, CsrMatrix& J);
+
+  // Largest stable step of the explicitly treated part (advective/acoustic CFL, plus the viscous
+  // limit when the diffusive part is integrated explicitly). +inf means no limit.
+  virtual Real explicit_stable_dt(Real t, const Real* y) const {
+    return std::numeric_limits<Real>::infinity();
+  }
+
+  // Called after every accepted step; may move data the state does not hold (neighbour lists).
+  // Returns true when the integrator must be reset (state or pattern changed).
+  virtual bool after_step(Real t, Real* y) { return false; }
+
+  // Throws NumericalError naming the cause, time and particle when y is unphysical.
+  virtual void check_state(Real t, const Real* y) const {}
+};
+
+}  // namespace mlsale

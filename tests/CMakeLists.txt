@@ -1,0 +1,21 @@
+# Each tests/test_<name>.cpp becomes one Catch2 executable and one CTest test labelled "unit".
+# Tests labelled "long" (set in tests/long/) are validation runs CI does not execute.
+add_library(mlsale_catch_main OBJECT catch_main.cpp)
+if(TARGET Catch2::Catch2)
+  target_link_libraries(mlsale_catch_main PUBLIC Catch2::Catch2)
+endif()
+file(GLOB MLSALE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${MLSALE_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src} $<TARGET_OBJECTS:mlsale_catch_main>)
+  target_link_libraries(${name} PRIVATE mlsale mlsale_hdf5)
+  if(TARGET Catch2::Catch2)
+    target_link_libraries(${name} PRIVATE Catch2::Catch2)
+  endif()
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS unit
+    ENVIRONMENT "MLSALE_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp;OMP_NUM_THREADS=2")
+endforeach()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regression.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/regression.cmake)
+endif()
