@@ -1,0 +1,303 @@
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/errors.hpp"
+#include "params/params.hpp"
+
+using namespace mlsale;
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+
+namespace {
+
+fs::path tmp_dir() {
+  const char* env = std::getenv("MLSALE_TEST_TMP");
+  fs::path dir = env ? fs::path(env) : fs::temp_directory_path() / "mlsale_test";
+  fs::create_directories(dir);
+  return dir;
+}
+
+fs::path write_file(const std::string& name, const std::string& text) {
+  fs::path p = tmp_dir() / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+void declare_all(Params& p) {
+  p.declare_real("integrator.rtol", 1e-6, "relative tolerance", 0.0, 1.0);
+  p.declare_real("integrator.t_end", 1.0, "final time", 0.0);
+  p.declare_int("integrator.max_steps", 10000, "step limit", 1);
+  p.declare_int("particles.n", 32, "particles per side", 2, 4096);
+  p.declare_bool("output.enabled", true, "write snapshots");
+  p.declare_string("scheme.riemann", "hllc", "interface flux",
+                   {"central", "rusanov", "hllc", "roe"});
+  p.declare_string("case.name", "tgv", "case name");
+  p.declare_real("physics.gas.gamma", 1.4, "ratio of specific heats", 1.0, 5.0 / 3.0);
+}
+
+template <class F>
+std::string message_of(F&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "<no exception>";
+}
+
+}  // namespace
+
+TEST_CASE("defaults are returned until something sets them", "[params]") {
+  Params p;
+  declare_all(p);
+  CHECK(p.get_real("integrator.rtol") == 1e-6);
+  CHECK(p.get_int("particles.n") == 32);
+  CHECK(p.get_bool("output.enabled"));
+  CHECK(p.get_string("scheme.riemann") == "hllc");
+  CHECK_FALSE(p.is_set("integrator.rtol"));
+}
+
+TEST_CASE("declaration misuse is a programming error", "[params]") {
+  Params p;
+  declare_all(p);
+  CHECK_THROWS_AS(p.declare_real("integrator.rtol", 1e-3, "again"), Error);
+  CHECK_THROWS_AS(p.declare_real("integrator", 1e-3, "table and value"), Error);
+  CHECK_THROWS_AS(p.declare_real("integrator.rtol.x", 1e-3, "value and table"), Error);
+  CHECK_THROWS_AS(p.declare_real("a.b", 5.0, "default out of range", 0.0, 1.0), Error);
+  CHECK_THROWS_AS(p.declare_string("a.c", "x", "default not a choice", {"y"}), Error);
+  CHECK_THROWS_AS(p.declare_int("bad..key", 1, ""), Error);
+  CHECK_THROWS_AS(p.get_real("nope"), Error);
+  CHECK_THROWS_AS(p.get_int("integrator.rtol"), Error);
+  CHECK_THROWS_AS(p.get_string("output.enabled"), Error);
+}
+
+TEST_CASE("nested tables and dotted keys load", "[params]") {
+  Params p;
+  declare_all(p);
+  auto f = write_file("nested.toml",
+                      "[integrator]\nrtol = 1e-8\nmax_steps = 7\n"
+                      "[physics.gas]\ngamma = 1.25\n"
+                      "[scheme]\nriemann = \"roe\"\n"
+                      "output.enabled = false\n");
+  // the dotted key after [scheme] lands in scheme.output — which is undeclared
+  CHECK_THROWS_AS(p.load_file(f.string()), ConfigError);
+  auto g = write_file("nested2.toml",
+                      "output.enabled = false\n"
+                      "[integrator]\nrtol = 1e-8\nmax_steps = 7\n"
+                      "[physics.gas]\ngamma = 1.25\n"
+                      "[scheme]\nriemann = \"roe\"\n");
+  p.load_file(g.string());
+  CHECK(p.get_real("integrator.rtol") == 1e-8);
+  CHECK(p.get_int("integrator.max_steps") == 7);
+  CHECK(p.get_real("physics.gas.gamma") == 1.25);
+  CHECK(p.get_string("scheme.riemann") == "roe");
+  CHECK_FALSE(p.get_bool("output.enabled"));
+  CHECK(p.is_set("integrator.rtol"));
+  CHECK_FALSE(p.is_set("particles.n"));
+}
+
+TEST_CASE("unknown key in a file names key, file and line", "[params]") {
+  Params p;
+  declare_all(p);
+  auto f = write_file("unknown.toml", "[integrator]\nrtol = 1e-8\n\n[scheme]\nreimann = \"roe\"\n");
+  std::string msg = message_of([&] { p.load_file(f.string()); });
+  CHECK_THROWS_AS(p.load_file(f.string()), ConfigError);
+  CHECK_THAT(msg, Contains("scheme.reimann"));
+  CHECK_THAT(msg, Contains("unknown.toml"));
+  CHECK_THAT(msg, Contains(":5"));
+  CHECK_THAT(msg, Contains("scheme.riemann"));  // suggestion
+  // all-or-nothing: the valid rtol above did not stick
+  CHECK(p.get_real("integrator.rtol") == 1e-6);
+  CHECK_FALSE(p.is_set("integrator.rtol"));
+}
+
+TEST_CASE("unknown table in a file is rejected", "[params]") {
+  Params p;
+  declare_all(p);
+  auto f = write_file("unknown_table.toml", "[physics.liquid]\ngamma = 2\n");
+  std::string msg = message_of([&] { p.load_file(f.string()); });
+  CHECK_THAT(msg, Contains("physics.liquid"));
+  CHECK_THAT(msg, Contains("unknown_table.toml"));
+}
+
+TEST_CASE("wrong type names key, file, expected type and value", "[params]") {
+  Params p;
+  declare_all(p);
+  auto f = write_file("wrongtype.toml", "[integrator]\nrtol = \"tight\"\n");
+  CHECK_THROWS_AS(p.load_file(f.string()), ConfigError);
+  std::string msg = message_of([&] { p.load_file(f.string()); });
+  CHECK_THAT(msg, Contains("integrator.rtol"));
+  CHECK_THAT(msg, Contains("wrongtype.toml"));
+  CHECK_THAT(msg, Contains("real"));
+  CHECK_THAT(msg, Contains("tight"));
+
+  auto g = write_file("wrongtype2.toml", "particles.n = 3.5\n");
+  msg = message_of([&] { p.load_file(g.string()); });
+  CHECK_THAT(msg, Contains("particles.n"));
+  CHECK_THAT(msg, Contains("int"));
+  CHECK_THAT(msg, Contains("3.5"));
+
+  auto h = write_file("wrongtype3.toml", "integrator = 3\n");
+  msg = message_of([&] { p.load_file(h.string()); });
+  CHECK_THAT(msg, Contains("integrator"));
+}
+
+TEST_CASE("integer literal is accepted for a real", "[params]") {
+  Params p;
+  declare_all(p);
+  auto f = write_file("intreal.toml", "[integrator]\nt_end = 3\n");
+  p.load_file(f.string());
+  CHECK(p.get_real("integrator.t_end") == 3.0);
+}
+
+TEST_CASE("out of range names key, value and range", "[params]") {
+  Params p;
+  declare_all(p);
+  auto f = write_file("range.toml", "[particles]\nn = 1\n");
+  CHECK_THROWS_AS(p.load_file(f.string()), ConfigError);
+  std::string msg = message_of([&] { p.load_file(f.string()); });
+  CHECK_THAT(msg, Contains("particles.n"));
+  CHECK_THAT(msg, Contains("[2, 4096]"));
+  CHECK_THAT(msg, Contains("= 1"));
+
+  msg = message_of([&] { p.apply_override("integrator.rtol=2"); });
+  CHECK_THAT(msg, Contains("integrator.rtol"));
+  CHECK_THAT(msg, Contains("[0, 1]"));
+  CHECK_THROWS_AS(p.apply_override("integrator.rtol=nan"), ConfigError);
+  // inclusive bounds
+  p.apply_override("integrator.rtol=1");
+  CHECK(p.get_real("integrator.rtol") == 1.0);
+}
+
+TEST_CASE("bad choice lists the allowed ones", "[params]") {
+  Params p;
+  declare_all(p);
+  auto f = write_file("choice.toml", "scheme.riemann = \"exact\"\n");
+  CHECK_THROWS_AS(p.load_file(f.string()), ConfigError);
+  std::string msg = message_of([&] { p.load_file(f.string()); });
+  CHECK_THAT(msg, Contains("scheme.riemann"));
+  CHECK_THAT(msg, Contains("exact"));
+  CHECK_THAT(msg, Contains("central, rusanov, hllc, roe"));
+  msg = message_of([&] { p.apply_override("scheme.riemann=exact"); });
+  CHECK_THAT(msg, Contains("central, rusanov, hllc, roe"));
+  p.apply_override("case.name=anything goes");
+  CHECK(p.get_string("case.name") == "anything goes");
+}
+
+TEST_CASE("missing file and syntax error carry the path", "[params]") {
+  Params p;
+  declare_all(p);
+  std::string missing = (tmp_dir() / "does_not_exist.toml").string();
+  CHECK_THROWS_AS(p.load_file(missing), IoError);
+  CHECK_THAT(message_of([&] { p.load_file(missing); }), Contains("does_not_exist.toml"));
+  auto f = write_file("syntax.toml", "[integrator\nrtol = 1\n");
+  CHECK_THROWS_AS(p.load_file(f.string()), ConfigError);
+  std::string msg = message_of([&] { p.load_file(f.string()); });
+  CHECK_THAT(msg, Contains("syntax.toml:1"));
+}
+
+TEST_CASE("overrides parse by type and apply in call order", "[params]") {
+  Params p;
+  declare_all(p);
+  auto f = write_file("base.toml", "[integrator]\nrtol = 1e-4\n");
+  p.apply_override("integrator.rtol=1e-3");
+  p.load_file(f.string());
+  CHECK(p.get_real("integrator.rtol") == 1e-4);
+  p.apply_override("integrator.rtol=1e-9");
+  CHECK(p.get_real("integrator.rtol") == 1e-9);
+  p.apply_override(" particles.n = 64 ");
+  CHECK(p.get_int("particles.n") == 64);
+  p.apply_override("output.enabled=0");
+  CHECK_FALSE(p.get_bool("output.enabled"));
+  p.apply_override("output.enabled=true");
+  CHECK(p.get_bool("output.enabled"));
+  CHECK(p.is_set("output.enabled"));
+
+  CHECK_THROWS_AS(p.apply_override("integrator.rtol=1e-3x"), ConfigError);
+  CHECK_THROWS_AS(p.apply_override("integrator.rtol="), ConfigError);
+  CHECK_THROWS_AS(p.apply_override("particles.n=6.0"), ConfigError);
+  CHECK_THROWS_AS(p.apply_override("output.enabled=yes"), ConfigError);
+  CHECK_THROWS_AS(p.apply_override("particles.n"), ConfigError);
+  CHECK(p.get_real("integrator.rtol") == 1e-9);  // failed overrides change nothing
+}
+
+TEST_CASE("unknown key via override names key and --set", "[params]") {
+  Params p;
+  declare_all(p);
+  CHECK_THROWS_AS(p.apply_override("integrator.atol=1e-3"), ConfigError);
+  std::string msg = message_of([&] { p.apply_override("integrator.atol=1e-3"); });
+  CHECK_THAT(msg, Contains("integrator.atol"));
+  CHECK_THAT(msg, Contains("--set"));
+}
+
+TEST_CASE("set_default moves defaults but never user settings", "[params]") {
+  Params p;
+  declare_all(p);
+  p.apply_override("scheme.riemann=roe");
+  p.set_default("scheme.riemann", "rusanov");
+  p.set_default("integrator.rtol", 1e-3);
+  p.set_default("integrator.t_end", 2);  // int literal for a real
+  p.set_default("particles.n", 100);
+  p.set_default("output.enabled", false);
+  CHECK(p.get_string("scheme.riemann") == "roe");
+  CHECK(p.get_real("integrator.rtol") == 1e-3);
+  CHECK(p.get_real("integrator.t_end") == 2.0);
+  CHECK(p.get_int("particles.n") == 100);
+  CHECK_FALSE(p.get_bool("output.enabled"));
+  CHECK_FALSE(p.is_set("integrator.rtol"));
+  CHECK_THROWS_AS(p.set_default("scheme.riemann", "exact"), Error);
+  CHECK_THROWS_AS(p.set_default("particles.n", 1), Error);
+  CHECK_THAT(p.help(), Contains("1e-03") || Contains("0.001"));
+}
+
+TEST_CASE("to_toml round-trips through load_file", "[params]") {
+  Params p;
+  declare_all(p);
+  p.apply_override("integrator.rtol=0.1");
+  p.apply_override("integrator.t_end=0.3333333333333333");
+  p.apply_override("physics.gas.gamma=1.0000000000000002");
+  p.apply_override("integrator.max_steps=123456789");
+  p.apply_override("output.enabled=false");
+  p.apply_override("case.name=quote \" and \\ backslash");
+  p.set_default("particles.n", 77);
+  auto f = write_file("roundtrip.toml", p.to_toml());
+
+  Params q;
+  declare_all(q);
+  q.load_file(f.string());
+  for (const auto& key : p.keys()) {
+    INFO(key);
+    switch (p.type(key)) {
+      case Params::Type::Real:
+        CHECK(q.get_real(key) == p.get_real(key));
+        break;
+      case Params::Type::Int:
+        CHECK(q.get_int(key) == p.get_int(key));
+        break;
+      case Params::Type::Bool:
+        CHECK(q.get_bool(key) == p.get_bool(key));
+        break;
+      case Params::Type::String:
+        CHECK(q.get_string(key) == p.get_string(key));
+        break;
+    }
+    CHECK(q.is_set(key));
+  }
+  CHECK_THAT(p.to_toml(), Contains("[physics.gas]"));
+}
+
+TEST_CASE("help lists every key with type, default, range and doc", "[params]") {
+  Params p;
+  declare_all(p);
+  const std::string h = p.help();
+  for (const auto& key : p.keys()) CHECK_THAT(h, Contains(key));
+  CHECK(p.keys().size() == 8);
+  CHECK_THAT(h, Contains("[2, 4096]"));
+  CHECK_THAT(h, Contains("central|rusanov|hllc|roe"));
+  CHECK_THAT(h, Contains("ratio of specific heats"));
+  CHECK_THAT(h, Contains("string"));
+}
