@@ -1,0 +1,884 @@
+// The only translation unit that sees SUNDIALS. Every SUNDIALS handle lives in an RAII holder;
+// no C++ exception crosses a SUNDIALS callback (they are caught, stored and rethrown after the
+// ARKODE call returns).
+#include "time/integrator.hpp"
+
+#include <arkode/arkode.h>
+#include <arkode/arkode_arkstep.h>
+#include <arkode/arkode_erkstep.h>
+#include <klu.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+#include <sunnonlinsol/sunnonlinsol_newton.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <iostream>
+#include <sstream>
+
+#include "core/errors.hpp"
+#include "core/timer.hpp"
+
+namespace mlsale {
+namespace {
+
+// ---- RAII holders -------------------------------------------------------------------------
+
+struct ContextHolder {
+  SUNContext ctx = nullptr;
+  ContextHolder() {
+    if (SUNContext_Create(nullptr, &ctx) != 0 || !ctx)
+      throw NumericalError("SUNContext_Create failed");
+  }
+  ~ContextHolder() {
+    if (ctx) SUNContext_Free(&ctx);
+  }
+  ContextHolder(const ContextHolder&) = delete;
+  ContextHolder& operator=(const ContextHolder&) = delete;
+};
+
+struct VectorDeleter {
+  void operator()(N_Vector v) const { N_VDestroy(v); }
+};
+struct MatrixDeleter {
+  void operator()(SUNMatrix m) const { SUNMatDestroy(m); }
+};
+struct SolverDeleter {
+  void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); }
+};
+struct NonlinDeleter {
+  void operator()(SUNNonlinearSolver s) const { SUNNonlinSolFree(s); }
+};
+using VectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter>;
+using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
+using SolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, SolverDeleter>;
+using NonlinPtr = std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, NonlinDeleter>;
+
+// ARKStep and ERKStep memories are both void*, freed by different functions.
+class StepperMem {
+ public:
+  StepperMem() = default;
+  StepperMem(void* mem, bool ark) : mem_(mem), ark_(ark) {}
+  ~StepperMem() { release(); }
+  StepperMem(const StepperMem&) = delete;
+  StepperMem& operator=(const StepperMem&) = delete;
+  StepperMem& operator=(StepperMem&& o) noexcept {
+    release();
+    mem_ = o.mem_;
+    ark_ = o.ark_;
+    o.mem_ = nullptr;
+    return *this;
+  }
+  void* get() const { return mem_; }
+
+ private:
+  void release() {
+    if (!mem_) return;
+    if (ark_)
+      ARKStepFree(&mem_);
+    else
+      ERKStepFree(&mem_);
+    mem_ = nullptr;
+  }
+  void* mem_ = nullptr;
+  bool ark_ = false;
+};
+
+// ---- Table names --------------------------------------------------------------------------
+// Validated here rather than by ARKODE, whose name lookup prints to stderr before failing.
+
+const char* const kErkNames[] = {
+    "ARKODE_HEUN_EULER_2_1_2",     "ARKODE_BOGACKI_SHAMPINE_4_2_3", "ARKODE_ARK324L2SA_ERK_4_2_3",
+    "ARKODE_ZONNEVELD_5_3_4",      "ARKODE_ARK436L2SA_ERK_6_3_4",   "ARKODE_SAYFY_ABURUB_6_3_4",
+    "ARKODE_CASH_KARP_6_4_5",      "ARKODE_FEHLBERG_6_4_5",         "ARKODE_DORMAND_PRINCE_7_4_5",
+    "ARKODE_ARK548L2SA_ERK_8_4_5", "ARKODE_VERNER_8_5_6",           "ARKODE_FEHLBERG_13_7_8",
+    "ARKODE_KNOTH_WOLKE_3_3",      "ARKODE_ARK437L2SA_ERK_7_3_4",   "ARKODE_ARK548L2SAb_ERK_8_4_5"};
+
+// IMEX families: ERK and DIRK halves must come from the same pair (same abscissae).
+struct ImexPair {
+  const char* stem;
+  const char* erk;
+  const char* dirk;
+};
+const ImexPair kImexPairs[] = {
+    {"ARKODE_ARK324L2SA", "ARKODE_ARK324L2SA_ERK_4_2_3", "ARKODE_ARK324L2SA_DIRK_4_2_3"},
+    {"ARKODE_ARK436L2SA", "ARKODE_ARK436L2SA_ERK_6_3_4", "ARKODE_ARK436L2SA_DIRK_6_3_4"},
+    {"ARKODE_ARK437L2SA", "ARKODE_ARK437L2SA_ERK_7_3_4", "ARKODE_ARK437L2SA_DIRK_7_3_4"},
+    {"ARKODE_ARK548L2SA", "ARKODE_ARK548L2SA_ERK_8_4_5", "ARKODE_ARK548L2SA_DIRK_8_4_5"},
+    {"ARKODE_ARK548L2SAb", "ARKODE_ARK548L2SAb_ERK_8_4_5", "ARKODE_ARK548L2SAb_DIRK_8_4_5"}};
+
+std::string explicit_table(const IntegratorSettings& s) {
+  if (!s.table.empty()) {
+    for (const char* n : kErkNames)
+      if (s.table == n) return s.table;
+    std::string known;
+    for (const char* n : kErkNames) known += std::string(known.empty() ? "" : ", ") + n;
+    throw ConfigError("integrator.table: unknown explicit ARKODE table '" + s.table +
+                      "' (known: " + known + ")");
+  }
+  switch (s.order) {
+    case 2: return "ARKODE_HEUN_EULER_2_1_2";
+    case 3: return "ARKODE_BOGACKI_SHAMPINE_4_2_3";
+    case 4: return "ARKODE_ZONNEVELD_5_3_4";
+    case 5: return "ARKODE_DORMAND_PRINCE_7_4_5";
+    default:
+      throw ConfigError("integrator.order = " + std::to_string(s.order) +
+                        " is not available for method = explicit (use 2, 3, 4 or 5)");
+  }
+}
+
+ImexPair imex_tables(const IntegratorSettings& s) {
+  if (!s.table.empty()) {
+    for (const ImexPair& p : kImexPairs) {
+      if (s.table == p.stem || s.table == std::string(p.erk) + "+" + p.dirk) return p;
+    }
+    std::string known;
+    for (const ImexPair& p : kImexPairs)
+      known += std::string(known.empty() ? "" : ", ") + p.stem + " (= " + p.erk + "+" + p.dirk + ")";
+    throw ConfigError("integrator.table: unknown IMEX ARKODE table pair '" + s.table +
+                      "' (known: " + known + ")");
+  }
+  switch (s.order) {
+    case 3: return kImexPairs[0];
+    case 4: return kImexPairs[1];
+    case 5: return kImexPairs[3];
+    default:
+      throw ConfigError("integrator.order = " + std::to_string(s.order) +
+                        " is not available for method = imex (use 3, 4 or 5)");
+  }
+}
+
+std::string fmt(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", x);
+  return buf;
+}
+
+// ARKODE multiplies the stability function's value by this fraction (it refuses values >= 1),
+// so the function returns cap / kCflFraction to make the step cap exactly cfl_safety * dt.
+constexpr Real kCflFraction = 0.5;
+
+// Consecutive NumericalErrors from the system that are reported to ARKODE as recoverable
+// (step cut) before we report them as unrecoverable and stop.
+constexpr int kMaxRecoverableFailures = 8;
+
+// Defaults for the setup policy (ARKODE's values). A setup (refactorisation) happens every 20
+// steps, when gamma = h a_ii moved by more than 20% since the last one, or after a Newton
+// failure; ARKODE's step-size hysteresis (keep h unless it may grow by 1.5x) keeps the gamma
+// test rare. A stale-gamma factorisation is still a good Newton matrix (ARKODE rescales the
+// correction by 2/(1 + gamma/gamma_old)) provided the Newton test does not trust an old
+// convergence rate: see newton_conv_test_cb. On the heat test, dgmax 0.5 gave the same number
+// of setups as 0.2 but more Newton failures.
+constexpr int kDefaultLSetupFrequency = 20;
+constexpr int kDefaultStepsBetweenJac = 50;
+constexpr Real kDefaultDeltaGammaMax = 0.2;
+
+}  // namespace
+
+// ---- Implementation -----------------------------------------------------------------------
+
+struct Integrator::Impl {
+  OdeSystem& sys;
+  IntegratorSettings set;
+  Index n = 0;
+  bool imex = false;            // ARKStep with implicit f_I
+  bool explicit_sum = false;    // ERKStep on f_E + f_I
+  bool gmres = false;
+  std::string erk_name, dirk_name;
+
+  Real t = 0;
+  std::vector<Real> y;          // the state; y_nv wraps its storage (never resized)
+  std::vector<Real> tmp;        // f_I scratch for explicit_sum
+
+  // Declaration order is destruction order reversed: the stepper memory goes first, the
+  // context last.
+  ContextHolder context;
+  VectorPtr y_nv;
+  MatrixPtr A;                  // direct: ARKODE's I - gamma J; gmres: our preconditioner P
+  SolverPtr klu;                // KLU on A (direct solve or preconditioner)
+  SolverPtr ls;                 // what ARKODE sees: timed KLU wrapper, or SPGMR
+  NonlinPtr nls;                // Newton, with our convergence test
+  StepperMem mem;
+
+  // Jacobian of f_I in the system's CSR form, and where each row's diagonal sits.
+  CsrMatrix J;
+  std::vector<Index> diag_pos;
+  bool have_J = false;
+  std::uint64_t pattern_version = 0;
+
+  // Callback failure state.
+  std::exception_ptr pending;
+  std::string system_message;   // last NumericalError text from the system in this step
+  std::string ark_message;      // last error text ARKODE reported
+  int consecutive_failures = 0;
+
+  // Counters ARKODE does not keep.
+  long own_jac_evals = 0;
+  long pattern_resets = 0;
+  long resets = 0;
+  double max_dt = 0;
+  double wall_seconds = 0;
+  double factor_seconds = 0;
+  bool first_step_capped = false;
+
+  // Newton convergence-rate estimate (see newton_conv_test_cb) and the gamma of the matrix
+  // the current factorisation / preconditioner was built with.
+  Real crate = 1;
+  Real delp = 0;
+  Real setup_gamma = 0;
+  void record_setup_gamma() {
+    realtype g = 0;
+    if (ARKStepGetCurrentGamma(mem.get(), &g) == ARK_SUCCESS) setup_gamma = g;
+  }
+
+  Impl(OdeSystem& s, Real t0, std::vector<Real> y0, const IntegratorSettings& st)
+      : sys(s), set(st), t(t0), y(std::move(y0)) {}
+
+  // ---- callback plumbing ----
+  template <class F>
+  int guarded(F&& f) {
+    try {
+      f();
+      return 0;
+    } catch (const NumericalError& e) {
+      // A cut step may avoid the unphysical state; give ARKODE a few tries.
+      system_message = e.what();
+      ++consecutive_failures;
+      return consecutive_failures > kMaxRecoverableFailures ? -1 : 1;
+    } catch (...) {
+      pending = std::current_exception();
+      return -1;
+    }
+  }
+
+  void check_sizes(const char* what) const {
+    if (J.val.size() != static_cast<std::size_t>(J.nnz()))
+      throw Error(std::string("OdeSystem::") + what + " resized the Jacobian values (" +
+                  std::to_string(J.val.size()) + " != nnz " + std::to_string(J.nnz()) + ")");
+  }
+
+  void load_pattern() {
+    const CsrMatrix& P = sys.jacobian_pattern();
+    if (P.rows != n || P.cols != n || P.row_ptr.size() != static_cast<std::size_t>(n + 1) ||
+        P.col.size() != static_cast<std::size_t>(P.nnz()))
+      throw Error("OdeSystem::jacobian_pattern: inconsistent CSR pattern (rows " +
+                  std::to_string(P.rows) + ", cols " + std::to_string(P.cols) + ", size " +
+                  std::to_string(n) + ")");
+    diag_pos.assign(n, -1);
+    for (Index i = 0; i < n; ++i) {
+      for (Index k = P.row_ptr[i]; k < P.row_ptr[i + 1]; ++k) {
+        if (P.col[k] < 0 || P.col[k] >= n || (k > P.row_ptr[i] && P.col[k] <= P.col[k - 1]))
+          throw Error("OdeSystem::jacobian_pattern: row " + std::to_string(i) +
+                      " has unsorted or out-of-range columns");
+        if (P.col[k] == i) diag_pos[i] = k;
+      }
+      // A missing diagonal would make SUNMatScaleAddI insert it, silently changing the pattern
+      // KLU analysed.
+      if (diag_pos[i] < 0)
+        throw Error("OdeSystem::jacobian_pattern: row " + std::to_string(i) + " lacks its diagonal");
+    }
+    J.rows = P.rows;
+    J.cols = P.cols;
+    J.row_ptr = P.row_ptr;
+    J.col = P.col;
+    J.val.assign(P.nnz(), 0.0);
+    have_J = false;
+    pattern_version = sys.pattern_version();
+  }
+
+  void evaluate_jacobian(Real tt, const Real* yy) {
+    sys.jacobian_implicit(tt, yy, J);
+    check_sizes("jacobian_implicit");
+    have_J = true;
+  }
+
+  // Writes the whole pattern: ARKODE's SUNMatZero clears the index pointers before each
+  // Jacobian evaluation, and KLU's symbolic analysis depends on it being the same each time.
+  void write_pattern(SUNMatrix M) {
+    const sunindextype nnz = J.nnz();
+    if (SM_NNZ_S(M) < nnz && SUNSparseMatrix_Reallocate(M, nnz) != 0)
+      throw NumericalError("SUNSparseMatrix_Reallocate failed for nnz = " + std::to_string(nnz));
+    sunindextype* rp = SM_INDEXPTRS_S(M);
+    sunindextype* ci = SM_INDEXVALS_S(M);
+    for (Index i = 0; i <= n; ++i) rp[i] = J.row_ptr[i];
+    for (Index k = 0; k < nnz; ++k) ci[k] = J.col[k];
+  }
+
+  void use_amd(SUNLinearSolver s) {
+    // COLAMD (SUNDIALS' default) gave 2x more fill than AMD on our matrices.
+    SUNLinSol_KLUGetCommon(s)->ordering = 0;
+  }
+
+  void reinit_linear_algebra() {
+    const sunindextype nnz = J.nnz();
+    if (SUNLinSol_KLUReInit(klu.get(), A.get(), nnz, SUNKLU_REINIT_FULL) != 0)
+      throw NumericalError("SUNLinSol_KLUReInit failed after a Jacobian pattern change");
+    use_amd(klu.get());
+    write_pattern(A.get());
+  }
+
+  // ---- setup ----
+  void create();
+  void configure_common(void* m);
+  void after_step();
+  void do_reset();
+  [[noreturn]] void fail(int flag);
+  void rethrow_pending() {
+    if (pending) {
+      std::exception_ptr p = pending;
+      pending = nullptr;
+      std::rethrow_exception(p);
+    }
+  }
+  void set_stop_time(Real tout) {
+    int r = imex ? ARKStepSetStopTime(mem.get(), tout) : ERKStepSetStopTime(mem.get(), tout);
+    if (r != ARK_SUCCESS) fail(r);
+  }
+  long num_steps() const {
+    long ns = 0;
+    if (imex)
+      ARKStepGetNumSteps(mem.get(), &ns);
+    else
+      ERKStepGetNumSteps(mem.get(), &ns);
+    return ns;
+  }
+};
+
+namespace {
+
+using Impl = Integrator::Impl;
+
+// ---- SUNDIALS callbacks -------------------------------------------------------------------
+
+int rhs_explicit_cb(realtype t, N_Vector y, N_Vector ydot, void* data) {
+  auto* d = static_cast<Impl*>(data);
+  return d->guarded([&] { d->sys.rhs_explicit(t, NV_DATA_S(y), NV_DATA_S(ydot)); });
+}
+
+int rhs_implicit_cb(realtype t, N_Vector y, N_Vector ydot, void* data) {
+  auto* d = static_cast<Impl*>(data);
+  return d->guarded([&] { d->sys.rhs_implicit(t, NV_DATA_S(y), NV_DATA_S(ydot)); });
+}
+
+// method = explicit on a system with an implicit part: one ERK right-hand side f_E + f_I.
+int rhs_sum_cb(realtype t, N_Vector y, N_Vector ydot, void* data) {
+  auto* d = static_cast<Impl*>(data);
+  return d->guarded([&] {
+    Real* out = NV_DATA_S(ydot);
+    d->sys.rhs_explicit(t, NV_DATA_S(y), out);
+    d->sys.rhs_implicit(t, NV_DATA_S(y), d->tmp.data());
+    for (Index i = 0; i < d->n; ++i) out[i] += d->tmp[i];
+  });
+}
+
+int stability_cb(N_Vector y, realtype t, realtype* hstab, void* data) {
+  auto* d = static_cast<Impl*>(data);
+  return d->guarded([&] {
+    Real dt = d->sys.explicit_stable_dt(t, NV_DATA_S(y));
+    // A non-positive value tells ARKODE there is no stability limit.
+    *hstab = (std::isfinite(dt) && dt > 0) ? d->set.cfl_safety * dt / kCflFraction : -1.0;
+  });
+}
+
+int jacobian_cb(realtype t, N_Vector y, N_Vector, SUNMatrix Jac, void* data, N_Vector, N_Vector,
+                N_Vector) {
+  auto* d = static_cast<Impl*>(data);
+  return d->guarded([&] {
+    d->evaluate_jacobian(t, NV_DATA_S(y));
+    d->write_pattern(Jac);
+    std::copy(d->J.val.begin(), d->J.val.end(), SM_DATA_S(Jac));
+  });
+}
+
+// gmres preconditioner: P = I - gamma J, factored by KLU. J is re-evaluated only when ARKODE
+// says the saved one is bad (jok false); otherwise a gamma change is a numeric refactorisation.
+int prec_setup_cb(realtype t, N_Vector y, N_Vector, booleantype jok, booleantype* jcur,
+                  realtype gamma, void* data) {
+  auto* d = static_cast<Impl*>(data);
+  int flag = 0;
+  int r = d->guarded([&] {
+    if (!jok || !d->have_J) {
+      d->evaluate_jacobian(t, NV_DATA_S(y));
+      ++d->own_jac_evals;
+      *jcur = SUNTRUE;
+    } else {
+      *jcur = SUNFALSE;
+    }
+    SUNMatrix P = d->A.get();
+    d->write_pattern(P);
+    Real* pv = SM_DATA_S(P);
+    for (Index k = 0; k < d->J.nnz(); ++k) pv[k] = -gamma * d->J.val[k];
+    for (Index i = 0; i < d->n; ++i) pv[d->diag_pos[i]] += 1.0;
+    Timer timer;
+    flag = SUNLinSolSetup(d->klu.get(), P);
+    d->factor_seconds += timer.seconds();
+    d->setup_gamma = gamma;
+  });
+  if (r != 0) return r;
+  if (flag != 0) {
+    d->ark_message = "KLU factorisation of the preconditioner failed (flag " +
+                     std::to_string(flag) + ")";
+    return flag > 0 ? 1 : -1;
+  }
+  return 0;
+}
+
+int prec_solve_cb(realtype, N_Vector, N_Vector, N_Vector r, N_Vector z, realtype, realtype, int,
+                  void* data) {
+  auto* d = static_cast<Impl*>(data);
+  int flag = SUNLinSolSolve(d->klu.get(), d->A.get(), z, r, 0.0);
+  return flag == 0 ? 0 : (flag > 0 ? 1 : -1);
+}
+
+// J v with the assembled Jacobian of the last evaluation (exact for f_I linear in y).
+int jtimes_cb(N_Vector v, N_Vector Jv, realtype t, N_Vector y, N_Vector, void* data, N_Vector) {
+  auto* d = static_cast<Impl*>(data);
+  return d->guarded([&] {
+    if (!d->have_J) {
+      d->evaluate_jacobian(t, NV_DATA_S(y));
+      ++d->own_jac_evals;
+    }
+    const Real* vv = NV_DATA_S(v);
+    Real* out = NV_DATA_S(Jv);
+    const CsrMatrix& J = d->J;
+    for (Index i = 0; i < d->n; ++i) {
+      Real s = 0;
+      for (Index k = J.row_ptr[i]; k < J.row_ptr[i + 1]; ++k) s += J.val[k] * vv[J.col[k]];
+      out[i] = s;
+    }
+  });
+}
+
+// ARKODE's own test carries the convergence-rate estimate from one stage (and step) into the
+// next. After a fast first solve (a linear f_I converges in one iteration) that estimate is
+// tiny, and every later stage solved with a stale-gamma factorisation was accepted after a
+// single inaccurate iteration: with setups every 20 steps, ARK436 at rtol 1e-6 gave 1e-5
+// errors and ARK548 2e-4 on the heat test, against 1e-7 with a setup every step. So the
+// estimate is kept only while the matrix is the one it was measured with (same gamma), and
+// restarts at 1 otherwise; the cost is an extra, cheap iteration (f_I and a solve, no
+// factorisation). Otherwise this is ARKODE's test (crdown 0.3, rdiv 2.3).
+int newton_conv_test_cb(SUNNonlinearSolver nls, N_Vector, N_Vector del, realtype tol, N_Vector ewt,
+                        void* data) {
+  auto* d = static_cast<Impl*>(data);
+  const Real delnrm = N_VWrmsNorm(del, ewt);
+  int m = 0;
+  if (SUNNonlinSolGetCurIter(nls, &m) != 0) return -1;
+  if (m == 0 && !d->gmres) {  // GMRES applies the current gamma exactly; only P is stale
+    realtype g = d->setup_gamma;
+    ARKStepGetCurrentGamma(d->mem.get(), &g);
+    if (std::abs(g - d->setup_gamma) > 1e-12 * std::abs(g)) d->crate = 1;
+  } else {
+    d->crate = std::max(0.3 * d->crate, delnrm / d->delp);
+  }
+  const Real dcon = std::min<Real>(d->crate, 1) * delnrm / tol;
+  if (dcon <= 1) return SUN_NLS_SUCCESS;
+  if (m >= 1 && delnrm > 2.3 * d->delp) return SUN_NLS_CONV_RECVR;
+  d->delp = delnrm;
+  return SUN_NLS_CONTINUE;
+}
+
+void error_handler_cb(int code, const char* module, const char* function, char* msg, void* data) {
+  auto* d = static_cast<Impl*>(data);
+  std::string text = std::string(module) + "::" + function + ": " + msg;
+  // Errors go into the NumericalError we throw; printing them too would duplicate them.
+  if (code == ARK_WARNING)
+    std::cerr << "mlsale: ARKODE warning: " << text << "\n";
+  else
+    d->ark_message = text;
+}
+
+// ---- KLU wrapper that times setups --------------------------------------------------------
+// ARKODE calls the linear solver's setup itself, so timing the numeric factorisation of the
+// direct path needs a thin SUNLinearSolver forwarding to the KLU one.
+
+struct TimedKlu {
+  SUNLinearSolver inner;
+  Impl* owner;
+};
+
+TimedKlu* timed(SUNLinearSolver s) { return static_cast<TimedKlu*>(s->content); }
+
+SUNLinearSolver_Type timed_type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+SUNLinearSolver_ID timed_id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+int timed_initialize(SUNLinearSolver s) { return SUNLinSolInitialize(timed(s)->inner); }
+int timed_setup(SUNLinearSolver s, SUNMatrix A) {
+  Timer timer;
+  int r = SUNLinSolSetup(timed(s)->inner, A);
+  timed(s)->owner->factor_seconds += timer.seconds();
+  timed(s)->owner->record_setup_gamma();
+  return r;
+}
+int timed_solve(SUNLinearSolver s, SUNMatrix A, N_Vector x, N_Vector b, realtype tol) {
+  return SUNLinSolSolve(timed(s)->inner, A, x, b, tol);
+}
+sunindextype timed_lastflag(SUNLinearSolver s) { return SUNLinSolLastFlag(timed(s)->inner); }
+int timed_free(SUNLinearSolver s) {
+  delete timed(s);
+  s->content = nullptr;
+  SUNLinSolFreeEmpty(s);
+  return 0;
+}
+
+SUNLinearSolver make_timed_klu(SUNLinearSolver inner, Impl* owner, SUNContext ctx) {
+  SUNLinearSolver s = SUNLinSolNewEmpty(ctx);
+  if (!s) return nullptr;
+  s->ops->gettype = timed_type;
+  s->ops->getid = timed_id;
+  s->ops->initialize = timed_initialize;
+  s->ops->setup = timed_setup;
+  s->ops->solve = timed_solve;
+  s->ops->lastflag = timed_lastflag;
+  s->ops->free = timed_free;
+  s->content = new TimedKlu{inner, owner};
+  return s;
+}
+
+void check_flag(int flag, const char* call) {
+  if (flag != ARK_SUCCESS)
+    throw ConfigError(std::string("ARKODE rejected ") + call + " (flag " + std::to_string(flag) +
+                      ")");
+}
+
+}  // namespace
+
+void Integrator::Impl::configure_common(void* m) {
+  // Both steppers share the option names; ARKStep and ERKStep differ only in prefix.
+  if (imex) {
+    check_flag(ARKStepSetUserData(m, this), "ARKStepSetUserData");
+    check_flag(ARKStepSetErrHandlerFn(m, error_handler_cb, this), "ARKStepSetErrHandlerFn");
+    check_flag(ARKStepSStolerances(m, set.rtol, set.atol), "ARKStepSStolerances");
+    if (set.fixed_dt > 0) check_flag(ARKStepSetFixedStep(m, set.fixed_dt), "ARKStepSetFixedStep");
+    if (set.initial_dt > 0) check_flag(ARKStepSetInitStep(m, set.initial_dt), "ARKStepSetInitStep");
+    check_flag(ARKStepSetStabilityFn(m, stability_cb, this), "ARKStepSetStabilityFn");
+    check_flag(ARKStepSetCFLFraction(m, kCflFraction), "ARKStepSetCFLFraction");
+  } else {
+    check_flag(ERKStepSetUserData(m, this), "ERKStepSetUserData");
+    check_flag(ERKStepSetErrHandlerFn(m, error_handler_cb, this), "ERKStepSetErrHandlerFn");
+    check_flag(ERKStepSStolerances(m, set.rtol, set.atol), "ERKStepSStolerances");
+    if (set.fixed_dt > 0) check_flag(ERKStepSetFixedStep(m, set.fixed_dt), "ERKStepSetFixedStep");
+    if (set.initial_dt > 0) check_flag(ERKStepSetInitStep(m, set.initial_dt), "ERKStepSetInitStep");
+    check_flag(ERKStepSetStabilityFn(m, stability_cb, this), "ERKStepSetStabilityFn");
+    check_flag(ERKStepSetCFLFraction(m, kCflFraction), "ERKStepSetCFLFraction");
+  }
+  // The stability function limits steps after the first; ARKODE's initial-step estimate does
+  // not consult it, so the first step is capped through hmax (lifted after that step).
+  if (set.fixed_dt <= 0) {
+    Real dt0 = sys.explicit_stable_dt(t, y.data());
+    if (std::isfinite(dt0) && dt0 > 0) {
+      Real cap = set.cfl_safety * dt0;
+      check_flag(imex ? ARKStepSetMaxStep(m, cap) : ERKStepSetMaxStep(m, cap), "SetMaxStep");
+      first_step_capped = true;
+    }
+  }
+}
+
+void Integrator::Impl::create() {
+  n = sys.size();
+  if (n <= 0) throw ConfigError("integrator: the ODE system is empty");
+  if (static_cast<Index>(y.size()) != n)
+    throw ConfigError("integrator: initial state has " + std::to_string(y.size()) +
+                      " entries, the system has " + std::to_string(n));
+  if (!(set.rtol > 0) || !(set.atol >= 0))
+    throw ConfigError("integrator: rtol must be > 0 and atol >= 0 (rtol = " + fmt(set.rtol) +
+                      ", atol = " + fmt(set.atol) + ")");
+  if (set.fixed_dt < 0 || set.initial_dt < 0 || !(set.cfl_safety > 0) || set.max_steps <= 0)
+    throw ConfigError("integrator: fixed_dt and initial_dt must be >= 0, cfl_safety and "
+                      "max_steps > 0");
+  if (set.method == "imex") {
+    if (!sys.has_implicit())
+      throw ConfigError("integrator.method = imex, but the system has no implicit part "
+                        "(no viscosity or heat conduction): use method = explicit");
+    imex = true;
+    ImexPair p = imex_tables(set);
+    erk_name = p.erk;
+    dirk_name = p.dirk;
+    if (set.linear_solver == "gmres")
+      gmres = true;
+    else if (set.linear_solver != "direct")
+      throw ConfigError("integrator.linear_solver = '" + set.linear_solver +
+                        "' is unknown (use direct or gmres)");
+    if (set.jtimes != "dq" && set.jtimes != "assembled")
+      throw ConfigError("integrator.jtimes = '" + set.jtimes + "' is unknown (use dq or assembled)");
+    if (gmres && set.krylov_dim <= 0) throw ConfigError("integrator.krylov_dim must be > 0");
+  } else if (set.method == "explicit") {
+    erk_name = explicit_table(set);
+    explicit_sum = sys.has_implicit();
+    if (explicit_sum) tmp.assign(n, 0.0);
+  } else {
+    throw ConfigError("integrator.method = '" + set.method + "' is unknown (use explicit or imex)");
+  }
+
+  y_nv.reset(N_VMake_Serial(n, y.data(), context.ctx));
+  if (!y_nv) throw NumericalError("N_VMake_Serial failed");
+
+  if (imex) {
+    mem = StepperMem(ARKStepCreate(rhs_explicit_cb, rhs_implicit_cb, t, y_nv.get(), context.ctx),
+                     true);
+    if (!mem.get()) throw NumericalError("ARKStepCreate failed");
+    void* m = mem.get();
+    configure_common(m);
+    check_flag(ARKStepSetTableName(m, dirk_name.c_str(), erk_name.c_str()), "ARKStepSetTableName");
+    nls.reset(SUNNonlinSol_Newton(y_nv.get(), context.ctx));
+    if (!nls) throw NumericalError("SUNNonlinSol_Newton failed");
+    check_flag(ARKStepSetNonlinearSolver(m, nls.get()), "ARKStepSetNonlinearSolver");
+    // Replaces the test ARKStepSetNonlinearSolver installed; ARKODE does not set it again.
+    if (SUNNonlinSolSetConvTestFn(nls.get(), newton_conv_test_cb, this) != 0)
+      throw NumericalError("SUNNonlinSolSetConvTestFn failed");
+
+    load_pattern();
+    A.reset(SUNSparseMatrix(n, n, std::max<Index>(J.nnz(), 1), CSR_MAT, context.ctx));
+    if (!A) throw NumericalError("SUNSparseMatrix failed");
+    write_pattern(A.get());
+    klu.reset(SUNLinSol_KLU(y_nv.get(), A.get(), context.ctx));
+    if (!klu) throw NumericalError("SUNLinSol_KLU failed");
+    use_amd(klu.get());
+    if (gmres) {
+      // KLU here only factors the preconditioner; ARKODE sees a matrix-free SPGMR.
+      if (SUNLinSolInitialize(klu.get()) != 0) throw NumericalError("KLU initialisation failed");
+      ls.reset(SUNLinSol_SPGMR(y_nv.get(), SUN_PREC_LEFT, set.krylov_dim, context.ctx));
+      if (!ls) throw NumericalError("SUNLinSol_SPGMR failed");
+      check_flag(ARKStepSetLinearSolver(m, ls.get(), nullptr), "ARKStepSetLinearSolver");
+      check_flag(ARKStepSetPreconditioner(m, prec_setup_cb, prec_solve_cb),
+                 "ARKStepSetPreconditioner");
+      if (set.jtimes == "assembled")
+        check_flag(ARKStepSetJacTimes(m, nullptr, jtimes_cb), "ARKStepSetJacTimes");
+    } else {
+      ls.reset(make_timed_klu(klu.get(), this, context.ctx));
+      if (!ls) throw NumericalError("SUNLinSolNewEmpty failed");
+      check_flag(ARKStepSetLinearSolver(m, ls.get(), A.get()), "ARKStepSetLinearSolver");
+      check_flag(ARKStepSetJacFn(m, jacobian_cb), "ARKStepSetJacFn");
+    }
+    int msbp = set.lsetup_frequency > 0 ? set.lsetup_frequency : kDefaultLSetupFrequency;
+    long msbj = set.max_steps_between_jac > 0 ? set.max_steps_between_jac : kDefaultStepsBetweenJac;
+    Real dgmax = set.delta_gamma_max > 0 ? set.delta_gamma_max : kDefaultDeltaGammaMax;
+    check_flag(ARKStepSetLSetupFrequency(m, msbp), "ARKStepSetLSetupFrequency");
+    check_flag(ARKStepSetJacEvalFrequency(m, msbj), "ARKStepSetJacEvalFrequency");
+    check_flag(ARKStepSetDeltaGammaMax(m, dgmax), "ARKStepSetDeltaGammaMax");
+    if (set.newton_conv_coef > 0)
+      check_flag(ARKStepSetNonlinConvCoef(m, set.newton_conv_coef), "ARKStepSetNonlinConvCoef");
+  } else {
+    mem = StepperMem(
+        ERKStepCreate(explicit_sum ? rhs_sum_cb : rhs_explicit_cb, t, y_nv.get(), context.ctx),
+        false);
+    if (!mem.get()) throw NumericalError("ERKStepCreate failed");
+    configure_common(mem.get());
+    check_flag(ERKStepSetTableName(mem.get(), erk_name.c_str()), "ERKStepSetTableName");
+  }
+}
+
+void Integrator::Impl::do_reset() {
+  int r = imex ? ARKStepReset(mem.get(), t, y_nv.get()) : ERKStepReset(mem.get(), t, y_nv.get());
+  if (r != ARK_SUCCESS) fail(r);
+  have_J = false;
+  ++resets;
+}
+
+void Integrator::Impl::after_step() {
+  realtype h = 0;
+  if (imex)
+    ARKStepGetLastStep(mem.get(), &h);
+  else
+    ERKStepGetLastStep(mem.get(), &h);
+  max_dt = std::max(max_dt, std::abs(static_cast<double>(h)));
+  if (first_step_capped) {
+    if (imex)
+      ARKStepSetMaxStep(mem.get(), 0.0);
+    else
+      ERKStepSetMaxStep(mem.get(), 0.0);
+    first_step_capped = false;
+  }
+  consecutive_failures = 0;
+  system_message.clear();
+
+  sys.check_state(t, y.data());
+  bool must_reset = sys.after_step(t, y.data());
+  if (imex && sys.pattern_version() != pattern_version) {
+    // New neighbours: KLU must redo its symbolic analysis, and ARKODE must forget the saved
+    // Jacobian, or the old analysis is silently reused on the new pattern.
+    load_pattern();
+    reinit_linear_algebra();
+    ++pattern_resets;
+    must_reset = true;
+  }
+  if (must_reset) do_reset();
+}
+
+void Integrator::Impl::fail(int flag) {
+  char* name = imex ? ARKStepGetReturnFlagName(flag) : ERKStepGetReturnFlagName(flag);
+  std::string flag_name = name ? name : std::to_string(flag);
+  std::free(name);
+  realtype tcur = t, h = 0;
+  if (imex) {
+    ARKStepGetCurrentTime(mem.get(), &tcur);
+    ARKStepGetCurrentStep(mem.get(), &h);
+  } else {
+    ERKStepGetCurrentTime(mem.get(), &tcur);
+    ERKStepGetCurrentStep(mem.get(), &h);
+  }
+  std::string cause;
+  switch (flag) {
+    case ARK_TOO_CLOSE: cause = "output time too close to the current time"; break;
+    case ARK_TOO_MUCH_WORK: cause = "too many internal steps"; break;
+    case ARK_TOO_MUCH_ACC: cause = "requested accuracy unreachable in floating point"; break;
+    case ARK_ERR_FAILURE:
+      cause = "step size collapsed: the local error test failed repeatedly";
+      break;
+    case ARK_CONV_FAILURE:
+      cause = "step size collapsed: the Newton iteration failed to converge repeatedly";
+      break;
+    case ARK_RHSFUNC_FAIL:
+    case ARK_UNREC_RHSFUNC_ERR:
+    case ARK_REPTD_RHSFUNC_ERR:
+    case ARK_FIRST_RHSFUNC_ERR:
+      cause = "the right-hand side failed";
+      break;
+    case ARK_LSETUP_FAIL: cause = "the linear-solver setup (Jacobian or factorisation) failed"; break;
+    case ARK_LSOLVE_FAIL: cause = "the linear solve failed"; break;
+    default: cause = "ARKODE failure"; break;
+  }
+  // t is the last accepted time; ARKODE's current time is where the failing stage sat.
+  std::string msg = "time integration failed in step " + std::to_string(num_steps() + 1) +
+                    " from t = " + fmt(t) + " (dt = " + fmt(h) + ", failing evaluation at t = " +
+                    fmt(tcur) + "): " + cause + " [" + flag_name + "]";
+  if (!system_message.empty()) msg += "; system: " + system_message;
+  if (!ark_message.empty()) msg += "; ARKODE: " + ark_message;
+  throw NumericalError(msg);
+}
+
+// ---- public API ---------------------------------------------------------------------------
+
+Integrator::Integrator(OdeSystem& sys, Real t0, std::vector<Real> y0,
+                       const IntegratorSettings& settings)
+    : impl_(std::make_unique<Impl>(sys, t0, std::move(y0), settings)) {
+  impl_->create();
+}
+
+Integrator::~Integrator() = default;
+
+Real Integrator::advance_to(Real tout) {
+  Impl& d = *impl_;
+  if (tout == d.t) return d.t;
+  if (!(tout > d.t))
+    throw Error("Integrator::advance_to: tout = " + fmt(tout) + " is behind t = " + fmt(d.t));
+  Timer timer;
+  while (d.t < tout) {
+    if (d.num_steps() >= d.set.max_steps)
+      throw NumericalError("time integration stopped at t = " + fmt(d.t) + ": integrator.max_steps = " +
+                           std::to_string(d.set.max_steps) + " steps reached before t = " +
+                           fmt(tout));
+    // tstop is cleared whenever ARKODE reaches it or is reset, so set it before every step.
+    d.set_stop_time(tout);
+    d.ark_message.clear();
+    realtype tret = d.t;
+    int flag = d.imex ? ARKStepEvolve(d.mem.get(), tout, d.y_nv.get(), &tret, ARK_ONE_STEP)
+                      : ERKStepEvolve(d.mem.get(), tout, d.y_nv.get(), &tret, ARK_ONE_STEP);
+    d.rethrow_pending();
+    if (flag < 0) {
+      d.wall_seconds += timer.seconds();
+      d.fail(flag);
+    }
+    d.t = (flag == ARK_TSTOP_RETURN) ? tout : tret;
+    d.after_step();
+  }
+  d.wall_seconds += timer.seconds();
+  return d.t;
+}
+
+const std::vector<Real>& Integrator::state() const { return impl_->y; }
+Real Integrator::time() const { return impl_->t; }
+
+void Integrator::reset(Real t, const Real* y) {
+  Impl& d = *impl_;
+  std::copy(y, y + d.n, d.y.begin());
+  d.t = t;
+  if (d.imex && d.sys.pattern_version() != d.pattern_version) {
+    d.load_pattern();
+    d.reinit_linear_algebra();
+    ++d.pattern_resets;
+  }
+  d.do_reset();
+}
+
+IntegratorStats Integrator::stats() const {
+  const Impl& d = *impl_;
+  void* m = d.mem.get();
+  IntegratorStats s;
+  realtype h = 0;
+  if (d.imex) {
+    long nfe = 0, nfi = 0, nfels = 0;
+    ARKStepGetNumSteps(m, &s.steps);
+    ARKStepGetNumStepAttempts(m, &s.step_attempts);
+    ARKStepGetNumErrTestFails(m, &s.error_test_fails);
+    ARKStepGetNumRhsEvals(m, &nfe, &nfi);
+    ARKStepGetNumLinRhsEvals(m, &nfels);
+    s.rhs_explicit_evals = nfe;
+    s.rhs_implicit_evals = nfi + nfels;
+    ARKStepGetNumNonlinSolvIters(m, &s.newton_iters);
+    ARKStepGetNumNonlinSolvConvFails(m, &s.newton_conv_fails);
+    ARKStepGetNumLinSolvSetups(m, &s.linear_setups);
+    if (d.gmres) {
+      ARKStepGetNumLinIters(m, &s.linear_iters);
+      ARKStepGetNumPrecEvals(m, &s.prec_evals);
+      ARKStepGetNumPrecSolves(m, &s.prec_solves);
+      s.jac_evals = d.own_jac_evals;
+    } else {
+      ARKStepGetNumJacEvals(m, &s.jac_evals);
+    }
+    ARKStepGetLastStep(m, &h);
+    s.jacobian_nnz = d.J.nnz();
+  } else {
+    long nfe = 0;
+    ERKStepGetNumSteps(m, &s.steps);
+    ERKStepGetNumStepAttempts(m, &s.step_attempts);
+    ERKStepGetNumErrTestFails(m, &s.error_test_fails);
+    ERKStepGetNumRhsEvals(m, &nfe);
+    s.rhs_explicit_evals = nfe;
+    s.rhs_implicit_evals = d.explicit_sum ? nfe : 0;
+    ERKStepGetLastStep(m, &h);
+  }
+  s.last_dt = h;
+  s.max_dt = d.max_dt;
+  s.pattern_resets = d.pattern_resets;
+  s.resets = d.resets;
+  s.wall_seconds = d.wall_seconds;
+  s.factor_seconds = d.factor_seconds;
+  return s;
+}
+
+std::string Integrator::describe() const {
+  const Impl& d = *impl_;
+  const IntegratorSettings& s = d.set;
+  std::ostringstream o;
+  o << "method=" << s.method;
+  if (d.imex)
+    o << " tables=" << d.erk_name << "+" << d.dirk_name;
+  else
+    o << " table=" << d.erk_name << (d.explicit_sum ? " rhs=f_E+f_I" : " rhs=f_E");
+  if (s.fixed_dt > 0)
+    o << " fixed_dt=" << fmt(s.fixed_dt);
+  else
+    o << " adaptive rtol=" << fmt(s.rtol) << " atol=" << fmt(s.atol);
+  o << " cfl_safety=" << fmt(s.cfl_safety);
+  if (d.imex) {
+    int msbp = s.lsetup_frequency > 0 ? s.lsetup_frequency : kDefaultLSetupFrequency;
+    long msbj = s.max_steps_between_jac > 0 ? s.max_steps_between_jac : kDefaultStepsBetweenJac;
+    Real dgmax = s.delta_gamma_max > 0 ? s.delta_gamma_max : kDefaultDeltaGammaMax;
+    if (d.gmres)
+      o << " linear_solver=gmres(SPGMR krylov_dim=" << s.krylov_dim << " jtimes=" << s.jtimes
+        << " prec=KLU(AMD) of I-gamma*J)";
+    else
+      o << " linear_solver=direct(KLU AMD)";
+    o << " lsetup_frequency=" << msbp << " max_steps_between_jac=" << msbj
+      << " delta_gamma_max=" << fmt(dgmax) << " jacobian_nnz=" << d.J.nnz();
+  }
+  return o.str();
+}
+
+}  // namespace mlsale
