@@ -268,6 +268,7 @@ TEST_CASE("imex: direct and gmres agree; setups are rare", "[integrator]") {
   CHECK(ds.jac_evals >= 1);
   CHECK(ds.jac_evals < ds.steps);
   CHECK(ds.jacobian_nnz == sd.nnz());
+  CHECK(ds.analysed_nnz == sd.nnz());
   CHECK(ds.factor_seconds > 0);
   CHECK(ds.linear_iters == 0);
 
@@ -359,6 +360,7 @@ TEST_CASE("imex: a pattern change mid-run re-analyses KLU and still integrates c
     CHECK(sys.nnz() == 5 * 100);
     CHECK(nnz_before == 3 * 100);
     CHECK(st.jacobian_nnz == sys.nnz());
+    CHECK(st.analysed_nnz == sys.nnz());  // KLU re-analysed the new pattern
     CHECK(st.jac_evals >= 2);  // the reset forces a fresh Jacobian on the new pattern
     CHECK(max_error(integ.state(), sys.exact(T)) < 1e-5);
   }

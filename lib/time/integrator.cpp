@@ -833,6 +833,7 @@ IntegratorStats Integrator::stats() const {
     }
     ARKStepGetLastStep(m, &h);
     s.jacobian_nnz = d.J.nnz();
+    if (const sun_klu_symbolic* sym = SUNLinSol_KLUGetSymbolic(d.klu.get())) s.analysed_nnz = sym->nz;
   } else {
     long nfe = 0;
     ERKStepGetNumSteps(m, &s.steps);

@@ -63,6 +63,9 @@ struct IntegratorStats {
   double max_dt = 0;            // largest accepted step
   double wall_seconds = 0;      // inside advance_to
   long jacobian_nnz = 0;
+  // nnz of the matrix KLU's current symbolic analysis was made for; equals jacobian_nnz unless
+  // a pattern change failed to trigger a new analysis (0 before the first factorisation).
+  long analysed_nnz = 0;
   double factor_seconds = 0;    // KLU analysis + numeric factorisation, direct or preconditioner
 };
 
