@@ -14,7 +14,7 @@ foreach(src ${MLSALE_TESTS})
   endif()
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS unit
-    ENVIRONMENT "MLSALE_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp;OMP_NUM_THREADS=2")
+    ENVIRONMENT "MLSALE_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp;OMP_NUM_THREADS=2;OMP_WAIT_POLICY=PASSIVE")
 endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regression.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/regression.cmake)

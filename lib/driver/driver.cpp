@@ -1,0 +1,205 @@
+#include "driver/driver.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+
+#include "core/errors.hpp"
+#include "core/timer.hpp"
+#include "analysis/convergence_table.hpp"
+#include <memory>
+#include "scheme/scheme_settings.hpp"
+
+namespace mlsale {
+
+namespace {
+
+void print_usage(const DriverSpec& spec, const Params& p) {
+  std::cout << spec.name << ": " << spec.description << "\n\n"
+            << "usage: " << spec.name
+            << " [--case FILE] [--set key=value]... [--scheme PRESET] [--out DIR] [--force]\n"
+            << "       [--summary-json] [--check] [--help]\n\n"
+            << "  --case FILE       TOML case file (cases/" << spec.name << "/*.toml)\n"
+            << "  --set key=value   override one parameter (repeatable, applied after --case)\n"
+            << "  --scheme PRESET   same as --set scheme.preset=PRESET\n"
+            << "  --out DIR         write DIR/" << spec.name << ".h5 (+ .xdmf, .csv where the case has tables)\n"
+            << "  --force           overwrite existing output files\n"
+            << "  --summary-json    print the run summary as one JSON line on stdout\n"
+            << "  --check           exit with code 7 if the case's accuracy check fails\n"
+            << "  --ladder N1,N2,.. rerun at these resolutions and print errors with observed orders\n\n"
+            << "parameters:\n"
+            << p.help();
+}
+
+std::string need_value(int& a, int argc, char** argv) {
+  if (a + 1 >= argc) throw ConfigError(std::string("option ") + argv[a] + " needs a value");
+  return argv[++a];
+}
+
+std::vector<long> parse_ladder(const std::string& s) {
+  std::vector<long> v;
+  std::size_t pos = 0;
+  while (pos < s.size()) {
+    const std::size_t comma = s.find(',', pos);
+    const std::string item = s.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    char* end = nullptr;
+    const long n = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0' || n < 2)
+      throw ConfigError("--ladder expects resolutions like 32,64,128; got '" + s + "'");
+    v.push_back(n);
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  if (v.size() < 2) throw ConfigError("--ladder needs at least two resolutions");
+  return v;
+}
+
+// Reruns the case at each resolution (no files, so the runs do not overwrite each other) and
+// prints every metric with its observed order, h = 1 / resolution.
+bool run_ladder(const DriverSpec& spec, DriverContext& ctx, const std::vector<long>& ladder) {
+  std::unique_ptr<ConvergenceTable> table;
+  std::vector<std::string> names;
+  bool passed = true;
+  const std::string out_dir = ctx.out_dir;
+  ctx.out_dir.clear();
+  JsonValue runs = JsonValue::array();
+  for (long n : ladder) {
+    ctx.params.apply_override("resolution=" + std::to_string(n));
+    ctx.metrics.clear();
+    passed = spec.run(ctx) && passed;
+    if (!table) {
+      for (auto& m : ctx.metrics) names.push_back(m.first);
+      table = std::make_unique<ConvergenceTable>(std::vector<std::string>{}, names);
+    }
+    std::vector<Real> values;
+    JsonValue run = JsonValue::object();
+    run.set("resolution", n);
+    for (auto& m : ctx.metrics) {
+      values.push_back(m.second);
+      run.set(m.first, m.second);
+    }
+    if (values.size() != names.size()) throw Error("metrics changed between ladder runs");
+    runs.push(run);
+    table->add_row({}, 1.0 / static_cast<Real>(n), n, values);
+  }
+  std::ostream& out = ctx.report();
+  out << "\nconvergence ladder (h = 1 / resolution; `particles` column = resolution)\n";
+  table->print(out);
+  if (!out_dir.empty()) {
+    ctx.out_dir = out_dir;
+    table->write_csv(ctx.output_path("ladder.csv"));
+    out << "wrote " << ctx.output_path("ladder.csv") << "\n";
+  }
+  JsonValue orders = JsonValue::object();
+  for (std::size_t c = 0; c < names.size(); ++c) orders.set(names[c], table->order(table->rows() - 1, c));
+  ctx.summary.set("ladder", runs);
+  ctx.summary.set("observed_orders", orders);
+  return passed;
+}
+
+}  // namespace
+
+std::string DriverContext::output_path(const std::string& ext) const {
+  if (out_dir.empty()) throw Error("output_path called without --out");
+  return (std::filesystem::path(out_dir) / (name + "." + ext)).string();
+}
+
+std::ostream& DriverContext::report() const { return summary_json ? std::cerr : std::cout; }
+
+void declare_common_parameters(Params& p, long resolution, double t_end) {
+  p.declare_int("resolution", resolution,
+                "particles across the case's reference length (see the driver's --help)", 2,
+                100000);
+  p.declare_real("t_end", t_end, "final time", 0.0, 1e12);
+  p.declare_real("jitter", 0.0, "initial random displacement, fraction of the spacing", 0.0,
+                 0.49);
+  p.declare_int("seed", 1, "random seed of the jitter", 0, 1L << 62);
+  declare_scheme_parameters(p);
+  p.declare_string("integrator.method", "auto",
+                   "explicit (ERK), imex (ARK), or auto (IMEX only where the viscous limit pays)",
+                   {"auto", "explicit", "imex"});
+  p.declare_int("integrator.order", 0, "method order (0: 3 for imex, 3 for explicit)", 0, 5);
+  p.declare_string("integrator.table", "", "ARKODE Butcher table name (overrides order)");
+  p.declare_real("integrator.rtol", 1e-6, "relative tolerance", 1e-14, 1.0);
+  p.declare_real("integrator.atol", 1e-9, "absolute tolerance", 0.0, 1.0);
+  p.declare_real("integrator.fixed_dt", 0.0, "fixed step (0: adaptive)", 0.0, 1e12);
+  p.declare_real("integrator.cfl", 0.5, "safety factor on the explicit stability limit", 1e-3,
+                 10.0);
+  p.declare_int("integrator.max_steps", 10000000, "total step limit", 1, 1L << 40);
+  p.declare_string("integrator.linear_solver", "direct",
+                   "direct (KLU on the exact Jacobian) or gmres (KLU-preconditioned SPGMR)",
+                   {"direct", "gmres"});
+  p.declare_real("output.interval", 0.0, "time between snapshots (0: first and last only)", 0.0,
+                 1e12);
+  p.declare_real("output.progress_seconds", 5.0,
+                 "seconds between progress lines on stderr (0: never)", 0.0, 1e6);
+}
+
+int run_driver(int argc, char** argv, const DriverSpec& spec) {
+  DriverContext ctx;
+  ctx.name = spec.name;
+  const Timer wall;
+  const double cpu0 = cpu_seconds();
+  bool& summary_json = ctx.summary_json;
+  try {
+    if (spec.declare) spec.declare(ctx.params);
+    std::vector<std::string> sets;
+    bool help = false;
+    std::vector<long> ladder;
+    for (int a = 1; a < argc; ++a) {
+      const std::string arg = argv[a];
+      if (arg == "--help" || arg == "-h") help = true;
+      else if (arg == "--case") ctx.case_file = need_value(a, argc, argv);
+      else if (arg == "--set") sets.push_back(need_value(a, argc, argv));
+      else if (arg == "--scheme") sets.push_back("scheme.preset=" + need_value(a, argc, argv));
+      else if (arg == "--out") ctx.out_dir = need_value(a, argc, argv);
+      else if (arg == "--force") ctx.force = true;
+      else if (arg == "--summary-json") summary_json = true;
+      else if (arg == "--check") ctx.check = true;
+      else if (arg == "--ladder") ladder = parse_ladder(need_value(a, argc, argv));
+      else throw ConfigError("unknown option '" + arg + "' (see --help)");
+    }
+    if (help) {
+      print_usage(spec, ctx.params);
+      return 0;
+    }
+    if (!ctx.case_file.empty()) ctx.params.load_file(ctx.case_file);
+    for (const auto& s : sets) ctx.params.apply_override(s);
+    if (!ctx.out_dir.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(ctx.out_dir, ec);
+      if (ec || !std::filesystem::is_directory(ctx.out_dir))
+        throw IoError("cannot create output directory '" + ctx.out_dir + "': " + ec.message());
+    }
+    bool passed = true;
+    if (ladder.empty()) {
+      passed = spec.run(ctx);
+    } else {
+      passed = run_ladder(spec, ctx, ladder);
+    }
+    ctx.summary.set("driver", spec.name);
+    ctx.summary.set("version", MLSALE_VERSION);
+    ctx.summary.set("case_file", ctx.case_file);
+    ctx.summary.set("parameters", ctx.params.to_toml());
+    ctx.summary.set("wall_seconds", wall.seconds());
+    ctx.summary.set("cpu_seconds", cpu_seconds() - cpu0);
+    if (ctx.check) ctx.summary.set("check_passed", passed);
+    if (summary_json) std::cout << ctx.summary.dump() << std::endl;
+    if (ctx.check && !passed) {
+      std::cerr << spec.name << ": check failed (see the error report above)\n";
+      return exit_check_failed;
+    }
+    return 0;
+  } catch (const Error& e) {
+    std::cerr << spec.name << ": error: " << e.what() << "\n";
+    return e.exit_code();
+  } catch (const std::exception& e) {
+    std::cerr << spec.name << ": internal error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace mlsale

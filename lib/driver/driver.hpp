@@ -1,0 +1,56 @@
+#pragma once
+// run_driver(): the command line, parameter resolution, error-to-exit-code mapping and the run
+// summary shared by every executable in drivers/. A driver supplies its parameters and a body;
+// it never parses argv or writes its own time loop.
+#include <functional>
+#include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "io/json.hpp"
+#include "params/params.hpp"
+
+namespace mlsale {
+
+// Exit codes (docs/exit-codes.md): 0 success, 1 internal error, 2 configuration, 3 I/O,
+// 4 geometry (MLS basis, neighbours), 5 numerical failure during a run, 6 interrupted by a
+// signal (checkpoint written), 7 --check failed (the run completed but missed its tolerance).
+constexpr int exit_check_failed = 7;
+
+struct DriverContext {
+  std::string name;
+  Params params;
+  std::string case_file;
+  std::string out_dir;  // empty: no files written
+  bool force = false;
+  bool check = false;
+  JsonValue summary = JsonValue::object();  // drivers add error norms and statistics
+  // Named error measures of this run (e.g. density_l2), tabulated with observed orders by
+  // --ladder, which reruns the case at several resolutions.
+  std::vector<std::pair<std::string, double>> metrics;
+
+  // out_dir/<name>.<ext>; throws if no output directory was given.
+  std::string output_path(const std::string& ext) const;
+  bool writes_output() const { return !out_dir.empty(); }
+  // Human-readable report: stdout, or stderr when --summary-json keeps stdout for the JSON line.
+  std::ostream& report() const;
+  bool summary_json = false;
+};
+
+struct DriverSpec {
+  std::string name;
+  std::string description;   // first line of --help
+  bool time_dependent = true;  // declares t_end, scheme.*, integrator.*, output.*
+  std::function<void(Params&)> declare;
+  // Runs the case; returns whether the --check criteria hold (ignored without --check).
+  std::function<bool(DriverContext&)> run;
+};
+
+int run_driver(int argc, char** argv, const DriverSpec& spec);
+
+// Keys every time-dependent driver accepts (resolution, t_end, jitter, seed, scheme.*,
+// integrator.*, output.*), with the given defaults for resolution and t_end.
+void declare_common_parameters(Params& p, long resolution, double t_end);
+
+}  // namespace mlsale

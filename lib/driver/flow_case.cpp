@@ -1,0 +1,263 @@
+#include "driver/flow_case.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "core/errors.hpp"
+#include "core/timer.hpp"
+#include "io/snapshot.hpp"
+#include "particles/generators.hpp"
+#include "time/integrator.hpp"
+
+namespace mlsale {
+
+namespace {
+
+template <int Dim>
+SnapshotData snapshot_of(const ParticleSet<Dim>& p, const IdealGas& gas) {
+  using Model = Euler<Dim>;
+  const Index n = p.size();
+  SnapshotData s;
+  Field pos{"position", {}, Dim}, vol{"volume", {}, 1}, rho{"density", {}, 1},
+      vel{"velocity", {}, Dim}, pre{"pressure", {}, 1}, tem{"temperature", {}, 1},
+      hh{"smoothing_length", {}, 1};
+  for (Index i = 0; i < n; ++i) {
+    const auto q = Model::to_primitive(typename Model::State(p.U.col(i)), gas);
+    for (int a = 0; a < Dim; ++a) {
+      pos.data.push_back(p.x(a, i));
+      vel.data.push_back(q[1 + a]);
+    }
+    vol.data.push_back(p.volume[i]);
+    rho.data.push_back(q[0]);
+    pre.data.push_back(q[Dim + 1]);
+    tem.data.push_back(gas.temperature(q[0], q[Dim + 1]));
+    hh.data.push_back(p.h[i]);
+  }
+  s.fields = {pos, vol, rho, vel, pre, tem, hh};
+  s.int_fields.push_back({"kind", std::vector<int>(p.kind.begin(), p.kind.end())});
+  return s;
+}
+
+IntegratorSettings integrator_settings(const Params& p, bool has_implicit) {
+  IntegratorSettings s;
+  std::string m = p.get_string("integrator.method");
+  if (m == "auto") m = has_implicit ? "imex" : "explicit";
+  s.method = m;
+  const int order = static_cast<int>(p.get_int("integrator.order"));
+  s.order = order > 0 ? order : 3;
+  s.table = p.get_string("integrator.table");
+  s.rtol = p.get_real("integrator.rtol");
+  s.atol = p.get_real("integrator.atol");
+  s.fixed_dt = p.get_real("integrator.fixed_dt");
+  s.max_steps = static_cast<long>(p.get_int("integrator.max_steps"));
+  s.linear_solver = p.get_string("integrator.linear_solver");
+  s.cfl_safety = p.get_real("integrator.cfl");
+  return s;
+}
+
+JsonValue norms_json(const ErrorNorms& e) {
+  JsonValue o = JsonValue::object();
+  o.set("l1", e.l1);
+  o.set("l2", e.l2);
+  o.set("linf", e.linf);
+  return o;
+}
+
+}  // namespace
+
+template <int Dim>
+FlowErrors flow_errors(const ParticleSet<Dim>& p, const IdealGas& gas,
+                       const std::function<typename Euler<Dim>::Primitive(const Vec<Dim>&, Real)>& exact,
+                       Real t) {
+  using Model = Euler<Dim>;
+  FlowErrors e;
+  Real vol = 0;
+  for (Index i = 0; i < p.size(); ++i) {
+    const auto q = Model::to_primitive(typename Model::State(p.U.col(i)), gas);
+    const auto qe = exact(p.x.col(i), t);
+    const Real V = p.volume[i];
+    const Real er = std::abs(q[0] - qe[0]);
+    const Real eu = (q.template segment<Dim>(1) - qe.template segment<Dim>(1)).norm();
+    const Real ep = std::abs(q[Dim + 1] - qe[Dim + 1]);
+    for (auto [norm, err] : {std::pair<ErrorNorms*, Real>{&e.density, er}, {&e.velocity, eu},
+                             {&e.pressure, ep}}) {
+      norm->l1 += V * err;
+      norm->l2 += V * err * err;
+      norm->linf = std::max(norm->linf, err);
+    }
+    vol += V;
+  }
+  for (ErrorNorms* n : {&e.density, &e.velocity, &e.pressure}) {
+    n->l1 /= vol;
+    n->l2 = std::sqrt(n->l2 / vol);
+  }
+  return e;
+}
+
+template <int Dim>
+FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
+  const Params& P = ctx.params;
+  std::ostream& out = ctx.report();
+  const SchemeSettings scheme = scheme_from_parameters(P);
+
+  // Cloud: `resolution` particles across the reference length, square cells.
+  const Index resolution = P.get_int("resolution");
+  const Real dx = fc.reference_length / static_cast<Real>(resolution);
+  LatticeSpec<Dim> spec;
+  spec.box = fc.box;
+  for (int k = 0; k < Dim; ++k)
+    spec.n[k] = std::max<Index>(1, static_cast<Index>(std::llround(fc.box.length()[k] / dx)));
+  spec.h_over_dx = scheme.effective_h_over_dx();
+  spec.jitter = P.get_real("jitter");
+  spec.seed = static_cast<std::uint64_t>(P.get_int("seed"));
+  ParticleSet<Dim> cloud = make_lattice(spec);
+  for (Index i = 0; i < cloud.size(); ++i)
+    cloud.U.col(i) = Euler<Dim>::to_conserved(fc.initial(cloud.x.col(i)), fc.physics.gas);
+
+  Boundary<Dim> boundary;
+  if constexpr (Dim == 2) {
+    boundary = make_box_boundary(fc.box, dx, cloud.h[0], fc.sides);
+  }
+
+  out << ctx.name << ": " << cloud.size() << " particles, spacing " << dx << ", h "
+      << cloud.h[0] << ", " << boundary.size() << " boundary quadrature points\n"
+      << scheme.to_toml();
+  SemiDiscreteOperator<Dim> op(cloud, fc.box, boundary, scheme, fc.physics);
+  const IntegratorSettings is = integrator_settings(P, op.has_implicit());
+  Integrator integ(op, 0.0, op.initial_state(), is);
+  out << "integrator: " << integ.describe() << "\n";
+
+  std::optional<SnapshotWriter> writer;
+  if (ctx.writes_output()) {
+    RootAttributes ra;
+    ra.case_name = ctx.name;
+    ra.dim = Dim;
+    ra.scheme_toml = scheme.to_toml();
+    ra.parameters_toml = P.to_toml();
+    writer.emplace(ctx.output_path("h5"), ra, ctx.force);
+    writer->write_snapshot(0.0, snapshot_of(op.particles_of(integ.state().data()), fc.physics.gas));
+  }
+  const auto totals0 = op.totals(integ.state().data());
+
+  // Output times, plus progress stops so long runs report on stderr.
+  const Real t_end = P.get_real("t_end");
+  const Real interval = P.get_real("output.interval");
+  const Real progress_s = P.get_real("output.progress_seconds");
+  const int chunks = 100;
+  Real next_output = interval > 0 ? interval : t_end;
+  const Timer wall;
+  double last_progress = 0;
+  Real t = 0;
+  try {
+    while (t < t_end) {
+      const Real target = std::min({t_end, next_output, t + t_end / chunks});
+      t = integ.advance_to(target);
+      if (writer && interval > 0 && t >= next_output * (1 - 1e-12) && t < t_end) {
+        writer->write_snapshot(t, snapshot_of(op.particles_of(integ.state().data()), fc.physics.gas));
+      }
+      if (t >= next_output * (1 - 1e-12)) next_output += interval > 0 ? interval : t_end;
+      if (progress_s > 0 && wall.seconds() - last_progress > progress_s) {
+        last_progress = wall.seconds();
+        const auto st = integ.stats();
+        std::fprintf(stderr, "%s: t = %.6g / %.6g (%3.0f%%), steps %ld, dt %.3e, wall %.1f s\n",
+                     ctx.name.c_str(), t, t_end, 100 * t / t_end, st.steps, st.last_dt,
+                     wall.seconds());
+      }
+    }
+  } catch (const NumericalError& e) {
+    // Keep the last good state: the integrator's state is the last accepted step.
+    if (writer) {
+      writer->write_snapshot(integ.time(),
+                             snapshot_of(op.particles_of(integ.state().data()), fc.physics.gas));
+      std::cerr << ctx.name << ": last good state (t = " << integ.time() << ") written to "
+                << ctx.output_path("h5") << "\n";
+    }
+    throw;
+  }
+  const ParticleSet<Dim> final_state = op.particles_of(integ.state().data());
+  if (writer) writer->write_snapshot(t, snapshot_of(final_state, fc.physics.gas));
+
+  FlowResult res;
+  res.t_end = t;
+  const auto totals1 = op.totals(integ.state().data());
+  JsonValue drift = JsonValue::array();
+  for (int v = 0; v < Euler<Dim>::nvar; ++v) {
+    const Real scale = std::max(std::abs(totals0[v]), std::abs(totals0[0]));
+    res.conservation_drift.push_back(std::abs(totals1[v] - totals0[v]) / scale);
+    drift.push(res.conservation_drift.back());
+  }
+  const auto st = integ.stats();
+  res.steps = st.steps;
+
+  JsonValue stats = JsonValue::object();
+  stats.set("steps", st.steps);
+  stats.set("step_attempts", st.step_attempts);
+  stats.set("error_test_fails", st.error_test_fails);
+  stats.set("rhs_explicit_evals", st.rhs_explicit_evals);
+  stats.set("rhs_implicit_evals", st.rhs_implicit_evals);
+  stats.set("newton_iters", st.newton_iters);
+  stats.set("linear_iters", st.linear_iters);
+  stats.set("linear_setups", st.linear_setups);
+  stats.set("jac_evals", st.jac_evals);
+  stats.set("last_dt", st.last_dt);
+  stats.set("integrator_wall_seconds", st.wall_seconds);
+  stats.set("neighbor_builds", op.geometry().neighbor_builds());
+  stats.set("shape_builds", op.geometry().shape_builds());
+  ctx.summary.set("statistics", stats);
+  ctx.summary.set("particles", op.particles());
+  ctx.summary.set("unknowns", op.size());
+  ctx.summary.set("scheme", scheme.to_toml());
+  ctx.summary.set("integrator", integ.describe());
+  ctx.summary.set("t_end", t);
+  ctx.summary.set("conservation_drift", drift);
+
+  out << "\nrun: t = " << t << ", " << st.steps << " steps, " << st.rhs_explicit_evals
+      << " explicit RHS, " << st.rhs_implicit_evals << " implicit RHS, " << st.newton_iters
+      << " Newton, " << st.linear_setups << " linear setups, wall " << wall.seconds() << " s\n";
+  out << "conservation drift (mass, momentum..., energy):";
+  for (Real d : res.conservation_drift) out << " " << d;
+  out << "\n";
+
+  std::map<std::string, double> numbers = {{"steps", double(st.steps)},
+                                           {"rhs_explicit_evals", double(st.rhs_explicit_evals)},
+                                           {"rhs_implicit_evals", double(st.rhs_implicit_evals)},
+                                           {"newton_iters", double(st.newton_iters)},
+                                           {"linear_setups", double(st.linear_setups)},
+                                           {"wall_seconds", wall.seconds()}};
+  if (fc.exact) {
+    res.errors = flow_errors<Dim>(final_state, fc.physics.gas, fc.exact, t);
+    const FlowErrors& e = *res.errors;
+    char line[256];
+    out << "\nerror against the exact solution at t = " << t << "\n";
+    std::snprintf(line, sizeof line, "%-10s %14s %14s %14s\n", "variable", "L1", "L2", "Linf");
+    out << line;
+    for (auto [name, n] : {std::pair<const char*, const ErrorNorms*>{"density", &e.density},
+                           {"velocity", &e.velocity}, {"pressure", &e.pressure}}) {
+      std::snprintf(line, sizeof line, "%-10s %14.6e %14.6e %14.6e\n", name, n->l1, n->l2, n->linf);
+      out << line;
+      numbers[std::string(name) + "_l1"] = n->l1;
+      ctx.metrics.push_back({std::string(name) + "_l1", n->l1});
+      ctx.metrics.push_back({std::string(name) + "_l2", n->l2});
+      numbers[std::string(name) + "_l2"] = n->l2;
+      numbers[std::string(name) + "_linf"] = n->linf;
+    }
+    JsonValue errs = JsonValue::object();
+    errs.set("density", norms_json(e.density));
+    errs.set("velocity", norms_json(e.velocity));
+    errs.set("pressure", norms_json(e.pressure));
+    ctx.summary.set("errors", errs);
+  }
+  if (writer) {
+    writer->write_summary(numbers, {{"integrator", integ.describe()}, {"scheme", scheme.to_toml()}});
+    out << "wrote " << ctx.output_path("h5") << "\n";
+  }
+  return res;
+}
+
+template FlowErrors flow_errors<2>(const ParticleSet<2>&, const IdealGas&,
+                                   const std::function<Euler<2>::Primitive(const Vec<2>&, Real)>&, Real);
+template FlowResult run_flow_case<2>(DriverContext&, const FlowCase<2>&);
+
+}  // namespace mlsale

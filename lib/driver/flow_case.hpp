@@ -1,0 +1,52 @@
+#pragma once
+// run_flow_case(): the pipeline every flow driver shares (design §2): parameters -> cloud and
+// boundary -> scheme -> semidiscretization -> integrator -> observers -> run -> error report.
+// A driver only describes its case (domain, boundary conditions, initial and exact solution).
+#include <array>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "driver/driver.hpp"
+#include "semidiscrete/operator.hpp"
+
+namespace mlsale {
+
+template <int Dim>
+struct FlowCase {
+  using Prim = typename Euler<Dim>::Primitive;
+  Box<Dim> box;
+  // Conditions on the non-periodic sides: [2k] lower and [2k+1] upper side in direction k.
+  std::array<BoundaryCondition<Dim>, 2 * Dim> sides{};
+  FlowPhysics<Dim> physics;
+  Real reference_length = 1;  // `resolution` particles across this length
+  std::function<Prim(const Vec<Dim>&)> initial;
+  std::function<Prim(const Vec<Dim>&, Real)> exact;  // empty when no exact solution exists
+};
+
+struct ErrorNorms {
+  Real l1 = 0, l2 = 0, linf = 0;
+};
+
+struct FlowErrors {
+  ErrorNorms density, velocity, pressure;
+};
+
+struct FlowResult {
+  Real t_end = 0;
+  std::optional<FlowErrors> errors;
+  std::vector<Real> conservation_drift;  // |total(t_end) - total(0)| / max(|total(0)|, scale)
+  long steps = 0;
+};
+
+// Volume-weighted norms (L1, L2 normalised by the total volume) of the primitive-variable
+// errors against the exact solution at time t.
+template <int Dim>
+FlowErrors flow_errors(const ParticleSet<Dim>& p, const IdealGas& gas,
+                       const std::function<typename Euler<Dim>::Primitive(const Vec<Dim>&, Real)>& exact,
+                       Real t);
+
+template <int Dim>
+FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc);
+
+}  // namespace mlsale

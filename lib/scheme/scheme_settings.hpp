@@ -1,0 +1,67 @@
+#pragma once
+// SchemeSettings: every choice of the one MLS-SPH-ALE operator, each a case-file key under
+// [scheme]. Named presets (design §5, paper §5) only fill this struct; the operator has one
+// pair loop and no preset-specific code paths.
+#include <string>
+#include <vector>
+
+#include "approx/kernel.hpp"
+#include "approx/mls.hpp"
+#include "core/types.hpp"
+
+namespace mlsale {
+
+class Params;
+
+// Flux in the pair sum: `g_minus_fi` is [G_ij - F_i] (Eq. 15; exact for uniform states on any
+// cloud), `g` is plain G_ij (Eq. 73/82/91; conservative to round-off).
+enum class FluxForm { g_minus_fi, g };
+// Effective area: `antisymmetric` A_ij = V_i g_ij - V_j g_ji (Eq. 81); `collocation`
+// A_ij = 2 V_i g_ij, the Finite Point Method's strong form (Eq. 113) multiplied by V_i.
+enum class AreaForm { antisymmetric, collocation };
+// Transport velocity w: 0, u, or u plus a particle-shifting velocity (ALE).
+enum class Transport { eulerian, lagrangian, ale };
+enum class Reconstruction { first_order, linear, quadratic };
+enum class Limiter { none, barth_jespersen, venkatakrishnan };
+// Interface value of the diffusive flux (issue 4): arithmetic average of D_i and D_j, or the
+// compact form with a two-point jump correction along x_j - x_i.
+enum class ViscousFlux { average, compact };
+
+struct SchemeSettings {
+  std::string preset = "mls-sph-ale";
+  ApproxSettings approx;       // kernel, MLS degree, gradient strategy
+  Real h_over_dx = 0;          // smoothing length / spacing; 0 = default for the degree
+  FluxForm flux = FluxForm::g_minus_fi;
+  AreaForm area = AreaForm::antisymmetric;
+  Transport transport = Transport::eulerian;
+  Real shifting = 0.02;        // ALE shifting coefficient (dimensionless), see docs/schemes.md
+  bool evolve_volume = true;   // Eq. 20; false keeps V_i fixed (FPM)
+  std::string riemann = "hllc";
+  Reconstruction reconstruction = Reconstruction::linear;
+  Limiter limiter = Limiter::none;
+  Real venkat_k = 5.0;
+  ViscousFlux viscous_flux = ViscousFlux::compact;
+  Real skin_factor = 0.1;      // Verlet skin in units of h for moving clouds
+
+  Real effective_h_over_dx() const;
+  // Throws ConfigError naming both fields of an inconsistent combination.
+  void validate() const;
+  std::string to_toml() const;
+};
+
+std::vector<std::string> scheme_preset_names();
+SchemeSettings scheme_preset(const std::string& name);
+
+// [scheme] keys: declared with the defaults of the default preset, read back after the case file
+// and overrides; fields the user did not set come from the chosen preset.
+void declare_scheme_parameters(Params& p);
+SchemeSettings scheme_from_parameters(const Params& p);
+
+std::string to_string(FluxForm v);
+std::string to_string(AreaForm v);
+std::string to_string(Transport v);
+std::string to_string(Reconstruction v);
+std::string to_string(Limiter v);
+std::string to_string(ViscousFlux v);
+
+}  // namespace mlsale

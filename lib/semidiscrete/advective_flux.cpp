@@ -1,0 +1,88 @@
+// Advective pair fluxes: - sum_j [G_ij - F_i] . A_ij (Eq. 15) or - sum_j G_ij . A_ij, and the
+// volume evolution dV_i/dt = sum_j (w_ij - w_i) . A_ij (Eq. 20).
+//
+// Each row i is gathered independently (the pair flux is evaluated once from each side), so the
+// loop has no write conflicts and gives the same bits on any number of threads. Conservation
+// with plain G_ij then holds to round-off because G(UL, UR, n) = -G(UR, UL, -n).
+#include <cmath>
+
+#include "semidiscrete/operator.hpp"
+
+namespace mlsale {
+
+namespace {
+
+template <int Dim, class Prim>
+bool admissible(const Prim& q) {
+  return q[0] > 0 && q[Dim + 1] > 0 && q.allFinite();
+}
+
+}  // namespace
+
+template <int Dim>
+void SemiDiscreteOperator<Dim>::add_advective_fluxes(Real* ydot) const {
+  const auto& nl = geom_.neighbors();
+  const Box<Dim>& box = geom_.box();
+  const IdealGas& gas = phys_.gas;
+  const bool recon = scheme_.reconstruction != Reconstruction::first_order;
+  const bool quad = scheme_.reconstruction == Reconstruction::quadratic;
+  const bool minus_fi = scheme_.flux == FluxForm::g_minus_fi;
+  using Prim = Eigen::Matrix<Real, nvar, 1>;
+
+  // Extrapolates q from particle a by the offset s (midpoint minus x_a), Eq. of the
+  // reconstruction in docs/riemann.md: q_a + phi_a (grad q_a . s + 1/2 s^T H_a s).
+  auto extrapolate = [&](Index a, const Vec<Dim>& s) {
+    Prim q = prim_.col(a);
+    if (!recon) return q;
+    Prim dq = Prim::Zero();
+    for (int c = 0; c < Dim; ++c) dq += grad_.col(a).template segment<nvar>(nvar * c) * s[c];
+    if (quad) {
+      int c = 0;
+      for (int x = 0; x < Dim; ++x)
+        for (int y = x; y < Dim; ++y, ++c)
+          dq += hess_.col(a).template segment<nvar>(nvar * c) *
+                ((x == y ? 0.5 : 1.0) * s[x] * s[y]);
+    }
+    return Prim(q + phi_.col(a).cwiseProduct(dq));
+  };
+
+#pragma omp parallel for schedule(dynamic, 64)
+  for (Index i = 0; i < n_; ++i) {
+    State rhs = State::Zero();
+    Real dV = 0;
+    const Vec<Dim> wi = w_.col(i);
+    const State Ui = p_.U.col(i);
+    Vec<Dim> A_sum = Vec<Dim>::Zero();
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      const Index j = nl.neighbor(k);
+      if (j == i) continue;
+      const Vec<Dim> A = geom_.area(k);
+      const Real Anorm = A.norm();
+      if (!(Anorm > 0)) continue;
+      const Vec<Dim> n = A / Anorm;
+      const Vec<Dim> half = 0.5 * box.displacement(p_.x.col(i), p_.x.col(j));
+      Prim qL = extrapolate(i, half), qR = extrapolate(j, Vec<Dim>(-half));
+      if (!admissible<Dim>(qL) || !admissible<Dim>(qR)) {  // positivity fallback: first order
+        qL = prim_.col(i);
+        qR = prim_.col(j);
+      }
+      const Vec<Dim> wij = 0.5 * (wi + w_.col(j));
+      const State G = numerical_flux<Dim>(riemann_, Model::to_conserved(qL, gas),
+                                          Model::to_conserved(qR, gas), n, wij, gas);
+      rhs -= Anorm * G;
+      A_sum += A;
+      if (moving_) dV += (wij - wi).dot(A);
+    }
+    if (minus_fi) {
+      // + sum_j F_w(U_i) . A_ij = F_w(U_i) . (sum_j A_ij): F_w is linear in the area vector.
+      const Real An = A_sum.norm();
+      if (An > 0) rhs += An * Model::ale_flux(Ui, Vec<Dim>(A_sum / An), wi, gas);
+    }
+    for (int v = 0; v < nvar; ++v) ydot[i * nvar + v] += rhs[v];
+    if (moving_) ydot[n_ * (nvar + Dim) + i] += dV;
+  }
+}
+
+template void SemiDiscreteOperator<2>::add_advective_fluxes(Real*) const;
+
+}  // namespace mlsale

@@ -1,0 +1,58 @@
+#include "semidiscrete/geometry.hpp"
+
+namespace mlsale {
+
+template <int Dim>
+Geometry<Dim>::Geometry(const Box<Dim>& box, const Boundary<Dim>& boundary,
+                        const SchemeSettings& s)
+    : box_(box), boundary_(boundary), scheme_(s), kernel_(s.approx.kernel, Dim) {}
+
+template <int Dim>
+void Geometry<Dim>::update(const Positions& x, const Eigen::VectorXd& volume,
+                           const Eigen::VectorXd& h) {
+  const bool moving = scheme_.transport != Transport::eulerian;
+  if (nl_.builds() == 0 || nl_.needs_rebuild(x)) {
+    skin_ = moving ? scheme_.skin_factor * h.maxCoeff() : 0.0;
+    nl_.build(box_, x, h, kernel_.kappa(), skin_);
+  }
+  compute_shape_functions<Dim>(x, volume, h, nl_, kernel_, scheme_.approx, sf_);
+
+  const Index n = x.cols();
+  area_.resize(Dim, nl_.pairs());
+  const bool collocation = scheme_.area == AreaForm::collocation;
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    for (Index k = nl_.begin(i); k < nl_.end(i); ++k) {
+      const Index j = nl_.neighbor(k);
+      if (collocation) area_.col(k) = 2 * volume[i] * sf_.grad.col(k);  // Eq. 113 times V_i
+      else area_.col(k) = volume[i] * sf_.grad.col(k) - volume[j] * sf_.grad.col(nl_.reverse(k));
+    }
+  }
+
+  // Boundary quadrature: MLS at each point with the degree of the scheme's gradient (Shepard for
+  // the kernel strategies), so sum_j N_j(x_q) = 1 on truncated supports.
+  const Index nq = boundary_.size();
+  const int degree = scheme_.approx.gradient == GradientStrategy::mls ? scheme_.approx.degree : 0;
+  bq_offsets_.assign(static_cast<std::size_t>(nq + 1), 0);
+  bq_index_.clear();
+  bq_value_.clear();
+  std::vector<Vec<Dim>> grads;
+  PointShape<Dim> ps;
+  for (Index q = 0; q < nq; ++q) {
+    mls_at_point<Dim>(boundary_.point[q], boundary_.h[q], x, nl_, kernel_, degree,
+                      scheme_.approx.min_rcond, ps);
+    for (std::size_t a = 0; a < ps.index.size(); ++a) {
+      bq_index_.push_back(ps.index[a]);
+      bq_value_.push_back(ps.value[a]);
+      grads.push_back(ps.grad[a]);
+    }
+    bq_offsets_[q + 1] = static_cast<Index>(bq_index_.size());
+  }
+  bq_grad_.resize(Dim, static_cast<Index>(grads.size()));
+  for (std::size_t a = 0; a < grads.size(); ++a) bq_grad_.col(static_cast<Index>(a)) = grads[a];
+  if (nq > 0) ++boundary_builds_;
+}
+
+template class Geometry<2>;
+
+}  // namespace mlsale

@@ -1,0 +1,56 @@
+#pragma once
+// Geometry of the particle discretisation: neighbour list, shape functions, effective areas
+// A_ij (Eq. 81 or the FPM collocation form, Eq. 113) and MLS shape functions at boundary
+// quadrature points. Built once for fixed clouds; for moving clouds rebuilt on every position
+// update, with the neighbour list itself kept while the Verlet skin allows.
+#include "approx/mls.hpp"
+#include "neighbors/neighbor_list.hpp"
+#include "particles/boundary.hpp"
+#include "scheme/scheme_settings.hpp"
+
+namespace mlsale {
+
+template <int Dim>
+class Geometry {
+ public:
+  using Positions = Eigen::Matrix<Real, Dim, Eigen::Dynamic>;
+
+  Geometry(const Box<Dim>& box, const Boundary<Dim>& boundary, const SchemeSettings& s);
+
+  // Recomputes everything that depends on positions and volumes.
+  void update(const Positions& x, const Eigen::VectorXd& volume, const Eigen::VectorXd& h);
+
+  const NeighborList<Dim>& neighbors() const { return nl_; }
+  const ShapeFunctions<Dim>& shape() const { return sf_; }
+  const Kernel& kernel() const { return kernel_; }
+  const Box<Dim>& box() const { return box_; }
+  const Boundary<Dim>& boundary() const { return boundary_; }
+  // A_ij for the pair stored at k.
+  Vec<Dim> area(Index k) const { return area_.col(k); }
+  // Boundary quadrature point q: particles in its support and their N_j(x_q), grad N_j(x_q).
+  Index bq_begin(Index q) const { return bq_offsets_[q]; }
+  Index bq_end(Index q) const { return bq_offsets_[q + 1]; }
+  Index bq_particle(Index a) const { return bq_index_[a]; }
+  Real bq_value(Index a) const { return bq_value_[a]; }
+  Vec<Dim> bq_grad(Index a) const { return bq_grad_.col(a); }
+
+  long neighbor_builds() const { return nl_.builds(); }
+  long shape_builds() const { return sf_.builds; }
+  long boundary_builds() const { return boundary_builds_; }
+
+ private:
+  Box<Dim> box_;
+  Boundary<Dim> boundary_;
+  SchemeSettings scheme_;
+  Kernel kernel_;
+  Real skin_ = 0;
+  NeighborList<Dim> nl_;
+  ShapeFunctions<Dim> sf_;
+  Eigen::Matrix<Real, Dim, Eigen::Dynamic> area_;
+  std::vector<Index> bq_offsets_, bq_index_;
+  std::vector<Real> bq_value_;
+  Eigen::Matrix<Real, Dim, Eigen::Dynamic> bq_grad_;
+  long boundary_builds_ = 0;
+};
+
+}  // namespace mlsale

@@ -1,0 +1,11 @@
+# Regression tests: every driver's CI variant run with --check (exit 0 only when its accuracy
+# criteria hold against exact solutions). Labelled "regression".
+function(mlsale_driver_test name driver case)
+  add_test(NAME ${name} COMMAND ${PROJECT_BINARY_DIR}/bin/${driver}
+    --case ${PROJECT_SOURCE_DIR}/cases/${driver}/${case}.toml --check --force
+    --out ${CMAKE_CURRENT_BINARY_DIR}/out/${name} ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS regression ENVIRONMENT "OMP_NUM_THREADS=1")
+endfunction()
+
+mlsale_driver_test(driver_mls_convergence mls_convergence ci)
+mlsale_driver_test(driver_mls_convergence_periodic mls_convergence ci --set periodic=true)
