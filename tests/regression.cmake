@@ -9,3 +9,6 @@ endfunction()
 
 mlsale_driver_test(driver_mls_convergence mls_convergence ci)
 mlsale_driver_test(driver_mls_convergence_periodic mls_convergence ci --set periodic=true)
+mlsale_driver_test(driver_sod sod ci)
+mlsale_driver_test(driver_isentropic_vortex isentropic_vortex ci)
+mlsale_driver_test(driver_isentropic_vortex_jittered isentropic_vortex ci --set jitter=0.25)
