@@ -41,3 +41,43 @@ const char* to_string(WaveSpeedEstimate e) {
 }
 
 }  // namespace mlsale
+
+#include "riemann/reconstruction.hpp"
+
+namespace mlsale {
+
+Reconstruction reconstruction_from_string(const std::string& name) {
+  if (name == "first_order") return Reconstruction::first_order;
+  if (name == "linear") return Reconstruction::linear;
+  if (name == "quadratic") return Reconstruction::quadratic;
+  throw ConfigError("unknown reconstruction '" + name +
+                    "'; valid names: first_order, linear, quadratic");
+}
+
+Limiter limiter_from_string(const std::string& name) {
+  if (name == "none") return Limiter::none;
+  if (name == "barth_jespersen") return Limiter::barth_jespersen;
+  if (name == "venkatakrishnan") return Limiter::venkatakrishnan;
+  throw ConfigError("unknown limiter '" + name +
+                    "'; valid names: none, barth_jespersen, venkatakrishnan");
+}
+
+const char* to_string(Reconstruction r) {
+  switch (r) {
+    case Reconstruction::first_order: return "first_order";
+    case Reconstruction::linear: return "linear";
+    case Reconstruction::quadratic: return "quadratic";
+  }
+  return "?";
+}
+
+const char* to_string(Limiter l) {
+  switch (l) {
+    case Limiter::none: return "none";
+    case Limiter::barth_jespersen: return "barth_jespersen";
+    case Limiter::venkatakrishnan: return "venkatakrishnan";
+  }
+  return "?";
+}
+
+}  // namespace mlsale
