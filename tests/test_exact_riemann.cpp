@@ -76,6 +76,14 @@ TEST_CASE("Roe with Harten-Hyman fix breaks up an expansion shock", "[riemann][e
     const Eq::State fixed = Roe::flux<1>(UL, UR, n, w, gas, true);
     CHECK((plain - FL).norm() < 1e-12 * FL.norm());
     CHECK((fixed - FL).norm() > 1e-2 * FL.norm());
+    // Here λ̃_1 = w·n exactly and U*L = U_R, so the Harten–Hyman value is known in closed form:
+    // |λ|_eff = −2 λ̄ = −2 λ_L λ_R/(λ_R − λ_L), G_fix − G_plain = λ_L λ_R/(λ_R − λ_L) (U_R − U_L),
+    // λ_K = u_K − c_K − w·n.
+    const Real lL = qL(1) - std::sqrt(g * p2 / rho2) - s, lR = qR(1) - std::sqrt(g * p1 / rho1) - s;
+    REQUIRE(lL < 0.0);
+    REQUIRE(lR > 0.0);
+    const Eq::State expect = lL * lR / (lR - lL) * (UR - UL);
+    CHECK((fixed - plain - expect).norm() < 1e-11 * expect.norm());
     // The fix moves the mass flux toward the Godunov (exact, sampled on x/t = w) value.
     const ExactRiemann exact(qL, qR, g);
     const Eq::State godunov = Eq::ale_flux(Eq::to_conserved(exact.sample(s), gas), n, w, gas);
