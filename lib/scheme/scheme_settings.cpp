@@ -55,8 +55,6 @@ const std::vector<std::string> riemann_names = {"central", "rusanov", "hllc", "r
 std::string to_string(FluxForm v) { return flux_names.name(v); }
 std::string to_string(AreaForm v) { return area_names.name(v); }
 std::string to_string(Transport v) { return transport_names.name(v); }
-std::string to_string(Reconstruction v) { return recon_names.name(v); }
-std::string to_string(Limiter v) { return limiter_names.name(v); }
 std::string to_string(ViscousFlux v) { return viscous_names.name(v); }
 
 Real SchemeSettings::effective_h_over_dx() const {
@@ -84,7 +82,7 @@ void SchemeSettings::validate() const {
     fail("scheme.transport = " + to_string(transport) +
          " needs scheme.evolve_volume = true: moving particles change volume (Eq. 20)");
   if (limiter != Limiter::none && reconstruction == Reconstruction::first_order)
-    fail("scheme.limiter = " + to_string(limiter) + " has nothing to limit with scheme.reconstruction = first_order");
+    fail("scheme.limiter = " + std::string(to_string(limiter)) + " has nothing to limit with scheme.reconstruction = first_order");
   if (shifting < 0) fail("scheme.shifting must be >= 0");
 }
 

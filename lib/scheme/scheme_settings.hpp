@@ -8,6 +8,7 @@
 #include "approx/kernel.hpp"
 #include "approx/mls.hpp"
 #include "core/types.hpp"
+#include "riemann/reconstruction.hpp"  // Reconstruction, Limiter
 
 namespace mlsale {
 
@@ -21,8 +22,6 @@ enum class FluxForm { g_minus_fi, g };
 enum class AreaForm { antisymmetric, collocation };
 // Transport velocity w: 0, u, or u plus a particle-shifting velocity (ALE).
 enum class Transport { eulerian, lagrangian, ale };
-enum class Reconstruction { first_order, linear, quadratic };
-enum class Limiter { none, barth_jespersen, venkatakrishnan };
 // Interface value of the diffusive flux (issue 4): arithmetic average of D_i and D_j, or the
 // compact form with a two-point jump correction along x_j - x_i.
 enum class ViscousFlux { average, compact };
@@ -60,8 +59,6 @@ SchemeSettings scheme_from_parameters(const Params& p);
 std::string to_string(FluxForm v);
 std::string to_string(AreaForm v);
 std::string to_string(Transport v);
-std::string to_string(Reconstruction v);
-std::string to_string(Limiter v);
 std::string to_string(ViscousFlux v);
 
 }  // namespace mlsale

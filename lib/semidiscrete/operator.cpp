@@ -132,37 +132,26 @@ void SemiDiscreteOperator<Dim>::prepare_states(Real t, const Real* y) {
   if (scheme_.limiter == Limiter::none) return;
 
   const Box<Dim>& box = geom_.box();
-  const bool venkat = scheme_.limiter == Limiter::venkatakrishnan;
+  using Values = Eigen::Matrix<Real, nvar, 1>;
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n_; ++i) {
-    Eigen::Matrix<Real, nvar, 1> qmin = prim_.col(i), qmax = prim_.col(i);
+    Values qmin = prim_.col(i), qmax = prim_.col(i);
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       qmin = qmin.cwiseMin(prim_.col(nl.neighbor(k)));
       qmax = qmax.cwiseMax(prim_.col(nl.neighbor(k)));
     }
-    const Real dx = std::pow(p_.volume[i], 1.0 / Dim);
-    const Real eps2 = std::pow(scheme_.venkat_k * dx, 3);
-    Eigen::Matrix<Real, nvar, 1> phi = Eigen::Matrix<Real, nvar, 1>::Ones();
+    const Real eps2 = venkatakrishnan_eps2(scheme_.venkat_k, std::pow(p_.volume[i], 1.0 / Dim));
+    const Values qi = prim_.col(i);
+    Values phi = Values::Ones();
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       const Index j = nl.neighbor(k);
       if (j == i) continue;
       const Vec<Dim> half = 0.5 * box.displacement(p_.x.col(i), p_.x.col(j));
-      for (int v = 0; v < nvar; ++v) {
-        Real delta = 0;
-        for (int a = 0; a < Dim; ++a) delta += grad_(v + nvar * a, i) * half[a];
-        if (std::abs(delta) < 1e-14 * (std::abs(prim_(v, i)) + 1e-300)) continue;
-        const Real dplus = delta > 0 ? qmax[v] - prim_(v, i) : qmin[v] - prim_(v, i);
-        Real f;
-        if (venkat) {  // Venkatakrishnan (1995), smooth version of Barth–Jespersen
-          const Real a2 = dplus * dplus, ad = dplus * delta;
-          f = (a2 + eps2 + 2 * ad) / (a2 + 2 * delta * delta + ad + eps2);
-        } else {  // Barth & Jespersen (1989)
-          f = std::min(1.0, dplus / delta);
-        }
-        phi[v] = std::min(phi[v], f);
-      }
+      Values delta = Values::Zero();
+      for (int a = 0; a < Dim; ++a) delta += grad_.col(i).template segment<nvar>(nvar * a) * half[a];
+      phi = phi.cwiseMin(limiter_factor<nvar>(scheme_.limiter, qi, qmin, qmax, delta, eps2));
     }
-    phi_.col(i) = phi.cwiseMax(0.0);
+    phi_.col(i) = phi;
   }
 }
 
