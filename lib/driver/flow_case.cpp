@@ -150,12 +150,22 @@ FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   const Timer wall;
   double last_progress = 0;
   Real t = 0;
+  std::vector<std::vector<double>> history;  // t, density L1, density L2, velocity L2, pressure L2
   try {
     while (t < t_end) {
       const Real target = std::min({t_end, next_output, t + t_end / chunks});
       t = integ.advance_to(target);
-      if (writer && interval > 0 && t >= next_output * (1 - 1e-12) && t < t_end) {
-        writer->write_snapshot(t, snapshot_of(op.particles_of(integ.state().data()), fc.physics.gas));
+      if (interval > 0 && t >= next_output * (1 - 1e-12)) {
+        const ParticleSet<Dim> now = op.particles_of(integ.state().data());
+        if (writer && t < t_end) writer->write_snapshot(t, snapshot_of(now, fc.physics.gas));
+        if (fc.exact) {  // error history at every output time
+          const FlowErrors e = flow_errors<Dim>(now, fc.physics.gas, fc.exact, t);
+          history.push_back({t, e.density.l1, e.density.l2, e.velocity.l2, e.pressure.l2});
+          char line[160];
+          std::snprintf(line, sizeof line, "t = %-10.4g density L2 %.4e  velocity L2 %.4e  pressure L2 %.4e\n",
+                        t, e.density.l2, e.velocity.l2, e.pressure.l2);
+          out << line;
+        }
       }
       if (t >= next_output * (1 - 1e-12)) next_output += interval > 0 ? interval : t_end;
       if (progress_s > 0 && wall.seconds() - last_progress > progress_s) {
@@ -177,7 +187,22 @@ FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     throw;
   }
   const ParticleSet<Dim> final_state = op.particles_of(integ.state().data());
-  if (writer) writer->write_snapshot(t, snapshot_of(final_state, fc.physics.gas));
+  if (writer) {
+    SnapshotData snap = snapshot_of(final_state, fc.physics.gas);
+    if (fc.exact) {  // the exact solution beside the numerical one, for plots and checks
+      Field rho{"exact_density", {}, 1}, vel{"exact_velocity", {}, Dim}, pre{"exact_pressure", {}, 1};
+      for (Index i = 0; i < final_state.size(); ++i) {
+        const auto qe = fc.exact(final_state.x.col(i), t);
+        rho.data.push_back(qe[0]);
+        for (int a = 0; a < Dim; ++a) vel.data.push_back(qe[1 + a]);
+        pre.data.push_back(qe[Dim + 1]);
+      }
+      snap.fields.push_back(rho);
+      snap.fields.push_back(vel);
+      snap.fields.push_back(pre);
+    }
+    writer->write_snapshot(t, snap);
+  }
 
   FlowResult res;
   res.t_end = t;
@@ -249,6 +274,9 @@ FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     errs.set("pressure", norms_json(e.pressure));
     ctx.summary.set("errors", errs);
   }
+  if (writer && !history.empty())
+    writer->write_series("errors", {"time", "density_l1", "density_l2", "velocity_l2", "pressure_l2"},
+                         history);
   if (writer) {
     writer->write_summary(numbers, {{"integrator", integ.describe()}, {"scheme", scheme.to_toml()}});
     out << "wrote " << ctx.output_path("h5") << "\n";
