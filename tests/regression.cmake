@@ -12,3 +12,7 @@ mlsale_driver_test(driver_mls_convergence_periodic mls_convergence ci --set peri
 mlsale_driver_test(driver_sod sod ci)
 mlsale_driver_test(driver_isentropic_vortex isentropic_vortex ci)
 mlsale_driver_test(driver_isentropic_vortex_jittered isentropic_vortex ci --set jitter=0.25)
+mlsale_driver_test(driver_isentropic_vortex_fixed_step isentropic_vortex ci
+  --set integrator.table=ARKODE_DORMAND_PRINCE_7_4_5 --set integrator.fixed_dt=0.05)
+mlsale_driver_test(driver_isentropic_vortex_quadratic isentropic_vortex ci
+  --set scheme.degree=2 --set scheme.reconstruction=quadratic)

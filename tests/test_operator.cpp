@@ -214,3 +214,43 @@ TEST_CASE("Lagrangian particles carry a uniform flow: state unchanged, cloud tra
   CHECK(dv < 1e-12);
   CHECK(op.geometry().shape_builds() > 1);  // moving clouds recompute shape functions
 }
+
+TEST_CASE("far-field, inflow and outflow boundaries preserve a matching uniform stream",
+          "[operator]") {
+  IdealGas gas;
+  const Vec<2> u(0.3, 0.1);
+  const Real rho = 1.1, pres = 0.8;
+  for (auto types : {std::array<BoundaryType, 4>{BoundaryType::far_field, BoundaryType::far_field,
+                                                 BoundaryType::far_field, BoundaryType::far_field},
+                     std::array<BoundaryType, 4>{BoundaryType::inflow, BoundaryType::outflow,
+                                                 BoundaryType::inflow, BoundaryType::outflow}}) {
+    auto p = testing::unit_cloud<2>(16, 0.3, false, 1.3);
+    for (Index i = 0; i < p.size(); ++i)
+      p.U.col(i) = Model::to_conserved(Model::primitive(rho, u, pres), gas);
+    std::array<BoundaryCondition<2>, 4> sides{};
+    for (int s = 0; s < 4; ++s) {
+      sides[s].type = types[s];
+      sides[s].density = rho;
+      sides[s].velocity = u;
+      sides[s].pressure = pres;
+    }
+    Box<2> box = testing::unit_box<2>(false);
+    const auto b = make_box_boundary(box, 1.0 / 16, p.h[0], sides);
+    SemiDiscreteOperator<2> op(p, box, b, scheme_with(FluxForm::g_minus_fi), {gas});
+    const auto f = rhs_of(op);
+    Real worst = 0;
+    for (Real v : f) worst = std::max(worst, std::abs(v));
+    INFO(to_string(types[0]) << " / " << to_string(types[1]) << ": max |rhs| " << worst);
+    CHECK(worst < 1e-12);
+    // a different far-field state drives the boundary particles: the test can fail
+    if (types[0] == BoundaryType::far_field) {
+      for (auto& c : sides) c.pressure = 1.2;
+      const auto b2 = make_box_boundary(box, 1.0 / 16, p.h[0], sides);
+      SemiDiscreteOperator<2> op2(p, box, b2, scheme_with(FluxForm::g_minus_fi), {gas});
+      const auto f2 = rhs_of(op2);
+      Real w2 = 0;
+      for (Real v : f2) w2 = std::max(w2, std::abs(v));
+      CHECK(w2 > 1e-4);
+    }
+  }
+}
