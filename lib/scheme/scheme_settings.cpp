@@ -72,12 +72,20 @@ void SchemeSettings::validate() const {
   if (approx.gradient == GradientStrategy::mls && approx.degree < 1)
     fail("scheme.gradient = mls needs scheme.degree >= 1 (degree 0 is scheme.gradient = shepard)");
   if (approx.degree < 0 || approx.degree > 3) fail("scheme.degree must be 0..3");
+  if (approx.gradient != GradientStrategy::mls && approx.degree != 0)
+    fail("scheme.gradient = " + to_string(approx.gradient) +
+         " has no polynomial basis: needs scheme.degree = 0 (got " +
+         std::to_string(approx.degree) + "; scheme.gradient = mls takes a degree)");
   if (reconstruction == Reconstruction::quadratic &&
       !(approx.gradient == GradientStrategy::mls && approx.degree >= 2))
     fail("scheme.reconstruction = quadratic needs scheme.gradient = mls with scheme.degree >= 2");
   if (area == AreaForm::collocation && transport != Transport::eulerian)
     fail("scheme.area = collocation (FPM, Eq. 113) needs scheme.transport = eulerian: "
          "collocation points do not move");
+  if (area == AreaForm::collocation && flux != FluxForm::g_minus_fi)
+    fail("scheme.area = collocation (FPM, Eq. 113) needs scheme.flux = g_minus_fi: the "
+         "collocation form is the strong-form derivative 2 grad N_ji . (G_ij - F_i), not a "
+         "conservative pair sum");
   if (area == AreaForm::collocation && evolve_volume)
     fail("scheme.area = collocation (FPM) needs scheme.evolve_volume = false: FPM carries no volumes");
   if (transport != Transport::eulerian && !evolve_volume)
@@ -191,8 +199,16 @@ SchemeSettings scheme_from_parameters(const Params& p) {
   auto set = [&](const char* k) { return p.is_set(std::string("scheme.") + k); };
   if (set("kernel")) s.approx.kernel = kernel_type_from_string(p.get_string("scheme.kernel"));
   if (set("degree")) s.approx.degree = static_cast<int>(p.get_int("scheme.degree"));
-  if (set("gradient"))
+  if (set("gradient")) {
     s.approx.gradient = gradient_strategy_from_string(p.get_string("scheme.gradient"));
+    // A gradient strategy chosen without a degree brings its own: 0 for the kernel and Shepard
+    // strategies, the default degree for MLS when the preset had none. An explicit degree stays
+    // and validate() rejects a contradiction, naming both fields.
+    if (!set("degree")) {
+      if (s.approx.gradient != GradientStrategy::mls) s.approx.degree = 0;
+      else if (s.approx.degree < 1) s.approx.degree = ApproxSettings{}.degree;
+    }
+  }
   if (set("h_over_dx")) s.h_over_dx = p.get_real("scheme.h_over_dx");
   if (set("flux")) s.flux = flux_names.parse("flux", p.get_string("scheme.flux"));
   if (set("area")) s.area = area_names.parse("area", p.get_string("scheme.area"));
