@@ -31,6 +31,25 @@ SemiDiscreteOperator<Dim>::SemiDiscreteOperator(const ParticleSet<Dim>& initial,
   phi_.setOnes(nvar, n_);
   geom_.update(p_.x, p_.volume, p_.h);
   ++counters_.geometry_updates;
+
+  phys_.validate();
+  viscous_ = phys_.viscous();
+  if (viscous_) {
+    // The Jacobian of the diffusive part is exact only for a fixed geometry: moving clouds would
+    // need the derivatives of g_ij and A_ij with respect to the positions.
+    if (moving_)
+      throw ConfigError("viscous flow (mu > 0) needs scheme.transport = \"eulerian\"; moving "
+                        "particles with the implicit diffusive part are not implemented");
+    wv_.setZero(Dim + 1, n_);
+    wgrad_.setZero((Dim + 1) * Dim, n_);
+    self_coef_.setZero(Dim, n_);
+    const auto& nl = geom_.neighbors();
+    const auto& sf = geom_.shape();
+    for (Index i = 0; i < n_; ++i)
+      for (Index k = nl.begin(i); k < nl.end(i); ++k)
+        if (nl.neighbor(k) != i) self_coef_.col(i) -= sf.grad.col(k);
+    build_jacobian_pattern();
+  }
 }
 
 template <int Dim>
@@ -81,6 +100,25 @@ void SemiDiscreteOperator<Dim>::sync_geometry(const Real* y) {
   }
   geom_.update(p_.x, p_.volume, p_.h);
   ++counters_.geometry_updates;
+
+  phys_.validate();
+  viscous_ = phys_.viscous();
+  if (viscous_) {
+    // The Jacobian of the diffusive part is exact only for a fixed geometry: moving clouds would
+    // need the derivatives of g_ij and A_ij with respect to the positions.
+    if (moving_)
+      throw ConfigError("viscous flow (mu > 0) needs scheme.transport = \"eulerian\"; moving "
+                        "particles with the implicit diffusive part are not implemented");
+    wv_.setZero(Dim + 1, n_);
+    wgrad_.setZero((Dim + 1) * Dim, n_);
+    self_coef_.setZero(Dim, n_);
+    const auto& nl = geom_.neighbors();
+    const auto& sf = geom_.shape();
+    for (Index i = 0; i < n_; ++i)
+      for (Index k = nl.begin(i); k < nl.end(i); ++k)
+        if (nl.neighbor(k) != i) self_coef_.col(i) -= sf.grad.col(k);
+    build_jacobian_pattern();
+  }
 }
 
 template <int Dim>
@@ -224,6 +262,14 @@ void SemiDiscreteOperator<Dim>::rhs_explicit(Real t, const Real* y, Real* ydot) 
 
 template <int Dim>
 Real SemiDiscreteOperator<Dim>::explicit_stable_dt(Real, const Real* y) const {
+  const Real dt = advective_stable_dt(y);
+  if (viscous_ && treatment_ == DiffusionTreatment::explicit_)
+    return std::min(dt, viscous_stable_dt(y));
+  return dt;
+}
+
+template <int Dim>
+Real SemiDiscreteOperator<Dim>::advective_stable_dt(const Real* y) const {
   // Advective/acoustic CFL on the particle spacing V_i^(1/d), with the speed relative to the
   // particle's own motion.
   Real dt = std::numeric_limits<Real>::infinity();

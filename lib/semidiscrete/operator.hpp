@@ -2,7 +2,8 @@
 // SemiDiscreteOperator: the MLS-SPH-ALE semi-discrete system (Eq. 13, 15, 16, 20) as an
 // OdeSystem. Assembly and dispatch live here; the terms live in their own files:
 // advective_flux.cpp (pair Riemann fluxes with reconstruction), boundary_flux.cpp (weak
-// boundary fluxes at quadrature points), and the particle motion / volume evolution below.
+// boundary fluxes at quadrature points), diffusive_flux.cpp (viscous stress and heat flux, the
+// implicit part, with its exact Jacobian), and the particle motion / volume evolution below.
 //
 // ODE state y, particle-major blocks:
 //   [ V_i U_i ]  nvar * N   always (mass, momentum, total energy carried by particle i)
@@ -19,14 +20,38 @@
 
 namespace mlsale {
 
+// Dynamic viscosity as a function of temperature.
+enum class ViscosityLaw { constant, sutherland };
+
+// Material data of Eq. 1. mu = 0 is the Euler system: no implicit part is built.
 template <int Dim>
 struct FlowPhysics {
   IdealGas gas;
   Vec<Dim> body_force = Vec<Dim>::Zero();
+  // constant: mu(T) = mu. sutherland: mu(T) = mu (T/T_ref)^(3/2) (T_ref + S)/(T + S).
+  Real mu = 0;
+  ViscosityLaw viscosity_law = ViscosityLaw::constant;
+  Real T_ref = 1;
+  Real sutherland_S = 0;
+  // Bulk (volumetric) viscosity as a multiple of mu: mu_v = bulk_ratio * mu (0: Stokes).
+  Real bulk_ratio = 0;
+  // k = mu c_p / Pr (Fourier heat flux q = -k grad T).
+  Real prandtl = 0.72;
+
+  bool viscous() const { return mu > 0; }
+  // Throws ConfigError on negative or non-finite coefficients.
+  void validate() const;
 };
+
+// Whether the diffusive part is integrated implicitly (IMEX) or explicitly; only the stable step
+// of the explicit part depends on it (the integrator decides which RHS it calls).
+enum class DiffusionTreatment { implicit, explicit_ };
 
 struct OperatorCounters {
   long rhs_explicit = 0;
+  long rhs_implicit = 0;
+  long jacobian_evals = 0;
+  long pattern_builds = 0;
   long geometry_updates = 0;
 };
 
@@ -48,6 +73,29 @@ class SemiDiscreteOperator : public OdeSystem {
 
   void rhs_explicit(Real t, const Real* y, Real* ydot) override;
   Real explicit_stable_dt(Real t, const Real* y) const override;
+
+  // Implicit part: exactly the diffusive fluxes D (Eq. 1 in Eq. 15) and their exact Jacobian
+  // with respect to the ODE state, on the two-ring pattern built once (Eulerian clouds).
+  bool has_implicit() const override { return viscous_; }
+  void rhs_implicit(Real t, const Real* y, Real* ydot) override;
+  const CsrMatrix& jacobian_pattern() const override;
+  std::uint64_t pattern_version() const override { return 0; }
+  void jacobian_implicit(Real t, const Real* y, CsrMatrix& J) override;
+
+  void set_diffusion_treatment(DiffusionTreatment t) { treatment_ = t; }
+  DiffusionTreatment diffusion_treatment() const { return treatment_; }
+  // Advective/acoustic limit V_i^(1/d) / (|u - w| + c), minimised over particles.
+  Real advective_stable_dt(const Real* y) const;
+  // Explicit viscous limit min_i viscous_dt_coefficient * dx_i^2 / nu_eff,i, with nu_eff the
+  // largest diffusivity of the system (longitudinal (4/3 + mu_v/mu) nu, thermal gamma nu / Pr).
+  // +inf for inviscid flow.
+  Real viscous_stable_dt(const Real* y) const;
+  // dt * lambda_max of the MLS diffusion operator, lambda_max = nu_eff / (C dx^2), with the
+  // margin of an ERK stability interval ~2: power iteration gave lambda_max ~ 5.5 nu_eff/dx^2
+  // on a 10x10 lattice, compact flux, h = 1.3 dx (tests/test_viscous_jacobian.cpp).
+  static constexpr Real viscous_dt_coefficient = 0.35;
+  // Largest |eigenvalue| of d f_I / d y at y by power iteration (for measurements and tests).
+  Real implicit_spectral_radius(const Real* y, int iterations = 60);
   bool after_step(Real t, Real* y) override;
   void check_state(Real t, const Real* y) const override;
 
@@ -72,6 +120,12 @@ class SemiDiscreteOperator : public OdeSystem {
   void add_advective_fluxes(Real* ydot) const;
   void add_boundary_fluxes(Real* ydot) const;
   void add_motion(Real* ydot) const;
+  // Diffusive part (diffusive_flux.cpp): velocity and temperature of every particle, their
+  // gradients, and the pair and boundary sums of D.
+  void prepare_diffusion(const Real* y);
+  void add_diffusive_fluxes(Real* ydot) const;
+  void add_boundary_diffusive_fluxes(Real* ydot) const;
+  void build_jacobian_pattern();
   [[noreturn]] void fail_state(Real t, Index i, const std::string& what) const;
 
   Index n_ = 0;
@@ -83,6 +137,13 @@ class SemiDiscreteOperator : public OdeSystem {
   ParticleSet<Dim> p_;  // current positions, volumes, h; U is the conserved state of the RHS
   Geometry<Dim> geom_;
   OperatorCounters counters_;
+  bool viscous_ = false;
+  DiffusionTreatment treatment_ = DiffusionTreatment::implicit;
+  CsrMatrix pattern_;
+  std::vector<Index> ring_offsets_, ring_;  // two-ring (plus wall couplings) of each particle
+  Eigen::Matrix<Real, Dim, Eigen::Dynamic> self_coef_;  // -sum_{j != i} g_ij: weight of phi_i
+  Eigen::Matrix<Real, Dim + 1, Eigen::Dynamic> wv_;      // (u, T) per particle
+  Eigen::Matrix<Real, (Dim + 1) * Dim, Eigen::Dynamic> wgrad_;  // d w_v / d x_a at (v Dim + a)
 
   // work arrays, sized once
   Eigen::Matrix<Real, nvar, Eigen::Dynamic> prim_;

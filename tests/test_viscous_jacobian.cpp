@@ -1,0 +1,267 @@
+// The implicit (diffusive) part of the operator: its exact Jacobian against central finite
+// differences of rhs_implicit, the two-ring pattern, consistency and conservation, and that an
+// inviscid operator builds nothing implicit.
+#include <omp.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+
+#include "semidiscrete/operator.hpp"
+#include "support/clouds.hpp"
+
+using namespace mlsale;
+using Model = Euler<2>;
+
+namespace {
+
+// Random smooth state: a few Fourier modes with random amplitudes and phases in every variable.
+void random_smooth_state(ParticleSet<2>& p, const IdealGas& gas, unsigned seed) {
+  std::mt19937_64 gen(seed);
+  std::uniform_real_distribution<Real> U(-1, 1);
+  Real a[4][3], ph[4][3];
+  for (int v = 0; v < 4; ++v)
+    for (int m = 0; m < 3; ++m) {
+      a[v][m] = U(gen);
+      ph[v][m] = 3 * U(gen);
+    }
+  auto f = [&](int v, Real x, Real y) {
+    Real s = 0;
+    for (int m = 0; m < 3; ++m) s += a[v][m] * std::sin(2 * M_PI * ((m + 1) * x + (m % 2) * y) + ph[v][m]);
+    return s;
+  };
+  for (Index i = 0; i < p.size(); ++i) {
+    const Real x = p.x(0, i), y = p.x(1, i);
+    const auto q = Model::primitive(1 + 0.2 * f(0, x, y), Vec<2>(0.5 * f(1, x, y), 0.5 * f(2, x, y)),
+                                    1 + 0.2 * f(3, x, y));
+    p.U.col(i) = Model::to_conserved(q, gas);
+  }
+}
+
+struct JacobianCheck {
+  Real worst_rel = 0;     // largest relative error among entries above the round-off floor
+  Index outside = 0;      // FD nonzeros outside the pattern
+  Index compared = 0;
+  Index worst_row = -1, worst_col = -1;
+  Real worst_fd = 0, worst_exact = 0;
+  Real worst_abs = 0;  // largest |FD - exact| / max |J| over all entries
+};
+
+JacobianCheck check_jacobian(SemiDiscreteOperator<2>& op) {
+  auto y = op.initial_state();
+  const Index n = op.size();
+  CsrMatrix J = op.jacobian_pattern();
+  op.jacobian_implicit(0.0, y.data(), J);
+  // Dense FD Jacobian by columns.
+  std::vector<Real> fp(n), fm(n), fp2(n), fm2(n);
+  Eigen::MatrixXd Jfd(n, n);
+  for (Index c = 0; c < n; ++c) {
+    const Real y0 = y[c];
+    const Real eps = 1e-5 * std::max(std::abs(y0), 1e-2);
+    y[c] = y0 + eps;
+    op.rhs_implicit(0.0, y.data(), fp.data());
+    y[c] = y0 - eps;
+    op.rhs_implicit(0.0, y.data(), fm.data());
+    y[c] = y0 + 0.5 * eps;
+    op.rhs_implicit(0.0, y.data(), fp2.data());
+    y[c] = y0 - 0.5 * eps;
+    op.rhs_implicit(0.0, y.data(), fm2.data());
+    y[c] = y0;
+    // Richardson extrapolation of two central differences: truncation error O(eps^4).
+    for (Index r = 0; r < n; ++r)
+      Jfd(r, c) = (4 * (fp2[r] - fm2[r]) / eps - (fp[r] - fm[r]) / (2 * eps)) / 3;
+  }
+  Eigen::MatrixXd Jex = Eigen::MatrixXd::Zero(n, n);
+  for (Index r = 0; r < n; ++r)
+    for (Index k = J.row_ptr[r]; k < J.row_ptr[r + 1]; ++k) Jex(r, J.col[k]) = J.val[k];
+  const Real scale = Jex.cwiseAbs().maxCoeff();
+  // FD truncation (eps^4 f^(5)) and cancellation (1e-16 |f| / eps) set a floor near 1e-10
+  // scale: entries below 1e-4 scale are compared in absolute terms only.
+  const Real floor = 1e-4 * scale;
+  JacobianCheck out;
+  std::vector<char> in_pattern;
+  for (Index r = 0; r < n; ++r) {
+    in_pattern.assign(n, 0);
+    for (Index k = J.row_ptr[r]; k < J.row_ptr[r + 1]; ++k) in_pattern[J.col[k]] = 1;
+    for (Index c = 0; c < n; ++c) {
+      if (std::abs(Jfd(r, c)) > 1e-9 * scale && !in_pattern[c]) ++out.outside;
+      out.worst_abs = std::max(out.worst_abs, std::abs(Jfd(r, c) - Jex(r, c)) / scale);
+      if (std::abs(Jex(r, c)) < floor && std::abs(Jfd(r, c)) < floor) continue;
+      const Real rel = std::abs(Jfd(r, c) - Jex(r, c)) / std::max(std::abs(Jex(r, c)), floor);
+      if (rel > out.worst_rel) {
+        out.worst_rel = rel;
+        out.worst_row = r;
+        out.worst_col = c;
+        out.worst_fd = Jfd(r, c);
+        out.worst_exact = Jex(r, c);
+      }
+      ++out.compared;
+    }
+  }
+  return out;
+}
+
+FlowPhysics<2> viscous_physics(bool sutherland) {
+  FlowPhysics<2> ph;
+  ph.mu = 0.05;
+  ph.prandtl = 0.7;
+  if (sutherland) {
+    ph.viscosity_law = ViscosityLaw::sutherland;
+    ph.T_ref = 1.0;
+    ph.sutherland_S = 0.4;
+    ph.bulk_ratio = 0.6;
+  }
+  return ph;
+}
+
+}  // namespace
+
+TEST_CASE("inviscid operator builds no implicit part", "[viscous]") {
+  auto p = testing::unit_cloud<2>(10, 0.3, true, 1.3);
+  random_smooth_state(p, IdealGas{}, 3);
+  SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, SchemeSettings{},
+                             FlowPhysics<2>{});
+  CHECK_FALSE(op.has_implicit());
+  CHECK(op.counters().pattern_builds == 0);
+  CHECK_THROWS(op.jacobian_pattern());
+  auto y = op.initial_state();
+  CHECK(op.explicit_stable_dt(0, y.data()) == op.advective_stable_dt(y.data()));
+}
+
+TEST_CASE("viscous flow on moving particles is a configuration error", "[viscous]") {
+  auto p = testing::unit_cloud<2>(8, 0.0, true, 1.3);
+  random_smooth_state(p, IdealGas{}, 3);
+  SchemeSettings s;
+  s.transport = Transport::lagrangian;
+  CHECK_THROWS_AS(SemiDiscreteOperator<2>(p, testing::unit_box<2>(true), Boundary<2>{}, s,
+                                          viscous_physics(false)),
+                  ConfigError);
+}
+
+TEST_CASE("exact Jacobian of rhs_implicit matches central differences, periodic jittered clouds",
+          "[viscous]") {
+  for (auto vf : {ViscousFlux::average, ViscousFlux::compact})
+    for (auto ff : {FluxForm::g_minus_fi, FluxForm::g})
+      for (bool suth : {false, true}) {
+        auto p = testing::unit_cloud<2>(9, 0.3, true, 1.3, 11);
+        random_smooth_state(p, IdealGas{}, 5);
+        SchemeSettings s;
+        s.viscous_flux = vf;
+        s.flux = ff;
+        SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, s,
+                                   viscous_physics(suth));
+        REQUIRE(op.has_implicit());
+        const auto r = check_jacobian(op);
+        INFO(to_string(vf) << " " << to_string(ff) << " sutherland " << suth << ": worst relative "
+                           << r.worst_rel << " over " << r.compared << ", outside " << r.outside << ", worst at (" << r.worst_row << ", " << r.worst_col
+                           << ") fd " << r.worst_fd << " exact " << r.worst_exact
+                           << ", worst absolute/scale " << r.worst_abs);
+        CHECK(r.compared > 1000);
+        CHECK(r.worst_abs < 1e-8);
+        CHECK(r.worst_rel < 1e-6);
+        CHECK(r.outside == 0);
+      }
+}
+
+TEST_CASE("exact Jacobian with no-slip walls (moving, isothermal, adiabatic)", "[viscous]") {
+  for (auto vf : {ViscousFlux::average, ViscousFlux::compact}) {
+    auto p = testing::unit_cloud<2>(9, 0.3, false, 1.3, 13);
+    random_smooth_state(p, IdealGas{}, 9);
+    std::array<BoundaryCondition<2>, 4> sides{};
+    for (auto& b : sides) b.type = BoundaryType::no_slip_wall;
+    sides[3].velocity = Vec<2>(1.0, 0.0);  // moving lid
+    sides[2].temperature = 1.2;           // isothermal bottom; the others adiabatic
+    sides[0].temperature = 0.9;
+    const Box<2> box = testing::unit_box<2>(false);
+    const auto b = make_box_boundary(box, 1.0 / 9, p.h[0], sides);
+    SchemeSettings s;
+    s.viscous_flux = vf;
+    SemiDiscreteOperator<2> op(p, box, b, s, viscous_physics(true));
+    const auto r = check_jacobian(op);
+    INFO(to_string(vf) << ": worst relative " << r.worst_rel << " over " << r.compared
+                       << ", outside " << r.outside << ", worst at (" << r.worst_row << ", "
+                       << r.worst_col << ") fd " << r.worst_fd << " exact " << r.worst_exact
+                       << ", worst absolute/scale " << r.worst_abs);
+    CHECK(r.worst_abs < 1e-8);
+    CHECK(r.worst_rel < 1e-6);
+    CHECK(r.outside == 0);
+  }
+}
+
+TEST_CASE("diffusive part vanishes for uniform flow and conserves with plain G", "[viscous]") {
+  IdealGas gas;
+  auto p = testing::unit_cloud<2>(12, 0.3, true, 1.3);
+  const auto q = Model::primitive(1.2, Vec<2>(0.3, -0.2), 0.8);
+  for (Index i = 0; i < p.size(); ++i) p.U.col(i) = Model::to_conserved(q, gas);
+  for (auto vf : {ViscousFlux::average, ViscousFlux::compact}) {
+    SchemeSettings s;
+    s.viscous_flux = vf;
+    SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, s,
+                               viscous_physics(false));
+    auto y = op.initial_state();
+    std::vector<Real> f(y.size());
+    op.rhs_implicit(0, y.data(), f.data());
+    Real worst = 0;
+    for (Real v : f) worst = std::max(worst, std::abs(v));
+    CHECK(worst < 1e-13);
+  }
+  random_smooth_state(p, gas, 21);
+  for (auto vf : {ViscousFlux::average, ViscousFlux::compact}) {
+    SchemeSettings s;
+    s.viscous_flux = vf;
+    s.flux = FluxForm::g;
+    SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, s,
+                               viscous_physics(false));
+    auto y = op.initial_state();
+    std::vector<Real> f(y.size());
+    op.rhs_implicit(0, y.data(), f.data());
+    Model::State tot = Model::State::Zero();
+    Real sc = 0;
+    for (Index i = 0; i < p.size(); ++i)
+      for (int v = 0; v < 4; ++v) {
+        tot[v] += f[i * 4 + v];
+        sc += std::abs(f[i * 4 + v]);
+      }
+    INFO(to_string(vf) << " totals " << tot.transpose() << " scale " << sc);
+    CHECK(tot.cwiseAbs().maxCoeff() < 1e-13 * sc);
+    CHECK(std::abs(f[0]) == 0.0);  // no mass diffusion
+  }
+}
+
+TEST_CASE("Jacobian and implicit RHS are bit-identical on 1 and 2 threads", "[viscous]") {
+  auto p = testing::unit_cloud<2>(12, 0.3, true, 1.3);
+  random_smooth_state(p, IdealGas{}, 4);
+  SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, SchemeSettings{},
+                             viscous_physics(true));
+  auto y = op.initial_state();
+  std::vector<std::vector<Real>> f(2, std::vector<Real>(y.size()));
+  std::vector<CsrMatrix> J(2, op.jacobian_pattern());
+  for (int t = 0; t < 2; ++t) {
+    omp_set_num_threads(t + 1);
+    op.rhs_implicit(0, y.data(), f[t].data());
+    op.jacobian_implicit(0, y.data(), J[t]);
+  }
+  omp_set_num_threads(2);
+  CHECK(f[0] == f[1]);
+  CHECK(J[0].val == J[1].val);
+}
+
+TEST_CASE("explicit stable step includes the viscous limit only for explicit treatment",
+          "[viscous]") {
+  auto p = testing::unit_cloud<2>(10, 0.0, true, 1.3);
+  random_smooth_state(p, IdealGas{}, 4);
+  FlowPhysics<2> ph = viscous_physics(false);
+  ph.mu = 10.0;  // viscous limit far below the acoustic one
+  SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, SchemeSettings{}, ph);
+  auto y = op.initial_state();
+  const Real adv = op.advective_stable_dt(y.data()), visc = op.viscous_stable_dt(y.data());
+  CHECK(visc < adv);
+  CHECK(op.explicit_stable_dt(0, y.data()) == adv);
+  op.set_diffusion_treatment(DiffusionTreatment::explicit_);
+  CHECK(op.explicit_stable_dt(0, y.data()) == visc);
+  // The limit must respect an ERK stability interval of about 2: dt * lambda_max <= 2.
+  const Real lambda = op.implicit_spectral_radius(y.data());
+  INFO("lambda_max " << lambda << " dt_visc " << visc << " product " << lambda * visc);
+  CHECK(lambda * visc < 2.0);
+  CHECK(lambda * visc > 0.5);  // not needlessly small
+}
