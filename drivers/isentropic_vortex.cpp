@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
     fc.exact = [vortex, box](const Vec<2>& x, Real t) {
       return vortex.primitive(x, t, box.lo, box.hi);
     };
-    const FlowResult r = run_flow_case<2>(ctx, fc);
+    const FlowResult<2> r = run_flow_case<2>(ctx, fc);
     const Real l2 = r.errors->density.l2, tol = p.get_real("check.density_l2");
     ctx.report() << "check: density L2 " << l2 << (l2 <= tol ? " <= " : " > ") << tol << "\n";
     return l2 <= tol;

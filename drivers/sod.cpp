@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
                                          : ExactRiemann::Primitive(0.125, 0.0, 0.1));
       return Model::primitive(q[0], Vec<2>(q[1], 0.0), q[2]);
     };
-    const FlowResult r = run_flow_case<2>(ctx, fc);
+    const FlowResult<2> r = run_flow_case<2>(ctx, fc);
     const Real l1 = r.errors->density.l1, tol = p.get_real("check.density_l1");
     ctx.report() << "check: density L1 " << l1 << (l1 <= tol ? " <= " : " > ") << tol << "\n";
     return l1 <= tol;

@@ -12,3 +12,6 @@ mlsale_driver_test(driver_mls_convergence_periodic mls_convergence ci --set peri
 mlsale_driver_test(driver_sod sod ci)
 mlsale_driver_test(driver_isentropic_vortex isentropic_vortex ci)
 mlsale_driver_test(driver_isentropic_vortex_jittered isentropic_vortex ci --set jitter=0.25)
+mlsale_driver_test(driver_shear_wave shear_wave ci)
+mlsale_driver_test(driver_taylor_green taylor_green ci)
+mlsale_driver_test(driver_couette couette ci)

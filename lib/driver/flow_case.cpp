@@ -40,11 +40,15 @@ SnapshotData snapshot_of(const ParticleSet<Dim>& p, const IdealGas& gas) {
   return s;
 }
 
-IntegratorSettings integrator_settings(const Params& p, bool has_implicit) {
+// integrator.method = auto: IMEX only where the explicit viscous step would be much smaller than
+// the advective/acoustic one. Both limits come from the operator on the initial state: the
+// viscous one is C dx^2 / nu_eff with C measured from the MLS stencil (operator.hpp), so the
+// rule compares the actual explicit limits, not textbook 5-point values.
+constexpr Real imex_pays_below = 0.5;  // pick imex when dt_visc < 0.5 dt_adv
+
+IntegratorSettings integrator_settings(const Params& p, const std::string& method) {
   IntegratorSettings s;
-  std::string m = p.get_string("integrator.method");
-  if (m == "auto") m = has_implicit ? "imex" : "explicit";
-  s.method = m;
+  s.method = method;
   const int order = static_cast<int>(p.get_int("integrator.order"));
   s.order = order > 0 ? order : 3;
   s.table = p.get_string("integrator.table");
@@ -97,7 +101,7 @@ FlowErrors flow_errors(const ParticleSet<Dim>& p, const IdealGas& gas,
 }
 
 template <int Dim>
-FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
+FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   const Params& P = ctx.params;
   std::ostream& out = ctx.report();
   const SchemeSettings scheme = scheme_from_parameters(P);
@@ -125,7 +129,32 @@ FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
       << cloud.h[0] << ", " << boundary.size() << " boundary quadrature points\n"
       << scheme.to_toml();
   SemiDiscreteOperator<Dim> op(cloud, fc.box, boundary, scheme, fc.physics);
-  const IntegratorSettings is = integrator_settings(P, op.has_implicit());
+  JsonValue choice = JsonValue::object();
+  std::string method = P.get_string("integrator.method");
+  {
+    const auto y0 = op.initial_state();
+    const Real dt_adv = op.advective_stable_dt(y0.data());
+    const Real dt_visc = op.viscous_stable_dt(y0.data());
+    const std::string asked = method;
+    if (method == "auto") {
+      method = op.has_implicit() && dt_visc < imex_pays_below * dt_adv ? "imex" : "explicit";
+    }
+    if (op.has_implicit()) {
+      op.set_diffusion_treatment(method == "imex" ? DiffusionTreatment::implicit
+                                                  : DiffusionTreatment::explicit_);
+      out << "method: " << method << (asked == "auto" ? " (auto)" : "") << ": explicit limits dt_adv "
+          << dt_adv << ", dt_visc " << dt_visc << " (imex when dt_visc < " << imex_pays_below
+          << " dt_adv); jacobian nnz " << op.jacobian_pattern().nnz() << " ("
+          << double(op.jacobian_pattern().nnz()) / double(op.size()) << " per row)\n";
+      choice.set("dt_advective", dt_adv);
+      choice.set("dt_viscous", dt_visc);
+      choice.set("jacobian_nnz", op.jacobian_pattern().nnz());
+    }
+    choice.set("asked", asked);
+    choice.set("method", method);
+  }
+  ctx.summary.set("method_choice", choice);
+  const IntegratorSettings is = integrator_settings(P, method);
   Integrator integ(op, 0.0, op.initial_state(), is);
   out << "integrator: " << integ.describe() << "\n";
 
@@ -179,7 +208,7 @@ FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   const ParticleSet<Dim> final_state = op.particles_of(integ.state().data());
   if (writer) writer->write_snapshot(t, snapshot_of(final_state, fc.physics.gas));
 
-  FlowResult res;
+  FlowResult<Dim> res;
   res.t_end = t;
   const auto totals1 = op.totals(integ.state().data());
   JsonValue drift = JsonValue::array();
@@ -190,6 +219,7 @@ FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   }
   const auto st = integ.stats();
   res.steps = st.steps;
+  res.final_state = final_state;
 
   JsonValue stats = JsonValue::object();
   stats.set("steps", st.steps);
@@ -201,6 +231,8 @@ FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   stats.set("linear_iters", st.linear_iters);
   stats.set("linear_setups", st.linear_setups);
   stats.set("jac_evals", st.jac_evals);
+  stats.set("factor_seconds", st.factor_seconds);
+  stats.set("jacobian_nnz", st.jacobian_nnz);
   stats.set("last_dt", st.last_dt);
   stats.set("integrator_wall_seconds", st.wall_seconds);
   stats.set("neighbor_builds", op.geometry().neighbor_builds());
@@ -258,6 +290,6 @@ FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
 
 template FlowErrors flow_errors<2>(const ParticleSet<2>&, const IdealGas&,
                                    const std::function<Euler<2>::Primitive(const Vec<2>&, Real)>&, Real);
-template FlowResult run_flow_case<2>(DriverContext&, const FlowCase<2>&);
+template FlowResult<2> run_flow_case<2>(DriverContext&, const FlowCase<2>&);
 
 }  // namespace mlsale

@@ -32,11 +32,13 @@ struct FlowErrors {
   ErrorNorms density, velocity, pressure;
 };
 
+template <int Dim>
 struct FlowResult {
   Real t_end = 0;
   std::optional<FlowErrors> errors;
   std::vector<Real> conservation_drift;  // |total(t_end) - total(0)| / max(|total(0)|, scale)
   long steps = 0;
+  ParticleSet<Dim> final_state;  // particles at t_end (for driver-specific error measures)
 };
 
 // Volume-weighted norms (L1, L2 normalised by the total volume) of the primitive-variable
@@ -47,6 +49,6 @@ FlowErrors flow_errors(const ParticleSet<Dim>& p, const IdealGas& gas,
                        Real t);
 
 template <int Dim>
-FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc);
+FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc);
 
 }  // namespace mlsale

@@ -1,0 +1,54 @@
+// shear_wave: decaying transverse shear wave v = V sin(2 pi x) e^{-nu (2 pi)^2 t}, u = 0, on the
+// periodic unit square. Pressure and density are uniform, so only the viscous term acts on v:
+// the case isolates the implicit (diffusive) part. nu = V L / Re with V = `amplitude`, L = 1;
+// the background pressure p0 = rho0 V^2 / (gamma Ma^2). Viscous heating changes the pressure at
+// O((gamma - 1) Ma^2) relative, the model floor of the comparison with the incompressible decay.
+//
+// --check: velocity L2 error relative to the exact amplitude's L2 norm below check.velocity_rel.
+//   shear_wave --case cases/shear_wave/default.toml
+//   temporal order: --set integrator.fixed_dt=...,integrator.order=3|4|5
+#include <cmath>
+
+#include "driver/flow_case.hpp"
+
+using namespace mlsale;
+
+int main(int argc, char** argv) {
+  DriverSpec spec;
+  spec.name = "shear_wave";
+  spec.description = "decaying shear wave on the periodic unit square (viscous part only)";
+  spec.declare = [](Params& p) {
+    declare_common_parameters(p, 24, 0.05);
+    p.declare_real("re", 1.0, "Reynolds number V L / nu", 1e-6, 1e8);
+    p.declare_real("mach", 0.1, "Mach number of the wave amplitude", 1e-4, 10.0);
+    p.declare_real("prandtl", 0.72, "Prandtl number", 1e-3, 1e3);
+    p.declare_real("amplitude", 1.0, "wave amplitude V", 0.0, 1e3);
+    p.declare_real("check.velocity_rel", 1e-2, "--check: largest relative velocity L2 error", 0.0, 1e3);
+  };
+  spec.run = [](DriverContext& ctx) {
+    const Params& p = ctx.params;
+    const Real V = p.get_real("amplitude"), gamma = 1.4;
+    const Real nu = V / p.get_real("re");
+    const Real p0 = V * V / (gamma * std::pow(p.get_real("mach"), 2));
+    FlowCase<2> fc;
+    fc.box.periodic = {true, true};
+    fc.physics.gas = IdealGas(gamma);
+    fc.physics.mu = nu;  // rho0 = 1
+    fc.physics.prandtl = p.get_real("prandtl");
+    const Real k = 2 * M_PI;
+    auto field = [=](const Vec<2>& x, Real t) {
+      return Euler<2>::primitive(1.0, Vec<2>(0.0, V * std::sin(k * x[0]) * std::exp(-nu * k * k * t)), p0);
+    };
+    fc.initial = [=](const Vec<2>& x) { return field(x, 0.0); };
+    fc.exact = field;
+    const FlowResult<2> r = run_flow_case<2>(ctx, fc);
+    const Real norm = V * std::exp(-nu * k * k * r.t_end) / std::sqrt(2.0);
+    const Real rel = r.errors->velocity.l2 / norm, tol = p.get_real("check.velocity_rel");
+    ctx.summary.set("velocity_rel_l2", rel);
+    ctx.metrics.push_back({"velocity_rel_l2", rel});
+    ctx.report() << "relative L2 velocity error " << rel << "\ncheck: " << rel
+                 << (rel <= tol ? " <= " : " > ") << tol << "\n";
+    return rel <= tol;
+  };
+  return run_driver(argc, argv, spec);
+}

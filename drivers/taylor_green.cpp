@@ -1,0 +1,57 @@
+// taylor_green: 2D decaying Taylor-Green vortex on the periodic unit square, U = 1, L = 1:
+//   u =  U sin(2 pi x) cos(2 pi y) e^{-8 pi^2 t / Re},  v = -U cos(2 pi x) sin(2 pi y) e^{-8 pi^2 t / Re}
+//   p = p0 + rho0 U^2 / 4 (cos 4 pi x + cos 4 pi y) e^{-16 pi^2 t / Re},  p0 = rho0 U^2 / (gamma Ma^2)
+// the exact incompressible solution; the compressible run carries an O(Ma^2) modelling floor.
+// Keys: re (Re = U L / nu), mach (default 0.1), prandtl.
+//
+// Reported: relative L2 velocity error ||u - u_exact|| / ||u_exact||.
+// --check: that relative error below check.velocity_rel.
+//   taylor_green --case cases/taylor_green/default.toml
+//   taylor_green --case cases/taylor_green/ci.toml --ladder 16,24,32
+#include <cmath>
+
+#include "driver/flow_case.hpp"
+
+using namespace mlsale;
+
+int main(int argc, char** argv) {
+  DriverSpec spec;
+  spec.name = "taylor_green";
+  spec.description = "2D Taylor-Green vortex decay on the periodic unit square";
+  spec.declare = [](Params& p) {
+    declare_common_parameters(p, 32, 0.5);
+    p.declare_real("re", 100.0, "Reynolds number U L / nu", 1e-6, 1e8);
+    p.declare_real("mach", 0.1, "Mach number U / c0", 1e-4, 10.0);
+    p.declare_real("prandtl", 0.72, "Prandtl number", 1e-3, 1e3);
+    p.declare_real("check.velocity_rel", 5e-2, "--check: largest relative velocity L2 error", 0.0, 1e3);
+  };
+  spec.run = [](DriverContext& ctx) {
+    const Params& p = ctx.params;
+    const Real gamma = 1.4, re = p.get_real("re");
+    const Real p0 = 1.0 / (gamma * std::pow(p.get_real("mach"), 2));
+    FlowCase<2> fc;
+    fc.box.periodic = {true, true};
+    fc.physics.gas = IdealGas(gamma);
+    fc.physics.mu = 1.0 / re;  // rho0 = U = L = 1
+    fc.physics.prandtl = p.get_real("prandtl");
+    const Real k = 2 * M_PI;
+    auto field = [=](const Vec<2>& x, Real t) {
+      const Real F = std::exp(-2 * k * k * t / re);
+      const Vec<2> u(std::sin(k * x[0]) * std::cos(k * x[1]) * F,
+                     -std::cos(k * x[0]) * std::sin(k * x[1]) * F);
+      const Real pr = p0 + 0.25 * (std::cos(2 * k * x[0]) + std::cos(2 * k * x[1])) * F * F;
+      return Euler<2>::primitive(1.0, u, pr);
+    };
+    fc.initial = [=](const Vec<2>& x) { return field(x, 0.0); };
+    fc.exact = field;
+    const FlowResult<2> r = run_flow_case<2>(ctx, fc);
+    const Real norm = std::exp(-2 * k * k * r.t_end / re) * std::sqrt(0.5);
+    const Real rel = r.errors->velocity.l2 / norm, tol = p.get_real("check.velocity_rel");
+    ctx.summary.set("velocity_rel_l2", rel);
+    ctx.metrics.push_back({"velocity_rel_l2", rel});
+    ctx.report() << "relative L2 velocity error " << rel << "\ncheck: " << rel
+                 << (rel <= tol ? " <= " : " > ") << tol << "\n";
+    return rel <= tol;
+  };
+  return run_driver(argc, argv, spec);
+}
