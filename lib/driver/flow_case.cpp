@@ -174,14 +174,18 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   const Real t_end = P.get_real("t_end");
   const Real interval = P.get_real("output.interval");
   const Real progress_s = P.get_real("output.progress_seconds");
-  const int chunks = 100;
+  // Few progress stops: each one ends a step on it, which would cap adaptive implicit steps.
+  const int chunks = 10;
   Real next_output = interval > 0 ? interval : t_end;
   const Timer wall;
   double last_progress = 0;
   Real t = 0;
   try {
     while (t < t_end) {
-      const Real target = std::min({t_end, next_output, t + t_end / chunks});
+      // Progress stops must not shorten fixed steps: with fixed_dt they are whole multiples of it.
+      Real chunk = t_end / chunks;
+      if (is.fixed_dt > 0) chunk = is.fixed_dt * std::max(1.0, std::round(chunk / is.fixed_dt));
+      const Real target = std::min({t_end, next_output, t + chunk});
       t = integ.advance_to(target);
       if (writer && interval > 0 && t >= next_output * (1 - 1e-12) && t < t_end) {
         writer->write_snapshot(t, snapshot_of(op.particles_of(integ.state().data()), fc.physics.gas));
