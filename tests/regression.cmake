@@ -16,3 +16,6 @@ mlsale_driver_test(driver_isentropic_vortex_fixed_step isentropic_vortex ci
   --set integrator.table=ARKODE_DORMAND_PRINCE_7_4_5 --set integrator.fixed_dt=0.05)
 mlsale_driver_test(driver_isentropic_vortex_quadratic isentropic_vortex ci
   --set scheme.degree=2 --set scheme.reconstruction=quadratic)
+mlsale_driver_test(driver_shear_wave shear_wave ci)
+mlsale_driver_test(driver_taylor_green taylor_green ci)
+mlsale_driver_test(driver_couette couette ci)
