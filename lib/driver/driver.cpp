@@ -132,6 +132,13 @@ void declare_common_parameters(Params& p, long resolution, double t_end) {
   p.declare_string("integrator.linear_solver", "direct",
                    "direct (KLU on the exact Jacobian) or gmres (KLU-preconditioned SPGMR)",
                    {"direct", "gmres"});
+  p.declare_real("integrator.delta_gamma_max", 0.0,
+                 "IMEX: relative change of gamma = h a_ii that forces a refactorisation (0: 0.2)",
+                 0.0, 100.0);
+  p.declare_int("integrator.lsetup_frequency", 0, "IMEX: steps between linear setups (0: 20)", 0,
+                100000);
+  p.declare_int("integrator.max_steps_between_jac", 0,
+                "IMEX: steps between Jacobian evaluations (0: 50)", 0, 100000);
   p.declare_real("output.interval", 0.0, "time between snapshots (0: first and last only)", 0.0,
                  1e12);
   p.declare_real("output.progress_seconds", 5.0,

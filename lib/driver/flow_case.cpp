@@ -58,6 +58,9 @@ IntegratorSettings integrator_settings(const Params& p, const std::string& metho
   s.max_steps = static_cast<long>(p.get_int("integrator.max_steps"));
   s.linear_solver = p.get_string("integrator.linear_solver");
   s.cfl_safety = p.get_real("integrator.cfl");
+  s.delta_gamma_max = p.get_real("integrator.delta_gamma_max");
+  s.lsetup_frequency = static_cast<int>(p.get_int("integrator.lsetup_frequency"));
+  s.max_steps_between_jac = static_cast<int>(p.get_int("integrator.max_steps_between_jac"));
   return s;
 }
 
@@ -260,6 +263,10 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   stats.set("linear_iters", st.linear_iters);
   stats.set("linear_setups", st.linear_setups);
   stats.set("jac_evals", st.jac_evals);
+  stats.set("newton_conv_fails", st.newton_conv_fails);
+  stats.set("resets", st.resets);
+  stats.set("factor_seconds", st.factor_seconds);
+  stats.set("jacobian_nnz", st.jacobian_nnz);
   stats.set("factor_seconds", st.factor_seconds);
   stats.set("jacobian_nnz", st.jacobian_nnz);
   stats.set("last_dt", st.last_dt);
