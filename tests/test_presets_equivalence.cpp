@@ -400,6 +400,7 @@ SchemeSettings paper_form(const std::string& preset, const std::string& riemann)
   s.riemann = riemann;
   s.reconstruction = Reconstruction::first_order;  // the paper's single state per particle
   s.limiter = Limiter::none;
+  s.low_mach = LowMachFix::none;  // the paper's plain Riemann flux, no low-Mach correction
   return s;
 }
 

@@ -45,6 +45,7 @@ const Names<Limiter> limiter_names{{{Limiter::none, "none"},
                                     {Limiter::venkatakrishnan, "venkatakrishnan"}}};
 const Names<ViscousFlux> viscous_names{
     {{ViscousFlux::average, "average"}, {ViscousFlux::compact, "compact"}}};
+const Names<LowMachFix> low_mach_names{{{LowMachFix::none, "none"}, {LowMachFix::thornber, "thornber"}}};
 const std::vector<std::string> gradient_names = {"mls", "shepard", "kernel", "renormalized_kernel"};
 const std::vector<std::string> kernel_names = {"wendland_c2", "wendland_c4", "quintic_spline",
                                                "gaussian"};
@@ -56,6 +57,7 @@ std::string to_string(FluxForm v) { return flux_names.name(v); }
 std::string to_string(AreaForm v) { return area_names.name(v); }
 std::string to_string(Transport v) { return transport_names.name(v); }
 std::string to_string(ViscousFlux v) { return viscous_names.name(v); }
+std::string to_string(LowMachFix v) { return low_mach_names.name(v); }
 
 Real SchemeSettings::effective_h_over_dx() const {
   if (h_over_dx > 0) return h_over_dx;
@@ -113,6 +115,7 @@ std::string SchemeSettings::to_toml() const {
     << "limiter = \"" << to_string(limiter) << "\"\n"
     << "venkat_k = " << venkat_k << "\n"
     << "viscous_flux = \"" << to_string(viscous_flux) << "\"\n"
+    << "low_mach = \"" << to_string(low_mach) << "\"\n"
     << "skin_factor = " << skin_factor << "\n";
   return o.str();
 }
@@ -186,6 +189,9 @@ void declare_scheme_parameters(Params& p) {
   p.declare_string("scheme.limiter", to_string(d.limiter), "slope limiter for shocked scenes",
                    limiter_names.all());
   p.declare_real("scheme.venkat_k", d.venkat_k, "Venkatakrishnan limiter constant K", 0.0, 1e6);
+  p.declare_string("scheme.low_mach", to_string(d.low_mach),
+                   "low-Mach correction of the advective flux (Thornber et al. 2008)",
+                   low_mach_names.all());
   p.declare_string("scheme.viscous_flux", to_string(d.viscous_flux),
                    "interface value of the diffusive flux", viscous_names.all());
   p.declare_real("scheme.skin_factor", d.skin_factor, "Verlet skin / h for moving clouds", 0.0,
@@ -219,6 +225,8 @@ SchemeSettings scheme_from_parameters(const Params& p) {
     s.reconstruction = recon_names.parse("reconstruction", p.get_string("scheme.reconstruction"));
   if (set("limiter")) s.limiter = limiter_names.parse("limiter", p.get_string("scheme.limiter"));
   if (set("venkat_k")) s.venkat_k = p.get_real("scheme.venkat_k");
+  if (set("low_mach"))
+    s.low_mach = low_mach_names.parse("low_mach", p.get_string("scheme.low_mach"));
   if (set("viscous_flux"))
     s.viscous_flux = viscous_names.parse("viscous_flux", p.get_string("scheme.viscous_flux"));
   if (set("skin_factor")) s.skin_factor = p.get_real("scheme.skin_factor");

@@ -25,6 +25,9 @@ enum class Transport { eulerian, lagrangian, ale };
 // Interface value of the diffusive flux (issue 4): arithmetic average of D_i and D_j, or the
 // compact form with a two-point jump correction along x_j - x_i.
 enum class ViscousFlux { average, compact };
+// Low-Mach correction of the advective flux: none, or Thornber et al. (2008) scaling of the
+// reconstructed velocity jump by the local Mach number.
+enum class LowMachFix { none, thornber };
 
 struct SchemeSettings {
   std::string preset = "mls-sph-ale";
@@ -40,6 +43,7 @@ struct SchemeSettings {
   Limiter limiter = Limiter::none;
   Real venkat_k = 5.0;
   ViscousFlux viscous_flux = ViscousFlux::compact;
+  LowMachFix low_mach = LowMachFix::thornber;
   Real skin_factor = 0.1;      // Verlet skin in units of h for moving clouds
 
   Real effective_h_over_dx() const;
@@ -60,5 +64,6 @@ std::string to_string(FluxForm v);
 std::string to_string(AreaForm v);
 std::string to_string(Transport v);
 std::string to_string(ViscousFlux v);
+std::string to_string(LowMachFix v);
 
 }  // namespace mlsale

@@ -27,6 +27,7 @@ void SemiDiscreteOperator<Dim>::add_advective_fluxes(Real* ydot) const {
   const bool recon = scheme_.reconstruction != Reconstruction::first_order;
   const bool quad = scheme_.reconstruction == Reconstruction::quadratic;
   const bool minus_fi = scheme_.flux == FluxForm::g_minus_fi;
+  const bool low_mach = scheme_.low_mach == LowMachFix::thornber;
   using Prim = Eigen::Matrix<Real, nvar, 1>;
 
   // Extrapolates q from particle a by the offset s (midpoint minus x_a), Eq. of the
@@ -65,6 +66,20 @@ void SemiDiscreteOperator<Dim>::add_advective_fluxes(Real* ydot) const {
       if (!admissible<Dim>(qL) || !admissible<Dim>(qR)) {  // positivity fallback: first order
         qL = prim_.col(i);
         qR = prim_.col(j);
+      }
+      if (low_mach) {
+        // Thornber et al. (2008, J. Comput. Phys. 227): scale the velocity jump seen by the
+        // Riemann solver by z = min(1, max(M_L, M_R)) (Mach numbers relative to the interface),
+        // so upwind dissipation of velocity scales with M and not with the sound speed. Mean
+        // velocity, density and pressure are untouched; z = 1 at and above M = 1 (shocks).
+        const Vec<Dim> wm = 0.5 * (wi + w_.col(j));
+        const Vec<Dim> uL = qL.template segment<Dim>(1), uR = qR.template segment<Dim>(1);
+        const Real mL = (uL - wm).norm() / gas.sound_speed(qL[0], qL[nvar - 1]);
+        const Real mR = (uR - wm).norm() / gas.sound_speed(qR[0], qR[nvar - 1]);
+        const Real z = std::min(1.0, std::max(mL, mR));
+        const Vec<Dim> mean = 0.5 * (uL + uR), jump = 0.5 * z * (uL - uR);
+        qL.template segment<Dim>(1) = mean + jump;
+        qR.template segment<Dim>(1) = mean - jump;
       }
       const Vec<Dim> wij = 0.5 * (wi + w_.col(j));
       const State G = numerical_flux<Dim>(riemann_, Model::to_conserved(qL, gas),
