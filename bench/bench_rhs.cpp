@@ -29,10 +29,10 @@ int main(int argc, char** argv) {
     auto p = make_lattice(spec);
     for (Index i = 0; i < p.size(); ++i) {
       const Real x = p.x(0, i), y = p.x(1, i);
-      p.U.col(i) = Model::to_conserved(
-          Model::primitive(1 + 0.1 * std::sin(2 * M_PI * x), Vec<2>(0.2 * std::cos(2 * M_PI * y), 0.1),
-                           1 + 0.05 * std::cos(2 * M_PI * (x + y))),
-          gas);
+      p.U.col(i) = Model::to_conserved(Model::primitive(1 + 0.1 * std::sin(2 * M_PI * x),
+                                                        Vec<2>(0.2 * std::cos(2 * M_PI * y), 0.1),
+                                                        1 + 0.05 * std::cos(2 * M_PI * (x + y))),
+                                       gas);
     }
     SchemeSettings s;
     SemiDiscreteOperator<2> op(p, spec.box, Boundary<2>{}, s, {gas});

@@ -30,8 +30,8 @@ int main() {
     n[i] = Vec<2>(std::cos(a), std::sin(a));
     w[i] = Vec<2>(2 * U01(gen) - 1, 2 * U01(gen) - 1);
   }
-  for (auto s : {RiemannSolver::central, RiemannSolver::rusanov, RiemannSolver::hllc,
-                 RiemannSolver::roe}) {
+  for (auto s :
+       {RiemannSolver::central, RiemannSolver::rusanov, RiemannSolver::hllc, RiemannSolver::roe}) {
     Euler<2>::State acc = Euler<2>::State::Zero();
     const int R = 500;
     const auto t0 = std::chrono::steady_clock::now();

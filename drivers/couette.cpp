@@ -20,10 +20,12 @@ int main(int argc, char** argv) {
     p.declare_real("re", 1.0, "Reynolds number U H / nu", 1e-6, 1e8);
     p.declare_real("mach", 0.1, "Mach number of the wall speed", 1e-4, 10.0);
     p.declare_real("prandtl", 0.72, "Prandtl number", 1e-3, 1e3);
-    p.declare_real("t_diffusion", 0.1, "final time in diffusion times H^2/nu (if t_end = 0)", 0.0, 1e6);
+    p.declare_real("t_diffusion", 0.1, "final time in diffusion times H^2/nu (if t_end = 0)", 0.0,
+                   1e6);
     p.declare_real("wall_temperature", 0.0, "wall temperature (<= 0: adiabatic walls)", 0.0, 1e6);
     p.declare_int("strip_width", 6, "particles along the periodic direction", 4, 64);
-    p.declare_real("check.velocity_rel", 1e-2, "--check: largest relative velocity L2 error", 0.0, 1e3);
+    p.declare_real("check.velocity_rel", 1e-2, "--check: largest relative velocity L2 error", 0.0,
+                   1e3);
   };
   spec.run = [](DriverContext& ctx) {
     Params& p = ctx.params;
@@ -48,7 +50,8 @@ int main(int argc, char** argv) {
     fc.sides[3].velocity = Vec<2>(1.0, 0.0);
     auto field = [=](const Vec<2>& x, Real t) {
       Real u = x[1];
-      if (t <= 0) u = 0;
+      if (t <= 0)
+        u = 0;
       else
         for (int n = 1; n < 400; ++n) {
           const Real e = std::exp(-n * n * M_PI * M_PI * nu * t);
@@ -66,7 +69,8 @@ int main(int argc, char** argv) {
       norm += r.final_state.volume[i] * u * u;
       vol += r.final_state.volume[i];
     }
-    const Real rel = r.errors->velocity.l2 / std::sqrt(norm / vol), tol = p.get_real("check.velocity_rel");
+    const Real rel = r.errors->velocity.l2 / std::sqrt(norm / vol),
+               tol = p.get_real("check.velocity_rel");
     ctx.summary.set("velocity_rel_l2", rel);
     ctx.metrics.push_back({"velocity_rel_l2", rel});
     ctx.report() << "relative L2 velocity error " << rel << "\ncheck: " << rel

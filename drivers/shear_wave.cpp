@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
     p.declare_real("mach", 0.1, "Mach number of the wave amplitude", 1e-4, 10.0);
     p.declare_real("prandtl", 0.72, "Prandtl number", 1e-3, 1e3);
     p.declare_real("amplitude", 1.0, "wave amplitude V", 0.0, 1e3);
-    p.declare_real("check.velocity_rel", 1e-2, "--check: largest relative velocity L2 error", 0.0, 1e3);
+    p.declare_real("check.velocity_rel", 1e-2, "--check: largest relative velocity L2 error", 0.0,
+                   1e3);
   };
   spec.run = [](DriverContext& ctx) {
     const Params& p = ctx.params;
@@ -37,7 +38,8 @@ int main(int argc, char** argv) {
     fc.physics.prandtl = p.get_real("prandtl");
     const Real k = 2 * M_PI;
     auto field = [=](const Vec<2>& x, Real t) {
-      return Euler<2>::primitive(1.0, Vec<2>(0.0, V * std::sin(k * x[0]) * std::exp(-nu * k * k * t)), p0);
+      return Euler<2>::primitive(
+          1.0, Vec<2>(0.0, V * std::sin(k * x[0]) * std::exp(-nu * k * k * t)), p0);
     };
     fc.initial = [=](const Vec<2>& x) { return field(x, 0.0); };
     fc.exact = field;

@@ -1,6 +1,7 @@
 // taylor_green: 2D decaying Taylor-Green vortex on the periodic unit square, U = 1, L = 1:
-//   u =  U sin(2 pi x) cos(2 pi y) e^{-8 pi^2 t / Re},  v = -U cos(2 pi x) sin(2 pi y) e^{-8 pi^2 t / Re}
-//   p = p0 + rho0 U^2 / 4 (cos 4 pi x + cos 4 pi y) e^{-16 pi^2 t / Re},  p0 = rho0 U^2 / (gamma Ma^2)
+//   u =  U sin(2 pi x) cos(2 pi y) e^{-8 pi^2 t / Re},  v = -U cos(2 pi x) sin(2 pi y) e^{-8 pi^2 t
+//   / Re} p = p0 + rho0 U^2 / 4 (cos 4 pi x + cos 4 pi y) e^{-16 pi^2 t / Re},  p0 = rho0 U^2 /
+//   (gamma Ma^2)
 // the exact incompressible solution; the compressible run carries an O(Ma^2) modelling floor.
 // Keys: re (Re = U L / nu), mach (default 0.1), prandtl.
 //
@@ -23,7 +24,8 @@ int main(int argc, char** argv) {
     p.declare_real("re", 100.0, "Reynolds number U L / nu", 1e-6, 1e8);
     p.declare_real("mach", 0.1, "Mach number U / c0", 1e-4, 10.0);
     p.declare_real("prandtl", 0.72, "Prandtl number", 1e-3, 1e3);
-    p.declare_real("check.velocity_rel", 5e-2, "--check: largest relative velocity L2 error", 0.0, 1e3);
+    p.declare_real("check.velocity_rel", 5e-2, "--check: largest relative velocity L2 error", 0.0,
+                   1e3);
   };
   spec.run = [](DriverContext& ctx) {
     const Params& p = ctx.params;

@@ -261,9 +261,7 @@ State F_dot(const State& U, const V2& A, const V2& w) { return Model::ale_flux(U
 
 struct Motion {
   bool lagrangian = false;
-  V2 w(const ParticleSet<2>& p, Index i) const {
-    return lagrangian ? velocity(p, i) : V2::Zero();
-  }
+  V2 w(const ParticleSet<2>& p, Index i) const { return lagrangian ? velocity(p, i) : V2::Zero(); }
 };
 
 // Generic pair sum of the antisymmetric-area methods (Eq. 15 / 73 / 91), written once per
@@ -340,8 +338,10 @@ Rhs sph_ale_plain(const ParticleSet<2>& p, const Kernel& W, RiemannSolver rs, Mo
       const State Uj = p.U.col(j);
       const V2 wj = m.w(p, j), wij = 0.5 * (wi + wj);
       State pair;
-      if (rs == RiemannSolver::central) pair = F_dot(Ui, gW, wij) + F_dot(Uj, gW, wij);
-      else pair = 2 * flux_dot(rs, Ui, Uj, gW, wij);
+      if (rs == RiemannSolver::central)
+        pair = F_dot(Ui, gW, wij) + F_dot(Uj, gW, wij);
+      else
+        pair = 2 * flux_dot(rs, Ui, Uj, gW, wij);
       r.dVU.col(i) -= p.volume[i] * p.volume[j] * pair;
       if (r.moving) r.dV[i] += p.volume[i] * p.volume[j] * (wj - wi).dot(gW);
     }
@@ -498,9 +498,10 @@ TEST_CASE("Eq. 115: FPM equals Eulerian MLS-SPH-ALE on a uniform lattice only", 
     const auto pv = make_cloud(CloudSpec{});
     const Real off_v = rel_diff(per_volume(operator_rhs(pv, paper_form("fpm", rs)), pv),
                                 per_volume(operator_rhs(pv, paper_form("mls-sph-ale", rs)), pv));
-    std::printf("Eq. 115 fpm vs mls-sph-ale %-8s lattice %.2e, jitter 0.3 %.2e, "
-                "jitter 0.3 + volumes +-20%% %.2e\n",
-                rs.c_str(), on, off, off_v);
+    std::printf(
+        "Eq. 115 fpm vs mls-sph-ale %-8s lattice %.2e, jitter 0.3 %.2e, "
+        "jitter 0.3 + volumes +-20%% %.2e\n",
+        rs.c_str(), on, off, off_v);
     INFO(rs << " lattice " << on << " jittered " << off << " jittered, varied V " << off_v);
     CHECK(on < 1e-12);
     CHECK(off > 0.1);    // measured 0.23-0.26
@@ -508,8 +509,7 @@ TEST_CASE("Eq. 115: FPM equals Eulerian MLS-SPH-ALE on a uniform lattice only", 
   }
 }
 
-TEST_CASE("Eq. 116-117: with kernel gradients FPM equals MLS-SPH-ALE on any cloud",
-          "[presets]") {
+TEST_CASE("Eq. 116-117: with kernel gradients FPM equals MLS-SPH-ALE on any cloud", "[presets]") {
   const auto p = make_cloud(CloudSpec{});
   for (const auto& rs : solvers) {
     SchemeSettings f = paper_form("fpm", rs), m = paper_form("mls-sph-ale", rs);
@@ -518,8 +518,8 @@ TEST_CASE("Eq. 116-117: with kernel gradients FPM equals MLS-SPH-ALE on any clou
       s->approx.degree = 0;
     }
     const Real d = rel_diff(per_volume(operator_rhs(p, f), p), per_volume(operator_rhs(p, m), p));
-    std::printf("Eq. 117 fpm vs mls-sph-ale, kernel gradients, %-8s jittered: %.2e\n",
-                rs.c_str(), d);
+    std::printf("Eq. 117 fpm vs mls-sph-ale, kernel gradients, %-8s jittered: %.2e\n", rs.c_str(),
+                d);
     INFO(rs << ": " << d);
     CHECK(d < 1e-12);
   }
@@ -550,9 +550,10 @@ TEST_CASE("Eq. 84-85: kernel-gradient areas only approximate the MLS areas", "[p
         const Real sph = rel_diff(with("sph-ale"), ref);
         const Real giz = rel_diff(with("gizmo-mfv"), ref);
         const Real fvpm = rel_diff(with("fvpm"), ref);
-        std::printf("Eq. 84-85 vs mls-sph-ale (flux %-10s lagrangian, hllc) n %2ld jitter %.1f: "
-                    "sph-ale %.2e, gizmo-mfv %.2e, fvpm %.2e\n",
-                    to_string(flux).c_str(), static_cast<long>(n), jitter, sph, giz, fvpm);
+        std::printf(
+            "Eq. 84-85 vs mls-sph-ale (flux %-10s lagrangian, hllc) n %2ld jitter %.1f: "
+            "sph-ale %.2e, gizmo-mfv %.2e, fvpm %.2e\n",
+            to_string(flux).c_str(), static_cast<long>(n), jitter, sph, giz, fvpm);
         INFO(to_string(flux) << " n " << n << " jitter " << jitter << ": sph-ale " << sph
                              << ", gizmo " << giz << ", fvpm " << fvpm);
         if (flux != FluxForm::g_minus_fi) continue;
@@ -588,9 +589,10 @@ TEST_CASE("Eq. 86 vs 82: the self-contribution F_i drops out of the kernel form 
   CHECK(off > 0.1);  // measured 1.03
 }
 
-TEST_CASE("Eq. 100: Hopkins' B_H and the B_V of Eq. 102 agree only for a Gaussian kernel and "
-          "equal volumes",
-          "[presets]") {
+TEST_CASE(
+    "Eq. 100: Hopkins' B_H and the B_V of Eq. 102 agree only for a Gaussian kernel and "
+    "equal volumes",
+    "[presets]") {
   // Eq. 100 identifies B_H (x_j - x_i) psi_j(x_i) with B_V grad_i W_ij V_j. Both are
   // renormalisations of radial weights times (x_j - x_i): W_ij / omega_i and -W'(r)/r V_j. They
   // coincide when the weights are proportional in j, i.e. -W'/r ~ W (Gaussian, truncation
@@ -609,8 +611,10 @@ TEST_CASE("Eq. 100: Hopkins' B_H and the B_V of Eq. 102 agree only for a Gaussia
       std::printf("Eq. 100 gizmo B_H vs B_V, %-11s volumes %-8s jitter 0.3: %.2e\n",
                   to_string(k).c_str(), vary ? "+-20%" : "equal", d);
       INFO(to_string(k) << (vary ? " varied V" : " equal V") << ": " << d);
-      if (k == KernelType::gaussian && !vary) CHECK(d < 1e-12);
-      else CHECK(d > 0.05);  // measured 0.15-0.22
+      if (k == KernelType::gaussian && !vary)
+        CHECK(d < 1e-12);
+      else
+        CHECK(d > 0.05);  // measured 0.15-0.22
     }
   }
 }

@@ -61,8 +61,7 @@ TEST_CASE("linear and quadratic extrapolation are exact for their polynomials",
     CHECK((q0 + linear_increment<N, Dim>(g, dx) - lin).norm() < 1e-14);
     CHECK((q0 + quadratic_increment<N, Dim>(g, H, dx) - quad).norm() < 1e-14);
     CHECK(increment<N, Dim>(Reconstruction::first_order, g, H, dx).norm() == 0.0);
-    CHECK(increment<N, Dim>(Reconstruction::linear, g, H, dx) ==
-          linear_increment<N, Dim>(g, dx));
+    CHECK(increment<N, Dim>(Reconstruction::linear, g, H, dx) == linear_increment<N, Dim>(g, dx));
     CHECK(increment<N, Dim>(Reconstruction::quadratic, g, H, dx) ==
           quadratic_increment<N, Dim>(g, H, dx));
   }
@@ -158,12 +157,12 @@ TEST_CASE("pair reconstruction falls back to first order where positivity fails"
   CHECK(qL(0) == Approx(0.75));
   CHECK(qR(3) == Approx(0.3));
   // Limited: half the increment.
-  CHECK_FALSE(reconstruct_pair<Dim>(Reconstruction::linear, qi, gi, H0, Prim(0.5 * one),
-                                    xm - xi, qj, gj, H0, one, xm - xj, qL, qR));
+  CHECK_FALSE(reconstruct_pair<Dim>(Reconstruction::linear, qi, gi, H0, Prim(0.5 * one), xm - xi,
+                                    qj, gj, H0, one, xm - xj, qL, qR));
   CHECK(qL(0) == Approx(0.875));
   // First order ignores the gradients.
-  CHECK_FALSE(reconstruct_pair<Dim>(Reconstruction::first_order, qi, gi, H0, one, xm - xi, qj,
-                                    gj, H0, one, xm - xj, qL, qR));
+  CHECK_FALSE(reconstruct_pair<Dim>(Reconstruction::first_order, qi, gi, H0, one, xm - xi, qj, gj,
+                                    H0, one, xm - xj, qL, qR));
   CHECK(qL == qi);
   CHECK(qR == qj);
   // A gradient steep enough to make the pressure at the midpoint negative: both sides revert.
@@ -179,7 +178,7 @@ TEST_CASE("pair reconstruction falls back to first order where positivity fails"
                               Grad::Zero(), H0, one, xm - xj, qL, qR));
   CHECK(qL == qi);
   Hi[0](0, 0) = -1.0;  // ρ: 1.0 − 0.125
-  CHECK_FALSE(reconstruct_pair<Dim>(Reconstruction::quadratic, qi, Grad::Zero(), Hi, one,
-                                    xm - xi, qj, Grad::Zero(), H0, one, xm - xj, qL, qR));
+  CHECK_FALSE(reconstruct_pair<Dim>(Reconstruction::quadratic, qi, Grad::Zero(), Hi, one, xm - xi,
+                                    qj, Grad::Zero(), H0, one, xm - xj, qL, qR));
   CHECK(qL(0) == Approx(0.875));
 }

@@ -95,21 +95,21 @@ TEST_CASE("every preset resolves from scheme.preset alone and validates", "[sche
 
 TEST_CASE("individual keys override the preset; the others come from the preset", "[scheme]") {
   // --scheme fvpm --set scheme.reconstruction=linear --set scheme.riemann=roe
-  SchemeSettings s = resolve({"scheme.preset=fvpm", "scheme.reconstruction=linear",
-                              "scheme.riemann=roe", "scheme.transport=ale",
-                              "scheme.shifting=0.05"});
+  SchemeSettings s =
+      resolve({"scheme.preset=fvpm", "scheme.reconstruction=linear", "scheme.riemann=roe",
+               "scheme.transport=ale", "scheme.shifting=0.05"});
   CHECK(s.preset == "fvpm");
   CHECK(s.reconstruction == Reconstruction::linear);
   CHECK(s.riemann == "roe");
   CHECK(s.transport == Transport::ale);
   CHECK(s.shifting == 0.05);
   CHECK(s.approx.gradient == GradientStrategy::shepard);  // from the preset
-  CHECK(s.flux == FluxForm::g);                            // from the preset
+  CHECK(s.flux == FluxForm::g);                           // from the preset
 
   // The order of the assignments does not matter: the preset never overwrites a set key.
-  SchemeSettings t = resolve({"scheme.riemann=roe", "scheme.reconstruction=linear",
-                              "scheme.transport=ale", "scheme.shifting=0.05",
-                              "scheme.preset=fvpm"});
+  SchemeSettings t =
+      resolve({"scheme.riemann=roe", "scheme.reconstruction=linear", "scheme.transport=ale",
+               "scheme.shifting=0.05", "scheme.preset=fvpm"});
   CHECK(t.to_toml() == s.to_toml());
 
   // A gradient strategy set without a degree brings its own degree.
@@ -133,8 +133,7 @@ TEST_CASE("individual keys override the preset; the others come from the preset"
   CHECK(s.approx.gradient == GradientStrategy::renormalized_kernel);
 }
 
-TEST_CASE("inconsistent combinations are rejected with a message naming both fields",
-          "[scheme]") {
+TEST_CASE("inconsistent combinations are rejected with a message naming both fields", "[scheme]") {
   struct Bad {
     std::vector<std::string> sets;
     std::string a, b;
@@ -143,18 +142,23 @@ TEST_CASE("inconsistent combinations are rejected with a message naming both fie
       {{"scheme.preset=fpm", "scheme.transport=lagrangian"}, "scheme.area", "scheme.transport"},
       {{"scheme.preset=fpm", "scheme.evolve_volume=true"}, "scheme.area", "scheme.evolve_volume"},
       {{"scheme.preset=fpm", "scheme.flux=g"}, "scheme.area", "scheme.flux"},
-      {{"scheme.preset=sph-ale", "scheme.evolve_volume=false"}, "scheme.transport",
+      {{"scheme.preset=sph-ale", "scheme.evolve_volume=false"},
+       "scheme.transport",
        "scheme.evolve_volume"},
-      {{"scheme.preset=fvpm", "scheme.limiter=barth_jespersen"}, "scheme.limiter",
+      {{"scheme.preset=fvpm", "scheme.limiter=barth_jespersen"},
+       "scheme.limiter",
        "scheme.reconstruction"},
       {{"scheme.preset=fvpm", "scheme.degree=2"}, "scheme.gradient", "scheme.degree"},
       {{"scheme.preset=mls-sph-ale", "scheme.gradient=kernel", "scheme.degree=1"},
-       "scheme.gradient", "scheme.degree"},
+       "scheme.gradient",
+       "scheme.degree"},
       {{"scheme.preset=mls-sph-ale", "scheme.degree=0"}, "scheme.gradient", "scheme.degree"},
-      {{"scheme.preset=gizmo-mfv", "scheme.reconstruction=quadratic"}, "scheme.reconstruction",
+      {{"scheme.preset=gizmo-mfv", "scheme.reconstruction=quadratic"},
+       "scheme.reconstruction",
        "scheme.gradient"},
       {{"scheme.preset=mls-sph-ale", "scheme.reconstruction=quadratic"},
-       "scheme.reconstruction", "scheme.degree"},
+       "scheme.reconstruction",
+       "scheme.degree"},
   };
   for (const auto& c : bad) {
     std::string all;

@@ -27,20 +27,21 @@ void random_smooth_state(ParticleSet<2>& p, const IdealGas& gas, unsigned seed) 
     }
   auto f = [&](int v, Real x, Real y) {
     Real s = 0;
-    for (int m = 0; m < 3; ++m) s += a[v][m] * std::sin(2 * M_PI * ((m + 1) * x + (m % 2) * y) + ph[v][m]);
+    for (int m = 0; m < 3; ++m)
+      s += a[v][m] * std::sin(2 * M_PI * ((m + 1) * x + (m % 2) * y) + ph[v][m]);
     return s;
   };
   for (Index i = 0; i < p.size(); ++i) {
     const Real x = p.x(0, i), y = p.x(1, i);
-    const auto q = Model::primitive(1 + 0.2 * f(0, x, y), Vec<2>(0.5 * f(1, x, y), 0.5 * f(2, x, y)),
-                                    1 + 0.2 * f(3, x, y));
+    const auto q = Model::primitive(
+        1 + 0.2 * f(0, x, y), Vec<2>(0.5 * f(1, x, y), 0.5 * f(2, x, y)), 1 + 0.2 * f(3, x, y));
     p.U.col(i) = Model::to_conserved(q, gas);
   }
 }
 
 struct JacobianCheck {
-  Real worst_rel = 0;     // largest relative error among entries above the round-off floor
-  Index outside = 0;      // FD nonzeros outside the pattern
+  Real worst_rel = 0;  // largest relative error among entries above the round-off floor
+  Index outside = 0;   // FD nonzeros outside the pattern
   Index compared = 0;
   Index worst_row = -1, worst_col = -1;
   Real worst_fd = 0, worst_exact = 0;
@@ -153,9 +154,10 @@ TEST_CASE("exact Jacobian of rhs_implicit matches central differences, periodic 
         REQUIRE(op.has_implicit());
         const auto r = check_jacobian(op);
         INFO(to_string(vf) << " " << to_string(ff) << " sutherland " << suth << ": worst relative "
-                           << r.worst_rel << " over " << r.compared << ", outside " << r.outside << ", worst at (" << r.worst_row << ", " << r.worst_col
-                           << ") fd " << r.worst_fd << " exact " << r.worst_exact
-                           << ", worst absolute/scale " << r.worst_abs);
+                           << r.worst_rel << " over " << r.compared << ", outside " << r.outside
+                           << ", worst at (" << r.worst_row << ", " << r.worst_col << ") fd "
+                           << r.worst_fd << " exact " << r.worst_exact << ", worst absolute/scale "
+                           << r.worst_abs);
         CHECK(r.compared > 1000);
         CHECK(r.worst_abs < 1e-8);
         CHECK(r.worst_rel < 1e-6);
@@ -170,7 +172,7 @@ TEST_CASE("exact Jacobian with no-slip walls (moving, isothermal, adiabatic)", "
     std::array<BoundaryCondition<2>, 4> sides{};
     for (auto& b : sides) b.type = BoundaryType::no_slip_wall;
     sides[3].velocity = Vec<2>(1.0, 0.0);  // moving lid
-    sides[2].temperature = 1.2;           // isothermal bottom; the others adiabatic
+    sides[2].temperature = 1.2;            // isothermal bottom; the others adiabatic
     sides[0].temperature = 0.9;
     const Box<2> box = testing::unit_box<2>(false);
     const auto b = make_box_boundary(box, 1.0 / 9, p.h[0], sides);

@@ -75,9 +75,9 @@ JsonValue norms_json(const ErrorNorms& e) {
 }  // namespace
 
 template <int Dim>
-FlowErrors flow_errors(const ParticleSet<Dim>& p, const IdealGas& gas,
-                       const std::function<typename Euler<Dim>::Primitive(const Vec<Dim>&, Real)>& exact,
-                       Real t) {
+FlowErrors flow_errors(
+    const ParticleSet<Dim>& p, const IdealGas& gas,
+    const std::function<typename Euler<Dim>::Primitive(const Vec<Dim>&, Real)>& exact, Real t) {
   using Model = Euler<Dim>;
   FlowErrors e;
   Real vol = 0;
@@ -88,8 +88,8 @@ FlowErrors flow_errors(const ParticleSet<Dim>& p, const IdealGas& gas,
     const Real er = std::abs(q[0] - qe[0]);
     const Real eu = (q.template segment<Dim>(1) - qe.template segment<Dim>(1)).norm();
     const Real ep = std::abs(q[Dim + 1] - qe[Dim + 1]);
-    for (auto [norm, err] : {std::pair<ErrorNorms*, Real>{&e.density, er}, {&e.velocity, eu},
-                             {&e.pressure, ep}}) {
+    for (auto [norm, err] :
+         {std::pair<ErrorNorms*, Real>{&e.density, er}, {&e.velocity, eu}, {&e.pressure, ep}}) {
       norm->l1 += V * err;
       norm->l2 += V * err * err;
       norm->linf = std::max(norm->linf, err);
@@ -128,8 +128,8 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     boundary = make_box_boundary(fc.box, dx, cloud.h[0], fc.sides);
   }
 
-  out << ctx.name << ": " << cloud.size() << " particles, spacing " << dx << ", h "
-      << cloud.h[0] << ", " << boundary.size() << " boundary quadrature points\n"
+  out << ctx.name << ": " << cloud.size() << " particles, spacing " << dx << ", h " << cloud.h[0]
+      << ", " << boundary.size() << " boundary quadrature points\n"
       << scheme.to_toml();
   SemiDiscreteOperator<Dim> op(cloud, fc.box, boundary, scheme, fc.physics);
   JsonValue choice = JsonValue::object();
@@ -145,9 +145,10 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     if (op.has_implicit()) {
       op.set_diffusion_treatment(method == "imex" ? DiffusionTreatment::implicit
                                                   : DiffusionTreatment::explicit_);
-      out << "method: " << method << (asked == "auto" ? " (auto)" : "") << ": explicit limits dt_adv "
-          << dt_adv << ", dt_visc " << dt_visc << " (imex when dt_visc < " << imex_pays_below
-          << " dt_adv); jacobian nnz " << op.jacobian_pattern().nnz() << " ("
+      out << "method: " << method << (asked == "auto" ? " (auto)" : "")
+          << ": explicit limits dt_adv " << dt_adv << ", dt_visc " << dt_visc
+          << " (imex when dt_visc < " << imex_pays_below << " dt_adv); jacobian nnz "
+          << op.jacobian_pattern().nnz() << " ("
           << double(op.jacobian_pattern().nnz()) / double(op.size()) << " per row)\n";
       choice.set("dt_advective", dt_adv);
       choice.set("dt_viscous", dt_visc);
@@ -198,8 +199,9 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
           const FlowErrors e = flow_errors<Dim>(now, fc.physics.gas, fc.exact, t);
           history.push_back({t, e.density.l1, e.density.l2, e.velocity.l2, e.pressure.l2});
           char line[160];
-          std::snprintf(line, sizeof line, "t = %-10.4g density L2 %.4e  velocity L2 %.4e  pressure L2 %.4e\n",
-                        t, e.density.l2, e.velocity.l2, e.pressure.l2);
+          std::snprintf(line, sizeof line,
+                        "t = %-10.4g density L2 %.4e  velocity L2 %.4e  pressure L2 %.4e\n", t,
+                        e.density.l2, e.velocity.l2, e.pressure.l2);
           out << line;
         }
       }
@@ -226,7 +228,8 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   if (writer) {
     SnapshotData snap = snapshot_of(final_state, fc.physics.gas);
     if (fc.exact) {  // the exact solution beside the numerical one, for plots and checks
-      Field rho{"exact_density", {}, 1}, vel{"exact_velocity", {}, Dim}, pre{"exact_pressure", {}, 1};
+      Field rho{"exact_density", {}, 1}, vel{"exact_velocity", {}, Dim},
+          pre{"exact_pressure", {}, 1};
       for (Index i = 0; i < final_state.size(); ++i) {
         const auto qe = fc.exact(final_state.x.col(i), t);
         rho.data.push_back(qe[0]);
@@ -302,7 +305,8 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     std::snprintf(line, sizeof line, "%-10s %14s %14s %14s\n", "variable", "L1", "L2", "Linf");
     out << line;
     for (auto [name, n] : {std::pair<const char*, const ErrorNorms*>{"density", &e.density},
-                           {"velocity", &e.velocity}, {"pressure", &e.pressure}}) {
+                           {"velocity", &e.velocity},
+                           {"pressure", &e.pressure}}) {
       std::snprintf(line, sizeof line, "%-10s %14.6e %14.6e %14.6e\n", name, n->l1, n->l2, n->linf);
       out << line;
       numbers[std::string(name) + "_l1"] = n->l1;
@@ -318,17 +322,19 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     ctx.summary.set("errors", errs);
   }
   if (writer && !history.empty())
-    writer->write_series("errors", {"time", "density_l1", "density_l2", "velocity_l2", "pressure_l2"},
-                         history);
+    writer->write_series(
+        "errors", {"time", "density_l1", "density_l2", "velocity_l2", "pressure_l2"}, history);
   if (writer) {
-    writer->write_summary(numbers, {{"integrator", integ.describe()}, {"scheme", scheme.to_toml()}});
+    writer->write_summary(numbers,
+                          {{"integrator", integ.describe()}, {"scheme", scheme.to_toml()}});
     out << "wrote " << ctx.output_path("h5") << "\n";
   }
   return res;
 }
 
 template FlowErrors flow_errors<2>(const ParticleSet<2>&, const IdealGas&,
-                                   const std::function<Euler<2>::Primitive(const Vec<2>&, Real)>&, Real);
+                                   const std::function<Euler<2>::Primitive(const Vec<2>&, Real)>&,
+                                   Real);
 template FlowResult<2> run_flow_case<2>(DriverContext&, const FlowCase<2>&);
 
 }  // namespace mlsale

@@ -33,7 +33,7 @@ const char* to_string(Limiter l);
 template <int N, int Dim>
 using Gradients = Eigen::Matrix<Real, N, Dim>;  // row k = (∇q_k)ᵀ
 template <int N, int Dim>
-using Hessians = std::array<Mat<Dim>, N>;       // H_k = ∇∇q_k (symmetric)
+using Hessians = std::array<Mat<Dim>, N>;  // H_k = ∇∇q_k (symmetric)
 template <int N>
 using Values = Eigen::Matrix<Real, N, 1>;
 
@@ -56,9 +56,12 @@ template <int N, int Dim>
 inline Values<N> increment(Reconstruction order, const Gradients<N, Dim>& grad,
                            const Hessians<N, Dim>& hess, const Vec<Dim>& dx) {
   switch (order) {
-    case Reconstruction::first_order: return Values<N>::Zero();
-    case Reconstruction::linear: return linear_increment<N, Dim>(grad, dx);
-    case Reconstruction::quadratic: return quadratic_increment<N, Dim>(grad, hess, dx);
+    case Reconstruction::first_order:
+      return Values<N>::Zero();
+    case Reconstruction::linear:
+      return linear_increment<N, Dim>(grad, dx);
+    case Reconstruction::quadratic:
+      return quadratic_increment<N, Dim>(grad, hess, dx);
   }
   return Values<N>::Zero();
 }
@@ -100,8 +103,10 @@ inline Real venkatakrishnan_eps2(Real K, Real h) { return std::pow(K * h, 3); }
 inline Real limiter_factor(Limiter limiter, Real q_i, Real q_min, Real q_max, Real delta,
                            Real eps2 = 0.0) {
   switch (limiter) {
-    case Limiter::none: return 1.0;
-    case Limiter::barth_jespersen: return barth_jespersen_factor(q_i, q_min, q_max, delta);
+    case Limiter::none:
+      return 1.0;
+    case Limiter::barth_jespersen:
+      return barth_jespersen_factor(q_i, q_min, q_max, delta);
     case Limiter::venkatakrishnan:
       return venkatakrishnan_factor(q_i, q_min, q_max, delta, eps2);
   }
@@ -111,8 +116,7 @@ inline Real limiter_factor(Limiter limiter, Real q_i, Real q_min, Real q_max, Re
 // All N variables at once.
 template <int N>
 inline Values<N> limiter_factor(Limiter limiter, const Values<N>& q_i, const Values<N>& q_min,
-                                const Values<N>& q_max, const Values<N>& delta,
-                                Real eps2 = 0.0) {
+                                const Values<N>& q_max, const Values<N>& delta, Real eps2 = 0.0) {
   Values<N> phi;
   for (int k = 0; k < N; ++k)
     phi(k) = limiter_factor(limiter, q_i(k), q_min(k), q_max(k), delta(k), eps2);
@@ -126,8 +130,7 @@ inline Values<N> limiter_factor(Limiter limiter, const Values<N>& q_i, const Val
 // the pair then still gets an admissible, symmetric Riemann problem. Returns true on fallback
 // (the caller may count these). Hessians are read only for quadratic reconstruction.
 template <int Dim>
-inline bool reconstruct_pair(Reconstruction order,
-                             const typename Euler<Dim>::Primitive& q_i,
+inline bool reconstruct_pair(Reconstruction order, const typename Euler<Dim>::Primitive& q_i,
                              const Gradients<Euler<Dim>::nvar, Dim>& grad_i,
                              const Hessians<Euler<Dim>::nvar, Dim>& hess_i,
                              const typename Euler<Dim>::Primitive& phi_i, const Vec<Dim>& dx_i,

@@ -45,7 +45,8 @@ const Names<Limiter> limiter_names{{{Limiter::none, "none"},
                                     {Limiter::venkatakrishnan, "venkatakrishnan"}}};
 const Names<ViscousFlux> viscous_names{
     {{ViscousFlux::average, "average"}, {ViscousFlux::compact, "compact"}}};
-const Names<LowMachFix> low_mach_names{{{LowMachFix::none, "none"}, {LowMachFix::thornber, "thornber"}}};
+const Names<LowMachFix> low_mach_names{
+    {{LowMachFix::none, "none"}, {LowMachFix::thornber, "thornber"}}};
 const std::vector<std::string> gradient_names = {"mls", "shepard", "kernel", "renormalized_kernel"};
 const std::vector<std::string> kernel_names = {"wendland_c2", "wendland_c4", "quintic_spline",
                                                "gaussian"};
@@ -74,25 +75,30 @@ void SchemeSettings::validate() const {
   if (approx.degree < 0 || approx.degree > 3) fail("scheme.degree must be 0..3");
   if (approx.gradient != GradientStrategy::mls && approx.degree != 0)
     fail("scheme.gradient = " + to_string(approx.gradient) +
-         " has no polynomial basis: needs scheme.degree = 0 (got " +
-         std::to_string(approx.degree) + "; scheme.gradient = mls takes a degree)");
+         " has no polynomial basis: needs scheme.degree = 0 (got " + std::to_string(approx.degree) +
+         "; scheme.gradient = mls takes a degree)");
   if (reconstruction == Reconstruction::quadratic &&
       !(approx.gradient == GradientStrategy::mls && approx.degree >= 2))
     fail("scheme.reconstruction = quadratic needs scheme.gradient = mls with scheme.degree >= 2");
   if (area == AreaForm::collocation && transport != Transport::eulerian)
-    fail("scheme.area = collocation (FPM, Eq. 113) needs scheme.transport = eulerian: "
-         "collocation points do not move");
+    fail(
+        "scheme.area = collocation (FPM, Eq. 113) needs scheme.transport = eulerian: "
+        "collocation points do not move");
   if (area == AreaForm::collocation && flux != FluxForm::g_minus_fi)
-    fail("scheme.area = collocation (FPM, Eq. 113) needs scheme.flux = g_minus_fi: the "
-         "collocation form is the strong-form derivative 2 grad N_ji . (G_ij - F_i), not a "
-         "conservative pair sum");
+    fail(
+        "scheme.area = collocation (FPM, Eq. 113) needs scheme.flux = g_minus_fi: the "
+        "collocation form is the strong-form derivative 2 grad N_ji . (G_ij - F_i), not a "
+        "conservative pair sum");
   if (area == AreaForm::collocation && evolve_volume)
-    fail("scheme.area = collocation (FPM) needs scheme.evolve_volume = false: FPM carries no volumes");
+    fail(
+        "scheme.area = collocation (FPM) needs scheme.evolve_volume = false: FPM carries no "
+        "volumes");
   if (transport != Transport::eulerian && !evolve_volume)
     fail("scheme.transport = " + to_string(transport) +
          " needs scheme.evolve_volume = true: moving particles change volume (Eq. 20)");
   if (limiter != Limiter::none && reconstruction == Reconstruction::first_order)
-    fail("scheme.limiter = " + std::string(to_string(limiter)) + " has nothing to limit with scheme.reconstruction = first_order");
+    fail("scheme.limiter = " + std::string(to_string(limiter)) +
+         " has nothing to limit with scheme.reconstruction = first_order");
   if (shifting < 0) fail("scheme.shifting must be >= 0");
 }
 
@@ -165,7 +171,8 @@ SchemeSettings scheme_preset(const std::string& name) {
 void declare_scheme_parameters(Params& p) {
   const SchemeSettings d;
   p.declare_string("scheme.preset", d.preset,
-                   "named setting of the operator; fields below override it", scheme_preset_names());
+                   "named setting of the operator; fields below override it",
+                   scheme_preset_names());
   p.declare_string("scheme.kernel", to_string(d.approx.kernel), "smoothing kernel", kernel_names);
   p.declare_int("scheme.degree", d.approx.degree, "MLS polynomial degree", 0, 3);
   p.declare_string("scheme.gradient", to_string(d.approx.gradient),
@@ -209,8 +216,10 @@ SchemeSettings scheme_from_parameters(const Params& p) {
     // strategies, the default degree for MLS when the preset had none. An explicit degree stays
     // and validate() rejects a contradiction, naming both fields.
     if (!set("degree")) {
-      if (s.approx.gradient != GradientStrategy::mls) s.approx.degree = 0;
-      else if (s.approx.degree < 1) s.approx.degree = ApproxSettings{}.degree;
+      if (s.approx.gradient != GradientStrategy::mls)
+        s.approx.degree = 0;
+      else if (s.approx.degree < 1)
+        s.approx.degree = ApproxSettings{}.degree;
     }
   }
   if (set("h_over_dx")) s.h_over_dx = p.get_real("scheme.h_over_dx");

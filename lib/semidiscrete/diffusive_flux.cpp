@@ -42,21 +42,34 @@ struct Dual {
   Dual() = default;
   Dual(Real x) : v(x) {}  // NOLINT: constants promote implicitly
 };
-template <int N> Dual<N> operator+(Dual<N> a, const Dual<N>& b) { a.v += b.v; a.d += b.d; return a; }
-template <int N> Dual<N> operator-(Dual<N> a, const Dual<N>& b) { a.v -= b.v; a.d -= b.d; return a; }
-template <int N> Dual<N> operator*(const Dual<N>& a, const Dual<N>& b) {
+template <int N>
+Dual<N> operator+(Dual<N> a, const Dual<N>& b) {
+  a.v += b.v;
+  a.d += b.d;
+  return a;
+}
+template <int N>
+Dual<N> operator-(Dual<N> a, const Dual<N>& b) {
+  a.v -= b.v;
+  a.d -= b.d;
+  return a;
+}
+template <int N>
+Dual<N> operator*(const Dual<N>& a, const Dual<N>& b) {
   Dual<N> r;
   r.v = a.v * b.v;
   r.d = a.d * b.v + b.d * a.v;
   return r;
 }
-template <int N> Dual<N> operator/(const Dual<N>& a, const Dual<N>& b) {
+template <int N>
+Dual<N> operator/(const Dual<N>& a, const Dual<N>& b) {
   Dual<N> r;
   r.v = a.v / b.v;
   r.d = (a.d - r.v * b.d) / b.v;
   return r;
 }
-template <int N> Dual<N> sqrt(const Dual<N>& a) {
+template <int N>
+Dual<N> sqrt(const Dual<N>& a) {
   Dual<N> r;
   r.v = std::sqrt(a.v);
   r.d = a.d / (2 * r.v);
@@ -346,9 +359,9 @@ void SemiDiscreteOperator<Dim>::jacobian_implicit(Real, const Real* y, CsrMatrix
   constexpr int nw = Dim + 1;
   constexpr int nd = nw + nw * Dim;  // dual slots: w then grad w
   using D8 = Dual<nd>;
-  using Jac = Eigen::Matrix<Real, nvar * Dim, nd>;  // dD / d(w, G)
-  using Ew = Eigen::Matrix<Real, nvar, nw>;          // d(D.A) / dw
-  using FG = Eigen::Matrix<Real, nvar, nw * Dim>;    // d(D.A) / dG at (u Dim + b)
+  using Jac = Eigen::Matrix<Real, nvar * Dim, nd>;        // dD / d(w, G)
+  using Ew = Eigen::Matrix<Real, nvar, nw>;               // d(D.A) / dw
+  using FG = Eigen::Matrix<Real, nvar, nw * Dim>;         // d(D.A) / dG at (u Dim + b)
   const Real g1 = (phys_.gas.gamma - 1.0) / phys_.gas.R;  // 1 / c_v
 
   // dD/d(w, G) at given arguments, by dual numbers.
@@ -484,7 +497,8 @@ void SemiDiscreteOperator<Dim>::jacobian_implicit(Real, const Real* y, CsrMatrix
   auto add_block = [&](Index i, Index m, const Eigen::Matrix<Real, nvar, nw>& dw) {
     const Eigen::Matrix<Real, nvar, nvar> B = dw * dw_dy(m);
     const Index r0 = ring_offsets_[i], r1 = ring_offsets_[i + 1];
-    const Index s = std::lower_bound(ring_.begin() + r0, ring_.begin() + r1, m) - ring_.begin() - r0;
+    const Index s =
+        std::lower_bound(ring_.begin() + r0, ring_.begin() + r1, m) - ring_.begin() - r0;
     for (int v = 1; v < nvar; ++v) {
       Real* row = J.val.data() + J.row_ptr[i * nvar + v] + s * nvar;
       for (int u = 0; u < nvar; ++u) row[u] += B(v, u);
@@ -537,7 +551,8 @@ void SemiDiscreteOperator<Dim>::jacobian_implicit(Real, const Real* y, CsrMatrix
       if (minus_fi) {  // - w_N D_j . n: D_j reads w_j and grad w_j (one ring of j)
         Ew Ej;
         FG Fj;
-        contract(flux_jac(wv_.col(j).data(), wgrad_.col(j).data(), true), Vec<Dim>(-wN * n), Ej, Fj);
+        contract(flux_jac(wv_.col(j).data(), wgrad_.col(j).data(), true), Vec<Dim>(-wN * n), Ej,
+                 Fj);
         add_block(j, j, Ej);
         for (Index k = nl.begin(j); k < nl.end(j); ++k) {
           const Index m = nl.neighbor(k);

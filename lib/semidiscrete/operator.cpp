@@ -10,8 +10,7 @@ namespace mlsale {
 
 template <int Dim>
 SemiDiscreteOperator<Dim>::SemiDiscreteOperator(const ParticleSet<Dim>& initial,
-                                                const Box<Dim>& box,
-                                                const Boundary<Dim>& boundary,
+                                                const Box<Dim>& box, const Boundary<Dim>& boundary,
                                                 const SchemeSettings& scheme,
                                                 const FlowPhysics<Dim>& physics)
     : n_(initial.size()),
@@ -38,8 +37,9 @@ SemiDiscreteOperator<Dim>::SemiDiscreteOperator(const ParticleSet<Dim>& initial,
     // The Jacobian of the diffusive part is exact only for a fixed geometry: moving clouds would
     // need the derivatives of g_ij and A_ij with respect to the positions.
     if (moving_)
-      throw ConfigError("viscous flow (mu > 0) needs scheme.transport = \"eulerian\"; moving "
-                        "particles with the implicit diffusive part are not implemented");
+      throw ConfigError(
+          "viscous flow (mu > 0) needs scheme.transport = \"eulerian\"; moving "
+          "particles with the implicit diffusive part are not implemented");
     wv_.setZero(Dim + 1, n_);
     wgrad_.setZero((Dim + 1) * Dim, n_);
     self_coef_.setZero(Dim, n_);
@@ -96,7 +96,8 @@ void SemiDiscreteOperator<Dim>::sync_geometry(const Real* y) {
     for (int a = 0; a < Dim; ++a) x[a] = y[n_ * nvar + i * Dim + a];
     p_.x.col(i) = geom_.box().wrap(x);
     p_.volume[i] = y[n_ * (nvar + Dim) + i];
-    if (!(p_.volume[i] > 0)) fail_state(std::numeric_limits<Real>::quiet_NaN(), i, "non-positive volume");
+    if (!(p_.volume[i] > 0))
+      fail_state(std::numeric_limits<Real>::quiet_NaN(), i, "non-positive volume");
   }
   geom_.update(p_.x, p_.volume, p_.h);
   ++counters_.geometry_updates;
@@ -107,8 +108,9 @@ void SemiDiscreteOperator<Dim>::sync_geometry(const Real* y) {
     // The Jacobian of the diffusive part is exact only for a fixed geometry: moving clouds would
     // need the derivatives of g_ij and A_ij with respect to the positions.
     if (moving_)
-      throw ConfigError("viscous flow (mu > 0) needs scheme.transport = \"eulerian\"; moving "
-                        "particles with the implicit diffusive part are not implemented");
+      throw ConfigError(
+          "viscous flow (mu > 0) needs scheme.transport = \"eulerian\"; moving "
+          "particles with the implicit diffusive part are not implemented");
     wv_.setZero(Dim + 1, n_);
     wgrad_.setZero((Dim + 1) * Dim, n_);
     self_coef_.setZero(Dim, n_);
@@ -186,7 +188,8 @@ void SemiDiscreteOperator<Dim>::prepare_states(Real t, const Real* y) {
       if (j == i) continue;
       const Vec<Dim> half = 0.5 * box.displacement(p_.x.col(i), p_.x.col(j));
       Values delta = Values::Zero();
-      for (int a = 0; a < Dim; ++a) delta += grad_.col(i).template segment<nvar>(nvar * a) * half[a];
+      for (int a = 0; a < Dim; ++a)
+        delta += grad_.col(i).template segment<nvar>(nvar * a) * half[a];
       phi = phi.cwiseMin(limiter_factor<nvar>(scheme_.limiter, qi, qmin, qmax, delta, eps2));
     }
     phi_.col(i) = phi;
@@ -215,7 +218,8 @@ void SemiDiscreteOperator<Dim>::transport_velocity() {
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       const Index j = nl.neighbor(k);
       if (j == i) continue;
-      gradC += p_.volume[j] * kernel_gradient<Dim>(W, box.displacement(p_.x.col(i), p_.x.col(j)), p_.h[i]);
+      gradC += p_.volume[j] *
+               kernel_gradient<Dim>(W, box.displacement(p_.x.col(i), p_.x.col(j)), p_.h[i]);
     }
     const Real c = phys_.gas.sound_speed(prim_(0, i), prim_(nvar - 1, i));
     w_.col(i) -= scheme_.shifting * c * p_.h[i] * gradC;

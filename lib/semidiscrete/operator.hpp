@@ -12,10 +12,10 @@
 // With w = 0 positions and volumes leave the state and the geometry is built once.
 #include <string>
 
+#include "particles/particle_set.hpp"
 #include "physics/euler.hpp"
 #include "riemann/riemann.hpp"
 #include "semidiscrete/geometry.hpp"
-#include "particles/particle_set.hpp"
 #include "time/ode_system.hpp"
 
 namespace mlsale {
@@ -142,15 +142,15 @@ class SemiDiscreteOperator : public OdeSystem {
   CsrMatrix pattern_;
   std::vector<Index> ring_offsets_, ring_;  // two-ring (plus wall couplings) of each particle
   Eigen::Matrix<Real, Dim, Eigen::Dynamic> self_coef_;  // -sum_{j != i} g_ij: weight of phi_i
-  Eigen::Matrix<Real, Dim + 1, Eigen::Dynamic> wv_;      // (u, T) per particle
+  Eigen::Matrix<Real, Dim + 1, Eigen::Dynamic> wv_;     // (u, T) per particle
   Eigen::Matrix<Real, (Dim + 1) * Dim, Eigen::Dynamic> wgrad_;  // d w_v / d x_a at (v Dim + a)
 
   // work arrays, sized once
   Eigen::Matrix<Real, nvar, Eigen::Dynamic> prim_;
-  Eigen::Matrix<Real, nvar * Dim, Eigen::Dynamic> grad_;     // d q_v / d x_a at (v + nvar a)
-  Eigen::Matrix<Real, nvar * Dim * (Dim + 1) / 2, Eigen::Dynamic> hess_;
-  Eigen::Matrix<Real, nvar, Eigen::Dynamic> phi_;             // limiter factors
-  Positions w_;                                               // transport velocities
+  Eigen::Matrix<Real, nvar * Dim, Eigen::Dynamic> grad_;  // d q_v / d x_a at (v + nvar a)
+  Eigen::Matrix<Real, nvar * Dim*(Dim + 1) / 2, Eigen::Dynamic> hess_;
+  Eigen::Matrix<Real, nvar, Eigen::Dynamic> phi_;  // limiter factors
+  Positions w_;                                    // transport velocities
 };
 
 }  // namespace mlsale
