@@ -29,7 +29,9 @@ int main(int argc, char** argv) {
     IsentropicVortex vortex;
     vortex.beta = p.get_real("beta");
     const Box<2> box = fc.box;
-    fc.initial = [vortex, box](const Vec<2>& x) { return vortex.primitive(x, 0.0, box.lo, box.hi); };
+    fc.initial = [vortex, box](const Vec<2>& x) {
+      return vortex.primitive(x, 0.0, box.lo, box.hi);
+    };
     fc.exact = [vortex, box](const Vec<2>& x, Real t) {
       return vortex.primitive(x, t, box.lo, box.hi);
     };

@@ -50,8 +50,7 @@ TEST_CASE("exact Riemann solver: other Toro Table 4.3 tests", "[analysis][exact_
 TEST_CASE("exact Riemann solver: invalid data", "[analysis][exact_riemann]") {
   CHECK_THROWS_AS(ExactRiemann(prim(-1.0, 0.0, 1.0), prim(1.0, 0.0, 1.0), 1.4), ConfigError);
   CHECK_THROWS_AS(ExactRiemann(prim(1.0, 0.0, 1.0), prim(1.0, 0.0, 1.0), 1.0), ConfigError);
-  CHECK_THROWS_AS(ExactRiemann(prim(1.0, -10.0, 0.1), prim(1.0, 10.0, 0.1), 1.4),
-                  NumericalError);
+  CHECK_THROWS_AS(ExactRiemann(prim(1.0, -10.0, 0.1), prim(1.0, 10.0, 0.1), 1.4), NumericalError);
 }
 
 TEST_CASE("Roe with Harten-Hyman fix breaks up an expansion shock", "[riemann][exact_riemann]") {
@@ -94,8 +93,8 @@ TEST_CASE("HLLC on moving rays against the exact solution", "[riemann][exact_rie
   auto godunov = [&](Real xi) {
     return Eq::State(Eq::ale_flux(Eq::to_conserved(exact.sample(xi), gas), n, Vec<1>(xi), gas));
   };
-  for (auto e : {WaveSpeedEstimate::davis, WaveSpeedEstimate::einfeldt,
-                 WaveSpeedEstimate::pressure}) {
+  for (auto e :
+       {WaveSpeedEstimate::davis, WaveSpeedEstimate::einfeldt, WaveSpeedEstimate::pressure}) {
     INFO(to_string(e));
     // Rays outside the whole fan: HLLC returns F_w of the undisturbed state exactly.
     for (Real xi : {-3.0, 3.0}) {
@@ -109,8 +108,8 @@ TEST_CASE("HLLC on moving rays against the exact solution", "[riemann][exact_rie
   // Toro's pressure-based speeds put S_R at the true shock speed (p* from the two-shock
   // approximation is within 1 % here), so a ray just ahead of the shock sees U_R.
   const Real S_shock =
-      std::sqrt(g * 0.1 / 0.125) * std::sqrt((g + 1.0) / (2.0 * g) * exact.p_star() / 0.1 +
-                                             (g - 1.0) / (2.0 * g));
+      std::sqrt(g * 0.1 / 0.125) *
+      std::sqrt((g + 1.0) / (2.0 * g) * exact.p_star() / 0.1 + (g - 1.0) / (2.0 * g));
   CHECK(S_shock == Approx(1.75216).epsilon(1e-4));
   const Real xi = 1.02 * S_shock;
   const Eq::State G = godunov(xi);
@@ -140,8 +139,7 @@ TEST_CASE("isentropic vortex exact solution", "[analysis][vortex]") {
   // Translation: the field at t is the initial field shifted by u_∞ t.
   const Vec<2> x(3.3, 7.1);
   const Real t = 2.5;
-  CHECK((v.primitive(x + v.velocity * t, t, lo, hi) - v.primitive(x, 0.0, lo, hi)).norm() <
-        1e-13);
+  CHECK((v.primitive(x + v.velocity * t, t, lo, hi) - v.primitive(x, 0.0, lo, hi)).norm() < 1e-13);
   // Periodic in space, and after one period T = 10 the solution returns to the initial one.
   CHECK((v.primitive(x + Vec<2>(10.0, -10.0), t, lo, hi) - v.primitive(x, t, lo, hi)).norm() <
         1e-13);
@@ -151,8 +149,8 @@ TEST_CASE("isentropic vortex exact solution", "[analysis][vortex]") {
   const auto qc = v.primitive(Vec<2>(2.0, 2.0), 7.0, lo, hi);
   CHECK(qc(0) == Approx(q0(0)).epsilon(1e-13));
   // Nearest image: a point across the boundary from the centre sees it at distance 0.5.
-  const auto qa = v.primitive(Vec<2>(9.8, 2.0), 7.0, lo, hi);   // 2.2 to the left via the wrap
-  const auto qb = v.primitive(Vec<2>(4.2, 2.0), 7.0, lo, hi);   // 2.2 to the right
+  const auto qa = v.primitive(Vec<2>(9.8, 2.0), 7.0, lo, hi);  // 2.2 to the left via the wrap
+  const auto qb = v.primitive(Vec<2>(4.2, 2.0), 7.0, lo, hi);  // 2.2 to the right
   CHECK(qa(0) == Approx(qb(0)).epsilon(1e-13));
   CHECK(qa(2) - 1.0 == Approx(-(qb(2) - 1.0)).epsilon(1e-12));
 }

@@ -243,10 +243,10 @@ TEST_CASE("imex: adaptive steps meet the tolerance and beat explicit on a stiff 
   IntegratorStats expl_stats;
   Real expl_err = heat_error(expl_sys, e, T, &expl_stats);
   CHECK(expl_err < 1e-5);
-  INFO("stiff heat N=100 nu=1 T=0.1: imex steps " << imex_stats.steps << " (setups "
-       << imex_stats.linear_setups << ", jac " << imex_stats.jac_evals << ", newton "
-       << imex_stats.newton_iters << "), explicit steps " << expl_stats.steps
-       << " (f evals " << expl_stats.rhs_explicit_evals << ")");
+  INFO("stiff heat N=100 nu=1 T=0.1: imex steps "
+       << imex_stats.steps << " (setups " << imex_stats.linear_setups << ", jac "
+       << imex_stats.jac_evals << ", newton " << imex_stats.newton_iters << "), explicit steps "
+       << expl_stats.steps << " (f evals " << expl_stats.rhs_explicit_evals << ")");
   CHECK(imex_stats.steps * 10 < expl_stats.steps);
   CHECK(expl_stats.rhs_implicit_evals == expl_stats.rhs_explicit_evals);
   CHECK(expl_stats.max_dt <= expl_sys.explicit_stable_dt(0, nullptr) * (1 + 1e-12));
@@ -361,7 +361,7 @@ TEST_CASE("imex: a pattern change mid-run re-analyses KLU and still integrates c
     CHECK(nnz_before == 3 * 100);
     CHECK(st.jacobian_nnz == sys.nnz());
     CHECK(st.analysed_nnz == sys.nnz());  // KLU re-analysed the new pattern
-    CHECK(st.jac_evals >= 2);  // the reset forces a fresh Jacobian on the new pattern
+    CHECK(st.jac_evals >= 2);             // the reset forces a fresh Jacobian on the new pattern
     CHECK(max_error(integ.state(), sys.exact(T)) < 1e-5);
   }
 }
@@ -459,8 +459,7 @@ class ResettingDecay : public ScalarDecay {
 
 }  // namespace
 
-TEST_CASE("after_step and check_state run after every step; resets keep accuracy",
-          "[integrator]") {
+TEST_CASE("after_step and check_state run after every step; resets keep accuracy", "[integrator]") {
   ResettingDecay sys;
   IntegratorSettings s;
   s.rtol = 1e-8;

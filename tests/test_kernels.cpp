@@ -50,13 +50,17 @@ TEST_CASE("kernel normalisation matches the published constants", "[kernel]") {
   const double pi = 3.14159265358979323846;
   // Wendland C2 in 2D: 7/(4 pi h^2) (Dehnen & Aly 2012, support 2h); quintic spline in 2D:
   // 7/(478 pi h^2) (Morris 1996); C2 in 3D: 21/(16 pi h^3).
-  CHECK(Kernel(KernelType::wendland_c2, 2).normalisation() == Approx(7.0 / (4 * pi)).epsilon(1e-13));
-  CHECK(Kernel(KernelType::wendland_c2, 3).normalisation() == Approx(21.0 / (16 * pi)).epsilon(1e-13));
+  CHECK(Kernel(KernelType::wendland_c2, 2).normalisation() ==
+        Approx(7.0 / (4 * pi)).epsilon(1e-13));
+  CHECK(Kernel(KernelType::wendland_c2, 3).normalisation() ==
+        Approx(21.0 / (16 * pi)).epsilon(1e-13));
   CHECK(Kernel(KernelType::quintic_spline, 2).normalisation() ==
         Approx(7.0 / (478 * pi)).epsilon(1e-13));
   CHECK(Kernel(KernelType::quintic_spline, 1).normalisation() == Approx(1.0 / 120).epsilon(1e-13));
-  // C4 2D: Dehnen & Aly's 9/(pi H^2) for (1-s)^6 (1 + 6s + 35/3 s^2); our shape is 3x that polynomial
-  CHECK(Kernel(KernelType::wendland_c4, 2).normalisation() == Approx(3.0 / (4 * pi)).epsilon(1e-13));
+  // C4 2D: Dehnen & Aly's 9/(pi H^2) for (1-s)^6 (1 + 6s + 35/3 s^2); our shape is 3x that
+  // polynomial
+  CHECK(Kernel(KernelType::wendland_c4, 2).normalisation() ==
+        Approx(3.0 / (4 * pi)).epsilon(1e-13));
 }
 
 TEST_CASE("kernel derivative matches central finite differences", "[kernel]") {

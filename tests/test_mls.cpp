@@ -32,7 +32,9 @@ Real poly(int p, const Vec<2>& x) {
   Real v = 0.7;
   if (p >= 1) v += 1.3 * x[0] - 0.4 * x[1];
   if (p >= 2) v += 0.9 * x[0] * x[0] - 1.1 * x[0] * x[1] + 0.5 * x[1] * x[1];
-  if (p >= 3) v += 0.6 * x[0] * x[0] * x[0] - 0.8 * x[0] * x[0] * x[1] + 0.3 * x[0] * x[1] * x[1] - 1.2 * x[1] * x[1] * x[1];
+  if (p >= 3)
+    v += 0.6 * x[0] * x[0] * x[0] - 0.8 * x[0] * x[0] * x[1] + 0.3 * x[0] * x[1] * x[1] -
+         1.2 * x[1] * x[1] * x[1];
   return v;
 }
 Vec<2> poly_grad(int p, const Vec<2>& x) {
@@ -76,7 +78,8 @@ TEST_CASE("partition of unity and nullity on lattices, jittered clouds and trunc
 TEST_CASE("MLS reproduces polynomials up to its degree, values and gradients", "[mls]") {
   for (int degree : {1, 2, 3})
     for (Real jitter : {0.0, 0.25, 0.45})
-      for (bool periodic : {false}) {  // polynomials are not periodic: bounded box, truncated supports
+      for (bool periodic :
+           {false}) {  // polynomials are not periodic: bounded box, truncated supports
         ApproxSettings s;
         s.degree = degree;
         auto c = make(14, jitter, periodic, s, h_over_dx_for(degree));
@@ -161,8 +164,10 @@ TEST_CASE("renormalised kernel gradient is exact for linear fields; plain kernel
       eg = std::max(eg, (grad - poly_grad(1, c.p.x.col(i))).norm());
     }
     INFO(to_string(g) << " max gradient error " << eg);
-    if (g == GradientStrategy::renormalized_kernel) CHECK(eg < 1e-10);
-    else CHECK(eg > 1e-2);
+    if (g == GradientStrategy::renormalized_kernel)
+      CHECK(eg < 1e-10);
+    else
+      CHECK(eg > 1e-2);
   }
 }
 

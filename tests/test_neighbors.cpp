@@ -2,8 +2,8 @@
 #include <random>
 #include <set>
 
-#include "neighbors/neighbor_list.hpp"
 #include "core/errors.hpp"
+#include "neighbors/neighbor_list.hpp"
 
 using namespace mlsale;
 

@@ -144,8 +144,10 @@ TEST_CASE("boundary areas close the particle areas next to walls on lattices", "
       CHECK(worst < 0.5 * without_b);  // the boundary term closes most of the wall defect
       defect.push_back(worst);
     }
-    if (jitter == 0.0) CHECK(defect[2] < 0.1);
-    else CHECK(defect[2] > 0.1);  // nodal quadrature on jittered clouds: O(dx), does not vanish
+    if (jitter == 0.0)
+      CHECK(defect[2] < 0.1);
+    else
+      CHECK(defect[2] > 0.1);  // nodal quadrature on jittered clouds: O(dx), does not vanish
   }
 }
 

@@ -52,8 +52,8 @@ template <int Dim>
 Real flux_scale(const typename Euler<Dim>::State& U, const Vec<Dim>& n, const Vec<Dim>& w,
                 const IdealGas& gas) {
   const Real a = std::abs(w.dot(n)) + Euler<Dim>::max_wave_speed(U, n, w, gas);
-  return std::max({1.0, Euler<Dim>::flux(U, n, gas).cwiseAbs().maxCoeff(),
-                   a * U.cwiseAbs().maxCoeff()});
+  return std::max(
+      {1.0, Euler<Dim>::flux(U, n, gas).cwiseAbs().maxCoeff(), a * U.cwiseAbs().maxCoeff()});
 }
 
 // Entropy variables V = ∂η/∂U of η = −ρ s/(γ−1), s = ln(p/ρ^γ).
@@ -79,8 +79,8 @@ TEST_CASE("solver names", "[riemann]") {
   CHECK_THROWS_AS(riemann_solver_from_string("HLLE"), ConfigError);
   CHECK_THROWS_WITH(riemann_solver_from_string("godunov"),
                     Catch::Contains("central, rusanov, hllc, roe") && Catch::Contains("godunov"));
-  for (auto e : {WaveSpeedEstimate::davis, WaveSpeedEstimate::einfeldt,
-                 WaveSpeedEstimate::pressure})
+  for (auto e :
+       {WaveSpeedEstimate::davis, WaveSpeedEstimate::einfeldt, WaveSpeedEstimate::pressure})
     CHECK(wave_speed_estimate_from_string(to_string(e)) == e);
   CHECK_THROWS_AS(wave_speed_estimate_from_string("toro"), ConfigError);
 }
@@ -160,9 +160,8 @@ TEMPLATE_TEST_CASE("Galilean invariance of the moving-interface flux", "[riemann
       const Vec<Dim> s = (t % 2 == 0) ? Vec<Dim>(-w) : rs.vector<Dim>(-3.0, 3.0);
       const auto g = G<Dim>(v, UL, UR, n, w, gas);
       const auto gs = G<Dim>(v, boost<Dim>(UL, s), boost<Dim>(UR, s), n, Vec<Dim>(w + s), gas);
-      const Real scale =
-          std::max(flux_scale<Dim>(boost<Dim>(UL, s), n, Vec<Dim>(w + s), gas),
-                   flux_scale<Dim>(boost<Dim>(UR, s), n, Vec<Dim>(w + s), gas));
+      const Real scale = std::max(flux_scale<Dim>(boost<Dim>(UL, s), n, Vec<Dim>(w + s), gas),
+                                  flux_scale<Dim>(boost<Dim>(UR, s), n, Vec<Dim>(w + s), gas));
       worst = std::max(worst, (gs - boost<Dim>(g, s)).cwiseAbs().maxCoeff() / scale);
     }
     CHECK(worst <= 1e-12);
@@ -297,10 +296,10 @@ TEST_CASE("Roe entropy fix acts only at transonic rarefactions", "[riemann]") {
   // the fix changes the flux (test_exact_riemann checks it moves toward the Godunov flux).
   const auto UL = Eq::to_conserved(Eq::primitive(1.0, Vec<1>(0.9), 1.0), gas);
   const auto UR = Eq::to_conserved(Eq::primitive(0.3, Vec<1>(1.5), std::pow(0.3, 1.4)), gas);
-  CHECK((Roe::flux<1>(UL, UR, n, w0, gas, true) - Roe::flux<1>(UL, UR, n, w0, gas, false))
-            .norm() > 1e-2);
+  CHECK((Roe::flux<1>(UL, UR, n, w0, gas, true) - Roe::flux<1>(UL, UR, n, w0, gas, false)).norm() >
+        1e-2);
   // Relative to an interface far to the left of the fan every wave is supersonic: no fix.
   const Vec<1> wl(-5.0);
-  CHECK((Roe::flux<1>(UL, UR, n, wl, gas, true) - Roe::flux<1>(UL, UR, n, wl, gas, false))
-            .norm() < 1e-14);
+  CHECK((Roe::flux<1>(UL, UR, n, wl, gas, true) - Roe::flux<1>(UL, UR, n, wl, gas, false)).norm() <
+        1e-14);
 }

@@ -53,12 +53,15 @@ void ConvergenceTable::print(std::ostream& os) const {
       std::snprintf(buf, sizeof buf, "%-10s", k.c_str());
       line += buf;
     }
-    std::snprintf(buf, sizeof buf, "%10ld %11.4e", static_cast<long>(rows_[r].particles), rows_[r].h);
+    std::snprintf(buf, sizeof buf, "%10ld %11.4e", static_cast<long>(rows_[r].particles),
+                  rows_[r].h);
     line += buf;
     for (std::size_t c = 0; c < error_cols_.size(); ++c) {
       const Real o = order(r, c);
-      if (std::isnan(o)) std::snprintf(buf, sizeof buf, " %14.4e %6s", rows_[r].errors[c], "-");
-      else std::snprintf(buf, sizeof buf, " %14.4e %6.2f", rows_[r].errors[c], o);
+      if (std::isnan(o))
+        std::snprintf(buf, sizeof buf, " %14.4e %6s", rows_[r].errors[c], "-");
+      else
+        std::snprintf(buf, sizeof buf, " %14.4e %6.2f", rows_[r].errors[c], o);
       line += buf;
     }
     os << line << "\n";

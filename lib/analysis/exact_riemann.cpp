@@ -9,13 +9,18 @@
 namespace mlsale {
 
 ExactRiemann::ExactRiemann(const Primitive& left, const Primitive& right, Real gamma)
-    : rhoL_(left(0)), uL_(left(1)), pL_(left(2)), rhoR_(right(0)), uR_(right(1)),
-      pR_(right(2)), g_(gamma) {
+    : rhoL_(left(0)),
+      uL_(left(1)),
+      pL_(left(2)),
+      rhoR_(right(0)),
+      uR_(right(1)),
+      pR_(right(2)),
+      g_(gamma) {
   if (!(g_ > 1.0)) throw ConfigError("ExactRiemann: gamma must be > 1");
   if (!(rhoL_ > 0 && pL_ > 0 && rhoR_ > 0 && pR_ > 0)) {
     std::ostringstream os;
-    os << "ExactRiemann: density and pressure must be positive, got left (" << rhoL_ << ", "
-       << pL_ << "), right (" << rhoR_ << ", " << pR_ << ")";
+    os << "ExactRiemann: density and pressure must be positive, got left (" << rhoL_ << ", " << pL_
+       << "), right (" << rhoR_ << ", " << pR_ << ")";
     throw ConfigError(os.str());
   }
   cL_ = std::sqrt(g_ * pL_ / rhoL_);
@@ -29,9 +34,9 @@ ExactRiemann::ExactRiemann(const Primitive& left, const Primitive& right, Real g
   // rarefactions. f is increasing and concave in p, so from a guess below p* (the TRRS value is
   // below it when shocks are present) Newton converges monotonically from below.
   const Real z = (g_ - 1.0) / (2.0 * g_);
-  const Real p_trrs = std::pow((cL_ + cR_ - 0.5 * (g_ - 1.0) * du) /
-                                   (cL_ / std::pow(pL_, z) + cR_ / std::pow(pR_, z)),
-                               1.0 / z);
+  const Real p_trrs = std::pow(
+      (cL_ + cR_ - 0.5 * (g_ - 1.0) * du) / (cL_ / std::pow(pL_, z) + cR_ / std::pow(pR_, z)),
+      1.0 / z);
   Real p = std::max(p_trrs, 1e-10 * std::min(pL_, pR_));
 
   // Newton iteration on f(p) = f_L + f_R + Δu (Toro §4.3.2), relative change below 1e-13.
@@ -57,8 +62,7 @@ ExactRiemann::ExactRiemann(const Primitive& left, const Primitive& right, Real g
   rho_star_right_ = star_density(rhoR_, pR_);
 }
 
-void ExactRiemann::pressure_function(Real p, Real rho, Real pk, Real ck, Real& f,
-                                     Real& df) const {
+void ExactRiemann::pressure_function(Real p, Real rho, Real pk, Real ck, Real& f, Real& df) const {
   if (p > pk) {  // shock (Toro §4.2.1)
     const Real A = 2.0 / ((g_ + 1.0) * rho), B = (g_ - 1.0) / (g_ + 1.0) * pk;
     const Real s = std::sqrt(A / (p + B));
@@ -83,12 +87,14 @@ Real ExactRiemann::star_density(Real rho, Real pk) const {
 ExactRiemann::Primitive ExactRiemann::sample(Real xi) const {
   const Real g = g_;
   Primitive q;
-  if (xi <= u_star_) {  // left of the contact
+  if (xi <= u_star_) {    // left of the contact
     if (p_star_ > pL_) {  // left shock, Toro §4.5
-      const Real SL = uL_ - cL_ * std::sqrt((g + 1.0) / (2.0 * g) * p_star_ / pL_ +
-                                            (g - 1.0) / (2.0 * g));
-      if (xi <= SL) q << rhoL_, uL_, pL_;
-      else q << rho_star_left_, u_star_, p_star_;
+      const Real SL =
+          uL_ - cL_ * std::sqrt((g + 1.0) / (2.0 * g) * p_star_ / pL_ + (g - 1.0) / (2.0 * g));
+      if (xi <= SL)
+        q << rhoL_, uL_, pL_;
+      else
+        q << rho_star_left_, u_star_, p_star_;
     } else {  // left rarefaction, Toro §4.5
       const Real head = uL_ - cL_;
       const Real c_star = cL_ * std::pow(p_star_ / pL_, (g - 1.0) / (2.0 * g));
@@ -104,12 +110,14 @@ ExactRiemann::Primitive ExactRiemann::sample(Real xi) const {
         q << rho, u, pL_ * std::pow(c / cL_, 2.0 * g / (g - 1.0));
       }
     }
-  } else {  // right of the contact
+  } else {                // right of the contact
     if (p_star_ > pR_) {  // right shock, Toro §4.5
-      const Real SR = uR_ + cR_ * std::sqrt((g + 1.0) / (2.0 * g) * p_star_ / pR_ +
-                                            (g - 1.0) / (2.0 * g));
-      if (xi >= SR) q << rhoR_, uR_, pR_;
-      else q << rho_star_right_, u_star_, p_star_;
+      const Real SR =
+          uR_ + cR_ * std::sqrt((g + 1.0) / (2.0 * g) * p_star_ / pR_ + (g - 1.0) / (2.0 * g));
+      if (xi >= SR)
+        q << rhoR_, uR_, pR_;
+      else
+        q << rho_star_right_, u_star_, p_star_;
     } else {  // right rarefaction, Toro §4.5
       const Real head = uR_ + cR_;
       const Real c_star = cR_ * std::pow(p_star_ / pR_, (g - 1.0) / (2.0 * g));

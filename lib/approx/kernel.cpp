@@ -56,10 +56,14 @@ KernelType kernel_type_from_string(const std::string& name) {
 
 std::string to_string(KernelType t) {
   switch (t) {
-    case KernelType::wendland_c2: return "wendland_c2";
-    case KernelType::wendland_c4: return "wendland_c4";
-    case KernelType::quintic_spline: return "quintic_spline";
-    case KernelType::gaussian: return "gaussian";
+    case KernelType::wendland_c2:
+      return "wendland_c2";
+    case KernelType::wendland_c4:
+      return "wendland_c4";
+    case KernelType::quintic_spline:
+      return "quintic_spline";
+    case KernelType::gaussian:
+      return "gaussian";
   }
   return "?";
 }
@@ -68,9 +72,13 @@ Kernel::Kernel(KernelType type, int dim) : type_(type), dim_(dim), norm_(1) {
   if (dim < 1 || dim > 3) throw ConfigError("kernel dimension must be 1, 2 or 3");
   switch (type) {
     case KernelType::wendland_c2:
-    case KernelType::wendland_c4: kappa_ = 2; break;
+    case KernelType::wendland_c4:
+      kappa_ = 2;
+      break;
     case KernelType::quintic_spline:
-    case KernelType::gaussian: kappa_ = 3; break;
+    case KernelType::gaussian:
+      kappa_ = 3;
+      break;
   }
   // norm = 1 / (S_d ∫_0^kappa shape(q) q^(d-1) dq), integrated piecewise between the shape's
   // breakpoints (unit spacing) with Gauss–Legendre, exact for the polynomial kernels.
@@ -128,16 +136,20 @@ Real Kernel::dshape(Real q) const {
       if (q >= 2) return 0;
       const Real s = q / 2, t = 1 - s;
       // d/dq = (1/2) d/ds
-      if (dim_ == 1) d = 0.5 * (-3 * t * t * (3 * s + 1) + 3 * t * t * t);
-      else d = 0.5 * (-20 * s * t * t * t);
+      if (dim_ == 1)
+        d = 0.5 * (-3 * t * t * (3 * s + 1) + 3 * t * t * t);
+      else
+        d = 0.5 * (-20 * s * t * t * t);
       break;
     }
     case KernelType::wendland_c4: {
       if (q >= 2) return 0;
       const Real s = q / 2, t = 1 - s;
       const Real t2 = t * t, t4 = t2 * t2;
-      if (dim_ == 1) d = 0.5 * (-5 * t4 * (8 * s * s + 5 * s + 1) + t4 * t * (16 * s + 5));
-      else d = 0.5 * (-6 * t4 * t * (35 * s * s + 18 * s + 3) + t4 * t2 * (70 * s + 18));
+      if (dim_ == 1)
+        d = 0.5 * (-5 * t4 * (8 * s * s + 5 * s + 1) + t4 * t * (16 * s + 5));
+      else
+        d = 0.5 * (-6 * t4 * t * (35 * s * s + 18 * s + 3) + t4 * t2 * (70 * s + 18));
       break;
     }
     case KernelType::quintic_spline: {

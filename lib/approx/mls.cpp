@@ -167,10 +167,14 @@ GradientStrategy gradient_strategy_from_string(const std::string& name) {
 
 std::string to_string(GradientStrategy g) {
   switch (g) {
-    case GradientStrategy::mls: return "mls";
-    case GradientStrategy::shepard: return "shepard";
-    case GradientStrategy::kernel: return "kernel";
-    case GradientStrategy::renormalized_kernel: return "renormalized_kernel";
+    case GradientStrategy::mls:
+      return "mls";
+    case GradientStrategy::shepard:
+      return "shepard";
+    case GradientStrategy::kernel:
+      return "kernel";
+    case GradientStrategy::renormalized_kernel:
+      return "renormalized_kernel";
   }
   return "?";
 }
@@ -178,8 +182,8 @@ std::string to_string(GradientStrategy g) {
 template <int Dim>
 void compute_shape_functions(const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x,
                              const Eigen::VectorXd& volume, const Eigen::VectorXd& h,
-                             const NeighborList<Dim>& nl, const Kernel& W,
-                             const ApproxSettings& s, ShapeFunctions<Dim>& out) {
+                             const NeighborList<Dim>& nl, const Kernel& W, const ApproxSettings& s,
+                             ShapeFunctions<Dim>& out) {
   const Index n = x.cols();
   const Index np = nl.pairs();
   const bool kernel_grad =
@@ -190,12 +194,15 @@ void compute_shape_functions(const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x,
     throw ConfigError("gradient strategy 'mls' needs degree >= 1 (degree 0 is 'shepard')");
   const bool want_hess = s.hessian && degree >= 2;
   if (s.hessian && !want_hess)
-    throw ConfigError("second derivatives (quadratic reconstruction) need gradient = mls with degree >= 2");
+    throw ConfigError(
+        "second derivatives (quadratic reconstruction) need gradient = mls with degree >= 2");
   const Monomials<Dim> mono(degree);
   out.value.resize(np);
   out.grad.resize(Dim, np);
-  if (want_hess) out.hess.resize(ShapeFunctions<Dim>::nhess, np);
-  else out.hess.resize(ShapeFunctions<Dim>::nhess, 0);
+  if (want_hess)
+    out.hess.resize(ShapeFunctions<Dim>::nhess, np);
+  else
+    out.hess.resize(ShapeFunctions<Dim>::nhess, 0);
   const Box<Dim>& box = nl.box();
 
   std::string error;
@@ -263,9 +270,9 @@ void compute_shape_functions(const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x,
 }
 
 template <int Dim>
-void mls_at_point(const Vec<Dim>& point, Real h,
-                  const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x, const NeighborList<Dim>& nl,
-                  const Kernel& W, int degree, Real min_rcond, PointShape<Dim>& out) {
+void mls_at_point(const Vec<Dim>& point, Real h, const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x,
+                  const NeighborList<Dim>& nl, const Kernel& W, int degree, Real min_rcond,
+                  PointShape<Dim>& out) {
   const Monomials<Dim> mono(degree);
   const Box<Dim>& box = nl.box();
   out.index.clear();
@@ -295,12 +302,13 @@ void mls_at_point(const Vec<Dim>& point, Real h,
   }
 }
 
-#define MLSALE_INSTANTIATE(D)                                                                    \
-  template void compute_shape_functions<D>(const Eigen::Matrix<Real, D, Eigen::Dynamic>&,       \
-                                           const Eigen::VectorXd&, const Eigen::VectorXd&,      \
-                                           const NeighborList<D>&, const Kernel&,               \
-                                           const ApproxSettings&, ShapeFunctions<D>&);          \
-  template void mls_at_point<D>(const Vec<D>&, Real, const Eigen::Matrix<Real, D, Eigen::Dynamic>&, \
+#define MLSALE_INSTANTIATE(D)                                                              \
+  template void compute_shape_functions<D>(const Eigen::Matrix<Real, D, Eigen::Dynamic>&,  \
+                                           const Eigen::VectorXd&, const Eigen::VectorXd&, \
+                                           const NeighborList<D>&, const Kernel&,          \
+                                           const ApproxSettings&, ShapeFunctions<D>&);     \
+  template void mls_at_point<D>(const Vec<D>&, Real,                                       \
+                                const Eigen::Matrix<Real, D, Eigen::Dynamic>&,             \
                                 const NeighborList<D>&, const Kernel&, int, Real, PointShape<D>&);
 MLSALE_INSTANTIATE(1)
 MLSALE_INSTANTIATE(2)

@@ -34,8 +34,8 @@ struct ApproxSettings {
   KernelType kernel = KernelType::wendland_c4;
   int degree = 1;  // MLS polynomial degree 0..3 (shepard forces 0)
   GradientStrategy gradient = GradientStrategy::mls;
-  bool hessian = false;          // diffuse second derivatives (needs degree >= 2)
-  Real min_rcond = 1e-13;        // moment matrices with a smaller reciprocal condition are rejected
+  bool hessian = false;    // diffuse second derivatives (needs degree >= 2)
+  Real min_rcond = 1e-13;  // moment matrices with a smaller reciprocal condition are rejected
 };
 
 // Number of monomials of total degree <= p in dim dimensions.
@@ -45,9 +45,9 @@ int basis_size(int dim, int degree);
 template <int Dim>
 struct ShapeFunctions {
   static constexpr int nhess = Dim * (Dim + 1) / 2;  // xx, xy, yy (2D); xx, xy, xz, yy, yz, zz
-  Eigen::VectorXd value;                       // N_j(x_i) at entry k = (i, j)
-  Eigen::Matrix<Real, Dim, Eigen::Dynamic> grad;  // g_ij
-  Eigen::Matrix<Real, nhess, Eigen::Dynamic> hess;  // diffuse Hessian weights (optional)
+  Eigen::VectorXd value;                             // N_j(x_i) at entry k = (i, j)
+  Eigen::Matrix<Real, Dim, Eigen::Dynamic> grad;     // g_ij
+  Eigen::Matrix<Real, nhess, Eigen::Dynamic> hess;   // diffuse Hessian weights (optional)
   long builds = 0;
 };
 
@@ -57,8 +57,8 @@ struct ShapeFunctions {
 template <int Dim>
 void compute_shape_functions(const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x,
                              const Eigen::VectorXd& volume, const Eigen::VectorXd& h,
-                             const NeighborList<Dim>& nl, const Kernel& W,
-                             const ApproxSettings& s, ShapeFunctions<Dim>& out);
+                             const NeighborList<Dim>& nl, const Kernel& W, const ApproxSettings& s,
+                             ShapeFunctions<Dim>& out);
 
 // MLS shape functions at an arbitrary point (boundary quadrature, probes).
 template <int Dim>
@@ -69,8 +69,8 @@ struct PointShape {
 };
 
 template <int Dim>
-void mls_at_point(const Vec<Dim>& point, Real h,
-                  const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x, const NeighborList<Dim>& nl,
-                  const Kernel& W, int degree, Real min_rcond, PointShape<Dim>& out);
+void mls_at_point(const Vec<Dim>& point, Real h, const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x,
+                  const NeighborList<Dim>& nl, const Kernel& W, int degree, Real min_rcond,
+                  PointShape<Dim>& out);
 
 }  // namespace mlsale

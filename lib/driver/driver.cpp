@@ -7,10 +7,10 @@
 #include <filesystem>
 #include <iostream>
 
+#include <memory>
+#include "analysis/convergence_table.hpp"
 #include "core/errors.hpp"
 #include "core/timer.hpp"
-#include "analysis/convergence_table.hpp"
-#include <memory>
 #include "scheme/scheme_settings.hpp"
 
 namespace mlsale {
@@ -18,20 +18,22 @@ namespace mlsale {
 namespace {
 
 void print_usage(const DriverSpec& spec, const Params& p) {
-  std::cout << spec.name << ": " << spec.description << "\n\n"
-            << "usage: " << spec.name
-            << " [--case FILE] [--set key=value]... [--scheme PRESET] [--out DIR] [--force]\n"
-            << "       [--summary-json] [--check] [--help]\n\n"
-            << "  --case FILE       TOML case file (cases/" << spec.name << "/*.toml)\n"
-            << "  --set key=value   override one parameter (repeatable, applied after --case)\n"
-            << "  --scheme PRESET   same as --set scheme.preset=PRESET\n"
-            << "  --out DIR         write DIR/" << spec.name << ".h5 (+ .xdmf, .csv where the case has tables)\n"
-            << "  --force           overwrite existing output files\n"
-            << "  --summary-json    print the run summary as one JSON line on stdout\n"
-            << "  --check           exit with code 7 if the case's accuracy check fails\n"
-            << "  --ladder N1,N2,.. rerun at these resolutions and print errors with observed orders\n\n"
-            << "parameters:\n"
-            << p.help();
+  std::cout
+      << spec.name << ": " << spec.description << "\n\n"
+      << "usage: " << spec.name
+      << " [--case FILE] [--set key=value]... [--scheme PRESET] [--out DIR] [--force]\n"
+      << "       [--summary-json] [--check] [--help]\n\n"
+      << "  --case FILE       TOML case file (cases/" << spec.name << "/*.toml)\n"
+      << "  --set key=value   override one parameter (repeatable, applied after --case)\n"
+      << "  --scheme PRESET   same as --set scheme.preset=PRESET\n"
+      << "  --out DIR         write DIR/" << spec.name
+      << ".h5 (+ .xdmf, .csv where the case has tables)\n"
+      << "  --force           overwrite existing output files\n"
+      << "  --summary-json    print the run summary as one JSON line on stdout\n"
+      << "  --check           exit with code 7 if the case's accuracy check fails\n"
+      << "  --ladder N1,N2,.. rerun at these resolutions and print errors with observed orders\n\n"
+      << "parameters:\n"
+      << p.help();
 }
 
 std::string need_value(int& a, int argc, char** argv) {
@@ -44,7 +46,8 @@ std::vector<long> parse_ladder(const std::string& s) {
   std::size_t pos = 0;
   while (pos < s.size()) {
     const std::size_t comma = s.find(',', pos);
-    const std::string item = s.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    const std::string item =
+        s.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
     char* end = nullptr;
     const long n = std::strtol(item.c_str(), &end, 10);
     if (item.empty() || *end != '\0' || n < 2)
@@ -94,7 +97,8 @@ bool run_ladder(const DriverSpec& spec, DriverContext& ctx, const std::vector<lo
     out << "wrote " << ctx.output_path("ladder.csv") << "\n";
   }
   JsonValue orders = JsonValue::object();
-  for (std::size_t c = 0; c < names.size(); ++c) orders.set(names[c], table->order(table->rows() - 1, c));
+  for (std::size_t c = 0; c < names.size(); ++c)
+    orders.set(names[c], table->order(table->rows() - 1, c));
   ctx.summary.set("ladder", runs);
   ctx.summary.set("observed_orders", orders);
   return passed;
@@ -114,8 +118,7 @@ void declare_common_parameters(Params& p, long resolution, double t_end) {
                 "particles across the case's reference length (see the driver's --help)", 2,
                 100000);
   p.declare_real("t_end", t_end, "final time", 0.0, 1e12);
-  p.declare_real("jitter", 0.0, "initial random displacement, fraction of the spacing", 0.0,
-                 0.49);
+  p.declare_real("jitter", 0.0, "initial random displacement, fraction of the spacing", 0.0, 0.49);
   p.declare_int("seed", 1, "random seed of the jitter", 0, 1L << 62);
   declare_scheme_parameters(p);
   p.declare_string("integrator.method", "auto",
@@ -151,16 +154,26 @@ int run_driver(int argc, char** argv, const DriverSpec& spec) {
     std::vector<long> ladder;
     for (int a = 1; a < argc; ++a) {
       const std::string arg = argv[a];
-      if (arg == "--help" || arg == "-h") help = true;
-      else if (arg == "--case") ctx.case_file = need_value(a, argc, argv);
-      else if (arg == "--set") sets.push_back(need_value(a, argc, argv));
-      else if (arg == "--scheme") sets.push_back("scheme.preset=" + need_value(a, argc, argv));
-      else if (arg == "--out") ctx.out_dir = need_value(a, argc, argv);
-      else if (arg == "--force") ctx.force = true;
-      else if (arg == "--summary-json") summary_json = true;
-      else if (arg == "--check") ctx.check = true;
-      else if (arg == "--ladder") ladder = parse_ladder(need_value(a, argc, argv));
-      else throw ConfigError("unknown option '" + arg + "' (see --help)");
+      if (arg == "--help" || arg == "-h")
+        help = true;
+      else if (arg == "--case")
+        ctx.case_file = need_value(a, argc, argv);
+      else if (arg == "--set")
+        sets.push_back(need_value(a, argc, argv));
+      else if (arg == "--scheme")
+        sets.push_back("scheme.preset=" + need_value(a, argc, argv));
+      else if (arg == "--out")
+        ctx.out_dir = need_value(a, argc, argv);
+      else if (arg == "--force")
+        ctx.force = true;
+      else if (arg == "--summary-json")
+        summary_json = true;
+      else if (arg == "--check")
+        ctx.check = true;
+      else if (arg == "--ladder")
+        ladder = parse_ladder(need_value(a, argc, argv));
+      else
+        throw ConfigError("unknown option '" + arg + "' (see --help)");
     }
     if (help) {
       print_usage(spec, ctx.params);

@@ -40,7 +40,7 @@ struct DriverContext {
 
 struct DriverSpec {
   std::string name;
-  std::string description;   // first line of --help
+  std::string description;     // first line of --help
   bool time_dependent = true;  // declares t_end, scheme.*, integrator.*, output.*
   std::function<void(Params&)> declare;
   // Runs the case; returns whether the --check criteria hold (ignored without --check).

@@ -68,9 +68,9 @@ JsonValue norms_json(const ErrorNorms& e) {
 }  // namespace
 
 template <int Dim>
-FlowErrors flow_errors(const ParticleSet<Dim>& p, const IdealGas& gas,
-                       const std::function<typename Euler<Dim>::Primitive(const Vec<Dim>&, Real)>& exact,
-                       Real t) {
+FlowErrors flow_errors(
+    const ParticleSet<Dim>& p, const IdealGas& gas,
+    const std::function<typename Euler<Dim>::Primitive(const Vec<Dim>&, Real)>& exact, Real t) {
   using Model = Euler<Dim>;
   FlowErrors e;
   Real vol = 0;
@@ -81,8 +81,8 @@ FlowErrors flow_errors(const ParticleSet<Dim>& p, const IdealGas& gas,
     const Real er = std::abs(q[0] - qe[0]);
     const Real eu = (q.template segment<Dim>(1) - qe.template segment<Dim>(1)).norm();
     const Real ep = std::abs(q[Dim + 1] - qe[Dim + 1]);
-    for (auto [norm, err] : {std::pair<ErrorNorms*, Real>{&e.density, er}, {&e.velocity, eu},
-                             {&e.pressure, ep}}) {
+    for (auto [norm, err] :
+         {std::pair<ErrorNorms*, Real>{&e.density, er}, {&e.velocity, eu}, {&e.pressure, ep}}) {
       norm->l1 += V * err;
       norm->l2 += V * err * err;
       norm->linf = std::max(norm->linf, err);
@@ -121,8 +121,8 @@ FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     boundary = make_box_boundary(fc.box, dx, cloud.h[0], fc.sides);
   }
 
-  out << ctx.name << ": " << cloud.size() << " particles, spacing " << dx << ", h "
-      << cloud.h[0] << ", " << boundary.size() << " boundary quadrature points\n"
+  out << ctx.name << ": " << cloud.size() << " particles, spacing " << dx << ", h " << cloud.h[0]
+      << ", " << boundary.size() << " boundary quadrature points\n"
       << scheme.to_toml();
   SemiDiscreteOperator<Dim> op(cloud, fc.box, boundary, scheme, fc.physics);
   const IntegratorSettings is = integrator_settings(P, op.has_implicit());
@@ -155,7 +155,8 @@ FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
       const Real target = std::min({t_end, next_output, t + t_end / chunks});
       t = integ.advance_to(target);
       if (writer && interval > 0 && t >= next_output * (1 - 1e-12) && t < t_end) {
-        writer->write_snapshot(t, snapshot_of(op.particles_of(integ.state().data()), fc.physics.gas));
+        writer->write_snapshot(t,
+                               snapshot_of(op.particles_of(integ.state().data()), fc.physics.gas));
       }
       if (t >= next_output * (1 - 1e-12)) next_output += interval > 0 ? interval : t_end;
       if (progress_s > 0 && wall.seconds() - last_progress > progress_s) {
@@ -234,7 +235,8 @@ FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     std::snprintf(line, sizeof line, "%-10s %14s %14s %14s\n", "variable", "L1", "L2", "Linf");
     out << line;
     for (auto [name, n] : {std::pair<const char*, const ErrorNorms*>{"density", &e.density},
-                           {"velocity", &e.velocity}, {"pressure", &e.pressure}}) {
+                           {"velocity", &e.velocity},
+                           {"pressure", &e.pressure}}) {
       std::snprintf(line, sizeof line, "%-10s %14.6e %14.6e %14.6e\n", name, n->l1, n->l2, n->linf);
       out << line;
       numbers[std::string(name) + "_l1"] = n->l1;
@@ -250,14 +252,16 @@ FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     ctx.summary.set("errors", errs);
   }
   if (writer) {
-    writer->write_summary(numbers, {{"integrator", integ.describe()}, {"scheme", scheme.to_toml()}});
+    writer->write_summary(numbers,
+                          {{"integrator", integ.describe()}, {"scheme", scheme.to_toml()}});
     out << "wrote " << ctx.output_path("h5") << "\n";
   }
   return res;
 }
 
 template FlowErrors flow_errors<2>(const ParticleSet<2>&, const IdealGas&,
-                                   const std::function<Euler<2>::Primitive(const Vec<2>&, Real)>&, Real);
+                                   const std::function<Euler<2>::Primitive(const Vec<2>&, Real)>&,
+                                   Real);
 template FlowResult run_flow_case<2>(DriverContext&, const FlowCase<2>&);
 
 }  // namespace mlsale

@@ -42,9 +42,9 @@ struct FlowResult {
 // Volume-weighted norms (L1, L2 normalised by the total volume) of the primitive-variable
 // errors against the exact solution at time t.
 template <int Dim>
-FlowErrors flow_errors(const ParticleSet<Dim>& p, const IdealGas& gas,
-                       const std::function<typename Euler<Dim>::Primitive(const Vec<Dim>&, Real)>& exact,
-                       Real t);
+FlowErrors flow_errors(
+    const ParticleSet<Dim>& p, const IdealGas& gas,
+    const std::function<typename Euler<Dim>::Primitive(const Vec<Dim>&, Real)>& exact, Real t);
 
 template <int Dim>
 FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc);

@@ -25,7 +25,8 @@ CellList<Dim>::CellList(const Box<Dim>& box, const Positions& x, Real cell_size)
     const Real L = hi[k] - lo[k];
     ncell_[k] = std::max<Index>(1, static_cast<Index>(std::floor(L / cell_size)));
     // Periodic cells must tile the period exactly, so they are at least cell_size wide.
-    if (!box.periodic[k]) ncell_[k] = std::max<Index>(1, static_cast<Index>(std::ceil(L / cell_size)));
+    if (!box.periodic[k])
+      ncell_[k] = std::max<Index>(1, static_cast<Index>(std::ceil(L / cell_size)));
     total *= ncell_[k];
   }
   cell_start_.assign(static_cast<std::size_t>(total + 1), 0);
@@ -96,7 +97,8 @@ void NeighborList<Dim>::build(const Box<Dim>& box, const Positions& x, const Eig
   nbr_.resize(static_cast<std::size_t>(offsets_.back()));
   reverse_.resize(nbr_.size());
 #pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i) std::copy(rows[i].begin(), rows[i].end(), nbr_.begin() + offsets_[i]);
+  for (Index i = 0; i < n; ++i)
+    std::copy(rows[i].begin(), rows[i].end(), nbr_.begin() + offsets_[i]);
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     for (Index k = offsets_[i]; k < offsets_[i + 1]; ++k) {

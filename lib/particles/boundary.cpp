@@ -18,11 +18,16 @@ BoundaryType boundary_type_from_string(const std::string& name) {
 
 std::string to_string(BoundaryType t) {
   switch (t) {
-    case BoundaryType::slip_wall: return "slip_wall";
-    case BoundaryType::no_slip_wall: return "no_slip_wall";
-    case BoundaryType::inflow: return "inflow";
-    case BoundaryType::outflow: return "outflow";
-    case BoundaryType::far_field: return "far_field";
+    case BoundaryType::slip_wall:
+      return "slip_wall";
+    case BoundaryType::no_slip_wall:
+      return "no_slip_wall";
+    case BoundaryType::inflow:
+      return "inflow";
+    case BoundaryType::outflow:
+      return "outflow";
+    case BoundaryType::far_field:
+      return "far_field";
   }
   return "?";
 }

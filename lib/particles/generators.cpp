@@ -58,7 +58,7 @@ ParticleSet<Dim> make_lattice(const LatticeSpec<Dim>& spec) {
 
 template <int Dim>
 LatticeSpec<Dim> lattice_with_resolution(const Box<Dim>& box, Index resolution, Real h_over_dx,
-                                          Real jitter, std::uint64_t seed) {
+                                         Real jitter, std::uint64_t seed) {
   if (resolution < 1) throw ConfigError("resolution must be at least 1");
   LatticeSpec<Dim> s;
   s.box = box;

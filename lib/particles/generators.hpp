@@ -26,6 +26,6 @@ ParticleSet<Dim> make_lattice(const LatticeSpec<Dim>& spec);
 // Lattice with n particles along the shortest side and square cells (spacing L_min / n).
 template <int Dim>
 LatticeSpec<Dim> lattice_with_resolution(const Box<Dim>& box, Index resolution, Real h_over_dx,
-                                          Real jitter, std::uint64_t seed);
+                                         Real jitter, std::uint64_t seed);
 
 }  // namespace mlsale

@@ -20,7 +20,7 @@ struct Euler {
   static constexpr int nvar = Dim + 2;
   // Variable indices, shared by conserved (ρ, ρu, ρE) and primitive (ρ, u, p) vectors.
   static constexpr int i_rho = 0;
-  static constexpr int i_mom = 1;  // first of Dim momentum / velocity components
+  static constexpr int i_mom = 1;           // first of Dim momentum / velocity components
   static constexpr int i_energy = Dim + 1;  // ρE in State, p in Primitive
 
   using VecD = Vec<Dim>;

@@ -39,8 +39,8 @@ struct Hllc {
     Real Sstar = contact_speed();
     // Star densities ρ_K (S_K − u_K)/(S_K − S*) are positive only for S_L < S* < S_R. Davis and
     // Einfeldt bounds give that for admissible data (checked on 2·10^5 random pairs with
-    // Mach numbers up to ~40); the pressure-based estimate can miss it in hypersonic collisions. The test is
-    // symmetric in L and R, so the fallback keeps G conservative.
+    // Mach numbers up to ~40); the pressure-based estimate can miss it in hypersonic collisions.
+    // The test is symmetric in L and R, so the fallback keeps G conservative.
     if (!(SL < Sstar && Sstar < SR)) {
       riemann_detail::wave_speeds(L, R, n, gas, WaveSpeedEstimate::einfeldt, SL, SR);
       Sstar = contact_speed();

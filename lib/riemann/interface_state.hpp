@@ -43,8 +43,7 @@ struct RoeAverage {
     un = u.dot(n);
     // c̃² > 0 for any two admissible states (it is a convex combination bounded below), but
     // guard the rounding case anyway: a zero c̃ would divide by zero in the wave strengths.
-    c = std::sqrt(std::max((gas.gamma - 1.0) * (H - 0.5 * u.squaredNorm()),
-                           1e-300));
+    c = std::sqrt(std::max((gas.gamma - 1.0) * (H - 0.5 * u.squaredNorm()), 1e-300));
   }
 };
 

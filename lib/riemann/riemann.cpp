@@ -15,10 +15,14 @@ RiemannSolver riemann_solver_from_string(const std::string& name) {
 
 const char* to_string(RiemannSolver s) {
   switch (s) {
-    case RiemannSolver::central: return "central";
-    case RiemannSolver::rusanov: return "rusanov";
-    case RiemannSolver::hllc: return "hllc";
-    case RiemannSolver::roe: return "roe";
+    case RiemannSolver::central:
+      return "central";
+    case RiemannSolver::rusanov:
+      return "rusanov";
+    case RiemannSolver::hllc:
+      return "hllc";
+    case RiemannSolver::roe:
+      return "roe";
   }
   return "?";
 }
@@ -33,9 +37,12 @@ WaveSpeedEstimate wave_speed_estimate_from_string(const std::string& name) {
 
 const char* to_string(WaveSpeedEstimate e) {
   switch (e) {
-    case WaveSpeedEstimate::davis: return "davis";
-    case WaveSpeedEstimate::einfeldt: return "einfeldt";
-    case WaveSpeedEstimate::pressure: return "pressure";
+    case WaveSpeedEstimate::davis:
+      return "davis";
+    case WaveSpeedEstimate::einfeldt:
+      return "einfeldt";
+    case WaveSpeedEstimate::pressure:
+      return "pressure";
   }
   return "?";
 }

@@ -28,8 +28,8 @@ const char* to_string(RiemannSolver s);
 template <int Dim>
 inline typename Euler<Dim>::State numerical_flux(
     RiemannSolver solver, const typename Euler<Dim>::State& UL,
-    const typename Euler<Dim>::State& UR, const Vec<Dim>& n, const Vec<Dim>& w,
-    const IdealGas& gas, WaveSpeedEstimate hllc_speeds = WaveSpeedEstimate::einfeldt) {
+    const typename Euler<Dim>::State& UR, const Vec<Dim>& n, const Vec<Dim>& w, const IdealGas& gas,
+    WaveSpeedEstimate hllc_speeds = WaveSpeedEstimate::einfeldt) {
   switch (solver) {
     case RiemannSolver::central:
       return Central::flux<Dim>(UL, UR, n, w, gas);

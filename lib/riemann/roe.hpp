@@ -62,8 +62,7 @@ struct Roe {
         Real lR;
         if (star_speed(Us, n, gas, -1.0, lR)) {
           lR -= xi;
-          if (lL < 0.0 && lR > 0.0)
-            abs1 = std::max(abs1, l1 - 2.0 * lL * (lR - l1) / (lR - lL));
+          if (lL < 0.0 && lR > 0.0) abs1 = std::max(abs1, l1 - 2.0 * lL * (lR - l1) / (lR - lL));
         }
       }
       // Right acoustic wave: between U*R = U_R − α_5 r_5 and U_R.
@@ -73,8 +72,7 @@ struct Roe {
         Real lL;
         if (star_speed(Us, n, gas, +1.0, lL)) {
           lL -= xi;
-          if (lL < 0.0 && lR > 0.0)
-            abs5 = std::max(abs5, 2.0 * lR * (l5 - lL) / (lR - lL) - l5);
+          if (lL < 0.0 && lR > 0.0) abs5 = std::max(abs5, 2.0 * lR * (l5 - lL) / (lR - lL) - l5);
         }
       }
     }

@@ -56,8 +56,10 @@ inline void wave_speeds(const SideState<Dim>& L, const SideState<Dim>& R, const 
                     ? std::pow(num / (L.c / std::pow(L.p, z) + R.c / std::pow(R.p, z)), 1.0 / z)
                     : 0.0;
       } else {
-        const Real gL = std::sqrt((2.0 / ((g + 1.0) * L.rho)) / (p_pvrs + (g - 1.0) / (g + 1.0) * L.p));
-        const Real gR = std::sqrt((2.0 / ((g + 1.0) * R.rho)) / (p_pvrs + (g - 1.0) / (g + 1.0) * R.p));
+        const Real gL =
+            std::sqrt((2.0 / ((g + 1.0) * L.rho)) / (p_pvrs + (g - 1.0) / (g + 1.0) * L.p));
+        const Real gR =
+            std::sqrt((2.0 / ((g + 1.0) * R.rho)) / (p_pvrs + (g - 1.0) / (g + 1.0) * R.p));
         pstar = std::max(0.0, (gL * L.p + gR * R.p - du) / (gL + gR));
       }
       const Real k = (g + 1.0) / (2.0 * g);

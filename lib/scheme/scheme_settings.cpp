@@ -76,15 +76,19 @@ void SchemeSettings::validate() const {
       !(approx.gradient == GradientStrategy::mls && approx.degree >= 2))
     fail("scheme.reconstruction = quadratic needs scheme.gradient = mls with scheme.degree >= 2");
   if (area == AreaForm::collocation && transport != Transport::eulerian)
-    fail("scheme.area = collocation (FPM, Eq. 113) needs scheme.transport = eulerian: "
-         "collocation points do not move");
+    fail(
+        "scheme.area = collocation (FPM, Eq. 113) needs scheme.transport = eulerian: "
+        "collocation points do not move");
   if (area == AreaForm::collocation && evolve_volume)
-    fail("scheme.area = collocation (FPM) needs scheme.evolve_volume = false: FPM carries no volumes");
+    fail(
+        "scheme.area = collocation (FPM) needs scheme.evolve_volume = false: FPM carries no "
+        "volumes");
   if (transport != Transport::eulerian && !evolve_volume)
     fail("scheme.transport = " + to_string(transport) +
          " needs scheme.evolve_volume = true: moving particles change volume (Eq. 20)");
   if (limiter != Limiter::none && reconstruction == Reconstruction::first_order)
-    fail("scheme.limiter = " + to_string(limiter) + " has nothing to limit with scheme.reconstruction = first_order");
+    fail("scheme.limiter = " + to_string(limiter) +
+         " has nothing to limit with scheme.reconstruction = first_order");
   if (shifting < 0) fail("scheme.shifting must be >= 0");
 }
 
@@ -156,7 +160,8 @@ SchemeSettings scheme_preset(const std::string& name) {
 void declare_scheme_parameters(Params& p) {
   const SchemeSettings d;
   p.declare_string("scheme.preset", d.preset,
-                   "named setting of the operator; fields below override it", scheme_preset_names());
+                   "named setting of the operator; fields below override it",
+                   scheme_preset_names());
   p.declare_string("scheme.kernel", to_string(d.approx.kernel), "smoothing kernel", kernel_names);
   p.declare_int("scheme.degree", d.approx.degree, "MLS polynomial degree", 0, 3);
   p.declare_string("scheme.gradient", to_string(d.approx.gradient),

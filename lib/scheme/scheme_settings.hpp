@@ -29,19 +29,19 @@ enum class ViscousFlux { average, compact };
 
 struct SchemeSettings {
   std::string preset = "mls-sph-ale";
-  ApproxSettings approx;       // kernel, MLS degree, gradient strategy
-  Real h_over_dx = 0;          // smoothing length / spacing; 0 = default for the degree
+  ApproxSettings approx;  // kernel, MLS degree, gradient strategy
+  Real h_over_dx = 0;     // smoothing length / spacing; 0 = default for the degree
   FluxForm flux = FluxForm::g_minus_fi;
   AreaForm area = AreaForm::antisymmetric;
   Transport transport = Transport::eulerian;
-  Real shifting = 0.02;        // ALE shifting coefficient (dimensionless), see docs/schemes.md
-  bool evolve_volume = true;   // Eq. 20; false keeps V_i fixed (FPM)
+  Real shifting = 0.02;       // ALE shifting coefficient (dimensionless), see docs/schemes.md
+  bool evolve_volume = true;  // Eq. 20; false keeps V_i fixed (FPM)
   std::string riemann = "hllc";
   Reconstruction reconstruction = Reconstruction::linear;
   Limiter limiter = Limiter::none;
   Real venkat_k = 5.0;
   ViscousFlux viscous_flux = ViscousFlux::compact;
-  Real skin_factor = 0.1;      // Verlet skin in units of h for moving clouds
+  Real skin_factor = 0.1;  // Verlet skin in units of h for moving clouds
 
   Real effective_h_over_dx() const;
   // Throws ConfigError naming both fields of an inconsistent combination.

@@ -40,8 +40,8 @@ void SemiDiscreteOperator<Dim>::add_advective_fluxes(Real* ydot) const {
       int c = 0;
       for (int x = 0; x < Dim; ++x)
         for (int y = x; y < Dim; ++y, ++c)
-          dq += hess_.col(a).template segment<nvar>(nvar * c) *
-                ((x == y ? 0.5 : 1.0) * s[x] * s[y]);
+          dq +=
+              hess_.col(a).template segment<nvar>(nvar * c) * ((x == y ? 0.5 : 1.0) * s[x] * s[y]);
     }
     return Prim(q + phi_.col(a).cwiseProduct(dq));
   };

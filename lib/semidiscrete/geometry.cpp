@@ -3,8 +3,7 @@
 namespace mlsale {
 
 template <int Dim>
-Geometry<Dim>::Geometry(const Box<Dim>& box, const Boundary<Dim>& boundary,
-                        const SchemeSettings& s)
+Geometry<Dim>::Geometry(const Box<Dim>& box, const Boundary<Dim>& boundary, const SchemeSettings& s)
     : box_(box), boundary_(boundary), scheme_(s), kernel_(s.approx.kernel, Dim) {}
 
 template <int Dim>
@@ -24,8 +23,10 @@ void Geometry<Dim>::update(const Positions& x, const Eigen::VectorXd& volume,
   for (Index i = 0; i < n; ++i) {
     for (Index k = nl_.begin(i); k < nl_.end(i); ++k) {
       const Index j = nl_.neighbor(k);
-      if (collocation) area_.col(k) = 2 * volume[i] * sf_.grad.col(k);  // Eq. 113 times V_i
-      else area_.col(k) = volume[i] * sf_.grad.col(k) - volume[j] * sf_.grad.col(nl_.reverse(k));
+      if (collocation)
+        area_.col(k) = 2 * volume[i] * sf_.grad.col(k);  // Eq. 113 times V_i
+      else
+        area_.col(k) = volume[i] * sf_.grad.col(k) - volume[j] * sf_.grad.col(nl_.reverse(k));
     }
   }
 

@@ -10,8 +10,7 @@ namespace mlsale {
 
 template <int Dim>
 SemiDiscreteOperator<Dim>::SemiDiscreteOperator(const ParticleSet<Dim>& initial,
-                                                const Box<Dim>& box,
-                                                const Boundary<Dim>& boundary,
+                                                const Box<Dim>& box, const Boundary<Dim>& boundary,
                                                 const SchemeSettings& scheme,
                                                 const FlowPhysics<Dim>& physics)
     : n_(initial.size()),
@@ -77,7 +76,8 @@ void SemiDiscreteOperator<Dim>::sync_geometry(const Real* y) {
     for (int a = 0; a < Dim; ++a) x[a] = y[n_ * nvar + i * Dim + a];
     p_.x.col(i) = geom_.box().wrap(x);
     p_.volume[i] = y[n_ * (nvar + Dim) + i];
-    if (!(p_.volume[i] > 0)) fail_state(std::numeric_limits<Real>::quiet_NaN(), i, "non-positive volume");
+    if (!(p_.volume[i] > 0))
+      fail_state(std::numeric_limits<Real>::quiet_NaN(), i, "non-positive volume");
   }
   geom_.update(p_.x, p_.volume, p_.h);
   ++counters_.geometry_updates;
@@ -188,7 +188,8 @@ void SemiDiscreteOperator<Dim>::transport_velocity() {
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       const Index j = nl.neighbor(k);
       if (j == i) continue;
-      gradC += p_.volume[j] * kernel_gradient<Dim>(W, box.displacement(p_.x.col(i), p_.x.col(j)), p_.h[i]);
+      gradC += p_.volume[j] *
+               kernel_gradient<Dim>(W, box.displacement(p_.x.col(i), p_.x.col(j)), p_.h[i]);
     }
     const Real c = phys_.gas.sound_speed(prim_(0, i), prim_(nvar - 1, i));
     w_.col(i) -= scheme_.shifting * c * p_.h[i] * gradC;

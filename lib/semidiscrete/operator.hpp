@@ -11,10 +11,10 @@
 // With w = 0 positions and volumes leave the state and the geometry is built once.
 #include <string>
 
+#include "particles/particle_set.hpp"
 #include "physics/euler.hpp"
 #include "riemann/riemann.hpp"
 #include "semidiscrete/geometry.hpp"
-#include "particles/particle_set.hpp"
 #include "time/ode_system.hpp"
 
 namespace mlsale {
@@ -86,10 +86,10 @@ class SemiDiscreteOperator : public OdeSystem {
 
   // work arrays, sized once
   Eigen::Matrix<Real, nvar, Eigen::Dynamic> prim_;
-  Eigen::Matrix<Real, nvar * Dim, Eigen::Dynamic> grad_;     // d q_v / d x_a at (v + nvar a)
-  Eigen::Matrix<Real, nvar * Dim * (Dim + 1) / 2, Eigen::Dynamic> hess_;
-  Eigen::Matrix<Real, nvar, Eigen::Dynamic> phi_;             // limiter factors
-  Positions w_;                                               // transport velocities
+  Eigen::Matrix<Real, nvar * Dim, Eigen::Dynamic> grad_;  // d q_v / d x_a at (v + nvar a)
+  Eigen::Matrix<Real, nvar * Dim*(Dim + 1) / 2, Eigen::Dynamic> hess_;
+  Eigen::Matrix<Real, nvar, Eigen::Dynamic> phi_;  // limiter factors
+  Positions w_;                                    // transport velocities
 };
 
 }  // namespace mlsale

@@ -124,10 +124,14 @@ std::string explicit_table(const IntegratorSettings& s) {
                       "' (known: " + known + ")");
   }
   switch (s.order) {
-    case 2: return "ARKODE_HEUN_EULER_2_1_2";
-    case 3: return "ARKODE_BOGACKI_SHAMPINE_4_2_3";
-    case 4: return "ARKODE_ZONNEVELD_5_3_4";
-    case 5: return "ARKODE_DORMAND_PRINCE_7_4_5";
+    case 2:
+      return "ARKODE_HEUN_EULER_2_1_2";
+    case 3:
+      return "ARKODE_BOGACKI_SHAMPINE_4_2_3";
+    case 4:
+      return "ARKODE_ZONNEVELD_5_3_4";
+    case 5:
+      return "ARKODE_DORMAND_PRINCE_7_4_5";
     default:
       throw ConfigError("integrator.order = " + std::to_string(s.order) +
                         " is not available for method = explicit (use 2, 3, 4 or 5)");
@@ -141,14 +145,18 @@ ImexPair imex_tables(const IntegratorSettings& s) {
     }
     std::string known;
     for (const ImexPair& p : kImexPairs)
-      known += std::string(known.empty() ? "" : ", ") + p.stem + " (= " + p.erk + "+" + p.dirk + ")";
+      known +=
+          std::string(known.empty() ? "" : ", ") + p.stem + " (= " + p.erk + "+" + p.dirk + ")";
     throw ConfigError("integrator.table: unknown IMEX ARKODE table pair '" + s.table +
                       "' (known: " + known + ")");
   }
   switch (s.order) {
-    case 3: return kImexPairs[0];
-    case 4: return kImexPairs[1];
-    case 5: return kImexPairs[3];
+    case 3:
+      return kImexPairs[0];
+    case 4:
+      return kImexPairs[1];
+    case 5:
+      return kImexPairs[3];
     default:
       throw ConfigError("integrator.order = " + std::to_string(s.order) +
                         " is not available for method = imex (use 3, 4 or 5)");
@@ -188,23 +196,23 @@ struct Integrator::Impl {
   OdeSystem& sys;
   IntegratorSettings set;
   Index n = 0;
-  bool imex = false;            // ARKStep with implicit f_I
-  bool explicit_sum = false;    // ERKStep on f_E + f_I
+  bool imex = false;          // ARKStep with implicit f_I
+  bool explicit_sum = false;  // ERKStep on f_E + f_I
   bool gmres = false;
   std::string erk_name, dirk_name;
 
   Real t = 0;
-  std::vector<Real> y;          // the state; y_nv wraps its storage (never resized)
-  std::vector<Real> tmp;        // f_I scratch for explicit_sum
+  std::vector<Real> y;    // the state; y_nv wraps its storage (never resized)
+  std::vector<Real> tmp;  // f_I scratch for explicit_sum
 
   // Declaration order is destruction order reversed: the stepper memory goes first, the
   // context last.
   ContextHolder context;
   VectorPtr y_nv;
-  MatrixPtr A;                  // direct: ARKODE's I - gamma J; gmres: our preconditioner P
-  SolverPtr klu;                // KLU on A (direct solve or preconditioner)
-  SolverPtr ls;                 // what ARKODE sees: timed KLU wrapper, or SPGMR
-  NonlinPtr nls;                // Newton, with our convergence test
+  MatrixPtr A;    // direct: ARKODE's I - gamma J; gmres: our preconditioner P
+  SolverPtr klu;  // KLU on A (direct solve or preconditioner)
+  SolverPtr ls;   // what ARKODE sees: timed KLU wrapper, or SPGMR
+  NonlinPtr nls;  // Newton, with our convergence test
   StepperMem mem;
 
   // Jacobian of f_I in the system's CSR form, and where each row's diagonal sits.
@@ -215,8 +223,8 @@ struct Integrator::Impl {
 
   // Callback failure state.
   std::exception_ptr pending;
-  std::string system_message;   // last NumericalError text from the system in this step
-  std::string ark_message;      // last error text ARKODE reported
+  std::string system_message;  // last NumericalError text from the system in this step
+  std::string ark_message;     // last error text ARKODE reported
   int consecutive_failures = 0;
 
   // Counters ARKODE does not keep.
@@ -282,7 +290,8 @@ struct Integrator::Impl {
       // A missing diagonal would make SUNMatScaleAddI insert it, silently changing the pattern
       // KLU analysed.
       if (diag_pos[i] < 0)
-        throw Error("OdeSystem::jacobian_pattern: row " + std::to_string(i) + " lacks its diagonal");
+        throw Error("OdeSystem::jacobian_pattern: row " + std::to_string(i) +
+                    " lacks its diagonal");
     }
     J.rows = P.rows;
     J.cols = P.cols;
@@ -423,8 +432,8 @@ int prec_setup_cb(realtype t, N_Vector y, N_Vector, booleantype jok, booleantype
   });
   if (r != 0) return r;
   if (flag != 0) {
-    d->ark_message = "KLU factorisation of the preconditioner failed (flag " +
-                     std::to_string(flag) + ")";
+    d->ark_message =
+        "KLU factorisation of the preconditioner failed (flag " + std::to_string(flag) + ")";
     return flag > 0 ? 1 : -1;
   }
   return 0;
@@ -589,12 +598,14 @@ void Integrator::Impl::create() {
     throw ConfigError("integrator: rtol must be > 0 and atol >= 0 (rtol = " + fmt(set.rtol) +
                       ", atol = " + fmt(set.atol) + ")");
   if (set.fixed_dt < 0 || set.initial_dt < 0 || !(set.cfl_safety > 0) || set.max_steps <= 0)
-    throw ConfigError("integrator: fixed_dt and initial_dt must be >= 0, cfl_safety and "
-                      "max_steps > 0");
+    throw ConfigError(
+        "integrator: fixed_dt and initial_dt must be >= 0, cfl_safety and "
+        "max_steps > 0");
   if (set.method == "imex") {
     if (!sys.has_implicit())
-      throw ConfigError("integrator.method = imex, but the system has no implicit part "
-                        "(no viscosity or heat conduction): use method = explicit");
+      throw ConfigError(
+          "integrator.method = imex, but the system has no implicit part "
+          "(no viscosity or heat conduction): use method = explicit");
     imex = true;
     ImexPair p = imex_tables(set);
     erk_name = p.erk;
@@ -605,7 +616,8 @@ void Integrator::Impl::create() {
       throw ConfigError("integrator.linear_solver = '" + set.linear_solver +
                         "' is unknown (use direct or gmres)");
     if (set.jtimes != "dq" && set.jtimes != "assembled")
-      throw ConfigError("integrator.jtimes = '" + set.jtimes + "' is unknown (use dq or assembled)");
+      throw ConfigError("integrator.jtimes = '" + set.jtimes +
+                        "' is unknown (use dq or assembled)");
     if (gmres && set.krylov_dim <= 0) throw ConfigError("integrator.krylov_dim must be > 0");
   } else if (set.method == "explicit") {
     erk_name = explicit_table(set);
@@ -724,9 +736,15 @@ void Integrator::Impl::fail(int flag) {
   }
   std::string cause;
   switch (flag) {
-    case ARK_TOO_CLOSE: cause = "output time too close to the current time"; break;
-    case ARK_TOO_MUCH_WORK: cause = "too many internal steps"; break;
-    case ARK_TOO_MUCH_ACC: cause = "requested accuracy unreachable in floating point"; break;
+    case ARK_TOO_CLOSE:
+      cause = "output time too close to the current time";
+      break;
+    case ARK_TOO_MUCH_WORK:
+      cause = "too many internal steps";
+      break;
+    case ARK_TOO_MUCH_ACC:
+      cause = "requested accuracy unreachable in floating point";
+      break;
     case ARK_ERR_FAILURE:
       cause = "step size collapsed: the local error test failed repeatedly";
       break;
@@ -739,14 +757,21 @@ void Integrator::Impl::fail(int flag) {
     case ARK_FIRST_RHSFUNC_ERR:
       cause = "the right-hand side failed";
       break;
-    case ARK_LSETUP_FAIL: cause = "the linear-solver setup (Jacobian or factorisation) failed"; break;
-    case ARK_LSOLVE_FAIL: cause = "the linear solve failed"; break;
-    default: cause = "ARKODE failure"; break;
+    case ARK_LSETUP_FAIL:
+      cause = "the linear-solver setup (Jacobian or factorisation) failed";
+      break;
+    case ARK_LSOLVE_FAIL:
+      cause = "the linear solve failed";
+      break;
+    default:
+      cause = "ARKODE failure";
+      break;
   }
   // t is the last accepted time; ARKODE's current time is where the failing stage sat.
   std::string msg = "time integration failed in step " + std::to_string(num_steps() + 1) +
-                    " from t = " + fmt(t) + " (dt = " + fmt(h) + ", failing evaluation at t = " +
-                    fmt(tcur) + "): " + cause + " [" + flag_name + "]";
+                    " from t = " + fmt(t) + " (dt = " + fmt(h) +
+                    ", failing evaluation at t = " + fmt(tcur) + "): " + cause + " [" + flag_name +
+                    "]";
   if (!system_message.empty()) msg += "; system: " + system_message;
   if (!ark_message.empty()) msg += "; ARKODE: " + ark_message;
   throw NumericalError(msg);
@@ -770,9 +795,9 @@ Real Integrator::advance_to(Real tout) {
   Timer timer;
   while (d.t < tout) {
     if (d.num_steps() >= d.set.max_steps)
-      throw NumericalError("time integration stopped at t = " + fmt(d.t) + ": integrator.max_steps = " +
-                           std::to_string(d.set.max_steps) + " steps reached before t = " +
-                           fmt(tout));
+      throw NumericalError("time integration stopped at t = " + fmt(d.t) +
+                           ": integrator.max_steps = " + std::to_string(d.set.max_steps) +
+                           " steps reached before t = " + fmt(tout));
     // tstop is cleared whenever ARKODE reaches it or is reset, so set it before every step.
     d.set_stop_time(tout);
     d.ark_message.clear();
@@ -833,7 +858,8 @@ IntegratorStats Integrator::stats() const {
     }
     ARKStepGetLastStep(m, &h);
     s.jacobian_nnz = d.J.nnz();
-    if (const sun_klu_symbolic* sym = SUNLinSol_KLUGetSymbolic(d.klu.get())) s.analysed_nnz = sym->nz;
+    if (const sun_klu_symbolic* sym = SUNLinSol_KLUGetSymbolic(d.klu.get()))
+      s.analysed_nnz = sym->nz;
   } else {
     long nfe = 0;
     ERKStepGetNumSteps(m, &s.steps);

@@ -36,12 +36,12 @@ struct IntegratorSettings {
   int krylov_dim = 20;  // gmres only: maximum Krylov subspace dimension
   // Linear-solver setup policy (0 = the default given here). A setup refactors I - gamma J;
   // the Jacobian itself is re-evaluated only every max_steps_between_jac steps or on failure.
-  int lsetup_frequency = 0;         // steps between setups (ARKODE default 20)
-  int max_steps_between_jac = 0;    // steps between Jacobian evaluations (ARKODE default 50)
-  Real delta_gamma_max = 0;         // relative gamma change forcing a setup (default 0.2)
-  Real newton_conv_coef = 0;        // Newton tolerance as a fraction of the local error
-                                    // tolerance (0 = ARKODE's 0.1)
-  Real cfl_safety = 1;  // the step cap is cfl_safety * OdeSystem::explicit_stable_dt
+  int lsetup_frequency = 0;       // steps between setups (ARKODE default 20)
+  int max_steps_between_jac = 0;  // steps between Jacobian evaluations (ARKODE default 50)
+  Real delta_gamma_max = 0;       // relative gamma change forcing a setup (default 0.2)
+  Real newton_conv_coef = 0;      // Newton tolerance as a fraction of the local error
+                                  // tolerance (0 = ARKODE's 0.1)
+  Real cfl_safety = 1;            // the step cap is cfl_safety * OdeSystem::explicit_stable_dt
 };
 
 struct IntegratorStats {
@@ -52,21 +52,21 @@ struct IntegratorStats {
   long rhs_implicit_evals = 0;  // f_I evaluations, including Newton and difference quotients
   long newton_iters = 0;
   long newton_conv_fails = 0;
-  long linear_iters = 0;        // GMRES iterations
-  long linear_setups = 0;       // calls of the linear-solver setup (KLU numeric refactorisation)
-  long jac_evals = 0;           // OdeSystem::jacobian_implicit calls
-  long prec_evals = 0;          // gmres: preconditioner setups that re-evaluated the Jacobian
+  long linear_iters = 0;   // GMRES iterations
+  long linear_setups = 0;  // calls of the linear-solver setup (KLU numeric refactorisation)
+  long jac_evals = 0;      // OdeSystem::jacobian_implicit calls
+  long prec_evals = 0;     // gmres: preconditioner setups that re-evaluated the Jacobian
   long prec_solves = 0;
-  long pattern_resets = 0;      // KLU symbolic re-analyses + ARKODE resets on a pattern change
-  long resets = 0;              // all ARKODE resets (pattern change, after_step, reset())
+  long pattern_resets = 0;  // KLU symbolic re-analyses + ARKODE resets on a pattern change
+  long resets = 0;          // all ARKODE resets (pattern change, after_step, reset())
   double last_dt = 0;
-  double max_dt = 0;            // largest accepted step
-  double wall_seconds = 0;      // inside advance_to
+  double max_dt = 0;        // largest accepted step
+  double wall_seconds = 0;  // inside advance_to
   long jacobian_nnz = 0;
   // nnz of the matrix KLU's current symbolic analysis was made for; equals jacobian_nnz unless
   // a pattern change failed to trigger a new analysis (0 before the first factorisation).
   long analysed_nnz = 0;
-  double factor_seconds = 0;    // KLU analysis + numeric factorisation, direct or preconditioner
+  double factor_seconds = 0;  // KLU analysis + numeric factorisation, direct or preconditioner
 };
 
 class Integrator {
