@@ -6,11 +6,14 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
-
 #include <memory>
+
+#include <unistd.h>
+
 #include "analysis/convergence_table.hpp"
 #include "core/errors.hpp"
 #include "core/timer.hpp"
+#include "driver/checkpoint.hpp"
 #include "scheme/scheme_settings.hpp"
 
 namespace mlsale {
@@ -22,18 +25,34 @@ void print_usage(const DriverSpec& spec, const Params& p) {
       << spec.name << ": " << spec.description << "\n\n"
       << "usage: " << spec.name
       << " [--case FILE] [--set key=value]... [--scheme PRESET] [--out DIR] [--force]\n"
-      << "       [--summary-json] [--check] [--help]\n\n"
+      << "       [--restart FILE[:INDEX]] [--summary-json] [--check] [--help]\n\n"
       << "  --case FILE       TOML case file (cases/" << spec.name << "/*.toml)\n"
       << "  --set key=value   override one parameter (repeatable, applied after --case)\n"
       << "  --scheme PRESET   same as --set scheme.preset=PRESET\n"
       << "  --out DIR         write DIR/" << spec.name
       << ".h5 (+ .xdmf, .csv where the case has tables)\n"
       << "  --force           overwrite existing output files\n"
+      << "  --restart FILE[:INDEX]  continue from the last (or INDEX-th) complete snapshot of\n"
+      << "                    FILE, with its parameters (--set still applies); exact with\n"
+      << "                    integrator.fixed_dt\n"
       << "  --summary-json    print the run summary as one JSON line on stdout\n"
       << "  --check           exit with code 7 if the case's accuracy check fails\n"
       << "  --ladder N1,N2,.. rerun at these resolutions and print errors with observed orders\n\n"
       << "parameters:\n"
       << p.help();
+}
+
+std::string value_text(const Params& p, const std::string& key) {
+  switch (p.type(key)) {
+    case Params::Type::Real:
+      return std::to_string(p.get_real(key));
+    case Params::Type::Int:
+      return std::to_string(p.get_int(key));
+    case Params::Type::Bool:
+      return p.get_bool(key) ? "true" : "false";
+    default:
+      return p.get_string(key);
+  }
 }
 
 std::string need_value(int& a, int argc, char** argv) {
@@ -166,6 +185,8 @@ int run_driver(int argc, char** argv, const DriverSpec& spec) {
         ctx.out_dir = need_value(a, argc, argv);
       else if (arg == "--force")
         ctx.force = true;
+      else if (arg == "--restart")
+        ctx.restart = need_value(a, argc, argv);
       else if (arg == "--summary-json")
         summary_json = true;
       else if (arg == "--check")
@@ -179,13 +200,36 @@ int run_driver(int argc, char** argv, const DriverSpec& spec) {
       print_usage(spec, ctx.params);
       return 0;
     }
+    if (!ctx.restart.empty()) {
+      if (!spec.time_dependent) throw ConfigError("--restart: " + spec.name + " has no time loop");
+      if (!ctx.case_file.empty())
+        throw ConfigError(
+            "--restart takes the parameters from the restart file; drop --case "
+            "and change single keys with --set");
+      if (!ladder.empty()) throw ConfigError("--restart and --ladder exclude each other");
+      ctx.params.load_string(restart_parameters(ctx.restart),
+                             parse_restart(ctx.restart).path + ":/@parameters");
+    }
     if (!ctx.case_file.empty()) ctx.params.load_file(ctx.case_file);
+    // The cloud of a restart comes from the file: keys that built it cannot change.
+    std::vector<std::pair<std::string, std::string>> frozen;
+    if (!ctx.restart.empty())
+      for (const char* k : {"resolution", "jitter", "seed", "strip_width"})
+        if (ctx.params.is_declared(k)) frozen.emplace_back(k, value_text(ctx.params, k));
     for (const auto& s : sets) ctx.params.apply_override(s);
+    for (const auto& [k, v] : frozen)
+      if (value_text(ctx.params, k) != v)
+        throw ConfigError("--restart: " + k + " = " + v +
+                          " in the restart file cannot change (got " + value_text(ctx.params, k) +
+                          "); the particles come from the file");
     if (!ctx.out_dir.empty()) {
       std::error_code ec;
       std::filesystem::create_directories(ctx.out_dir, ec);
       if (ec || !std::filesystem::is_directory(ctx.out_dir))
-        throw IoError("cannot create output directory '" + ctx.out_dir + "': " + ec.message());
+        throw IoError("cannot create output directory '" + ctx.out_dir +
+                      "': " + (ec ? ec.message() : "not a directory"));
+      if (::access(ctx.out_dir.c_str(), W_OK | X_OK) != 0)
+        throw IoError("output directory '" + ctx.out_dir + "' is not writable");
     }
     bool passed = true;
     if (ladder.empty()) {
@@ -207,7 +251,8 @@ int run_driver(int argc, char** argv, const DriverSpec& spec) {
     }
     return 0;
   } catch (const Error& e) {
-    std::cerr << spec.name << ": error: " << e.what() << "\n";
+    // Exit code 6 is an orderly stop (checkpoint written), not an error.
+    std::cerr << spec.name << (e.exit_code() == 6 ? ": " : ": error: ") << e.what() << "\n";
     return e.exit_code();
   } catch (const std::exception& e) {
     std::cerr << spec.name << ": internal error: " << e.what() << "\n";

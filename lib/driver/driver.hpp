@@ -24,6 +24,7 @@ struct DriverContext {
   std::string case_file;
   std::string out_dir;  // empty: no files written
   bool force = false;
+  std::string restart;  // --restart FILE[:INDEX] (empty: start from the initial condition)
   bool check = false;
   JsonValue summary = JsonValue::object();  // drivers add error norms and statistics
   // Named error measures of this run (e.g. density_l2), tabulated with observed orders by

@@ -7,6 +7,8 @@
 
 #include "core/errors.hpp"
 #include "core/timer.hpp"
+#include "driver/checkpoint.hpp"
+#include "driver/signals.hpp"
 #include "io/snapshot.hpp"
 #include "particles/generators.hpp"
 #include "time/integrator.hpp"
@@ -101,6 +103,10 @@ FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   const Params& P = ctx.params;
   std::ostream& out = ctx.report();
   const SchemeSettings scheme = scheme_from_parameters(P);
+  // Before any work: the output file (clobbering, directory), then the restart point.
+  if (ctx.writes_output()) preflight_output(ctx.output_path("h5"), ctx.force, ctx.restart);
+  std::optional<RestartPoint<Dim>> restart;
+  if (!ctx.restart.empty()) restart = read_restart<Dim>(ctx.restart);
 
   // Cloud: `resolution` particles across the reference length, square cells.
   const Index resolution = P.get_int("resolution");
@@ -112,8 +118,8 @@ FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   spec.h_over_dx = scheme.effective_h_over_dx();
   spec.jitter = P.get_real("jitter");
   spec.seed = static_cast<std::uint64_t>(P.get_int("seed"));
-  ParticleSet<Dim> cloud = make_lattice(spec);
-  for (Index i = 0; i < cloud.size(); ++i)
+  ParticleSet<Dim> cloud = restart ? restart->cloud : make_lattice(spec);
+  for (Index i = 0; i < cloud.size() && !restart; ++i)
     cloud.U.col(i) = Euler<Dim>::to_conserved(fc.initial(cloud.x.col(i)), fc.physics.gas);
 
   Boundary<Dim> boundary;
@@ -125,8 +131,22 @@ FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
       << ", " << boundary.size() << " boundary quadrature points\n"
       << scheme.to_toml();
   SemiDiscreteOperator<Dim> op(cloud, fc.box, boundary, scheme, fc.physics);
-  const IntegratorSettings is = integrator_settings(P, op.has_implicit());
-  Integrator integ(op, 0.0, op.initial_state(), is);
+  IntegratorSettings is = integrator_settings(P, op.has_implicit());
+  const Real t0 = restart ? restart->time : 0.0;
+  const long steps_before = restart ? restart->steps : 0;
+  if (restart) {
+    if (is.fixed_dt <= 0) is.initial_dt = restart->last_dt;
+    is.max_steps = std::max(1L, is.max_steps - steps_before);
+    out << "restart from " << restart->path << " snapshot " << restart->index << ": t = " << t0
+        << ", step " << steps_before << "\n";
+  }
+  Integrator integ(op, t0, restart ? restart_state(op, *restart) : op.initial_state(), is);
+  integ.set_stop_flag(interrupt_flag());
+  auto snapshot = [&]() {  // visualisation fields plus the restart data of the current state
+    SnapshotData s = snapshot_of(op.particles_of(integ.state().data()), fc.physics.gas);
+    add_restart_data(s, op, integ.state(), integ.stats(), steps_before);
+    return s;
+  };
   out << "integrator: " << integ.describe() << "\n";
 
   std::optional<SnapshotWriter> writer;
@@ -137,7 +157,7 @@ FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     ra.scheme_toml = scheme.to_toml();
     ra.parameters_toml = P.to_toml();
     writer.emplace(ctx.output_path("h5"), ra, ctx.force);
-    writer->write_snapshot(0.0, snapshot_of(op.particles_of(integ.state().data()), fc.physics.gas));
+    writer->write_snapshot(t0, snapshot());
   }
   const auto totals0 = op.totals(integ.state().data());
 
@@ -146,17 +166,26 @@ FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   const Real interval = P.get_real("output.interval");
   const Real progress_s = P.get_real("output.progress_seconds");
   const int chunks = 100;
-  Real next_output = interval > 0 ? interval : t_end;
+  Real next_output =
+      resume_output_clock(t0, interval > 0 ? interval : t_end, interval > 0 ? interval : t_end);
   const Timer wall;
   double last_progress = 0;
-  Real t = 0;
+  Real t = t0;
+  const InterruptHandlers handlers;  // SIGINT/SIGTERM: finish the step, checkpoint, exit 6
   try {
     while (t < t_end) {
       const Real target = std::min({t_end, next_output, t + t_end / chunks});
       t = integ.advance_to(target);
-      if (writer && interval > 0 && t >= next_output * (1 - 1e-12) && t < t_end) {
-        writer->write_snapshot(t,
-                               snapshot_of(op.particles_of(integ.state().data()), fc.physics.gas));
+      const bool output_time =
+          writer && interval > 0 && t >= next_output * (1 - 1e-12) && t < t_end;
+      if (output_time) writer->write_snapshot(t, snapshot());
+      if (interrupt_signal() != 0 && t < t_end) {
+        const std::size_t k = !writer       ? 0
+                              : output_time ? writer->count() - 1
+                                            : writer->write_snapshot(t, snapshot());
+        throw Interrupted(interrupt_message(ctx.name, interrupt_signal(), t,
+                                            steps_before + integ.stats().steps,
+                                            writer ? writer->path() : "", k));
       }
       if (t >= next_output * (1 - 1e-12)) next_output += interval > 0 ? interval : t_end;
       if (progress_s > 0 && wall.seconds() - last_progress > progress_s) {
@@ -170,15 +199,14 @@ FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   } catch (const NumericalError& e) {
     // Keep the last good state: the integrator's state is the last accepted step.
     if (writer) {
-      writer->write_snapshot(integ.time(),
-                             snapshot_of(op.particles_of(integ.state().data()), fc.physics.gas));
+      writer->write_snapshot(integ.time(), snapshot());
       std::cerr << ctx.name << ": last good state (t = " << integ.time() << ") written to "
                 << ctx.output_path("h5") << "\n";
     }
     throw;
   }
   const ParticleSet<Dim> final_state = op.particles_of(integ.state().data());
-  if (writer) writer->write_snapshot(t, snapshot_of(final_state, fc.physics.gas));
+  if (writer) writer->write_snapshot(t, snapshot());
 
   FlowResult res;
   res.t_end = t;
@@ -190,7 +218,7 @@ FlowResult run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     drift.push(res.conservation_drift.back());
   }
   const auto st = integ.stats();
-  res.steps = st.steps;
+  res.steps = steps_before + st.steps;
 
   JsonValue stats = JsonValue::object();
   stats.set("steps", st.steps);

@@ -196,6 +196,9 @@ std::size_t SnapshotWriter::write_snapshot(double time, const SnapshotData& data
     check_name(f.name, f.rows());
   }
   for (const auto& f : data.int_fields) check_name(f.name, f.data.size());
+  for (const auto& a : data.attributes)
+    if (a.first.empty() || a.first == "time" || a.first == "complete")
+      throw Error("SnapshotWriter: bad snapshot attribute name '" + a.first + "'");
 
   // The index is used even if writing fails, so a retry never collides with a half group.
   const std::size_t index = impl_->next++;
@@ -203,6 +206,8 @@ std::size_t SnapshotWriter::write_snapshot(double time, const SnapshotData& data
   const std::string group_path = "/snapshots/" + group_name;
   Handle group = h5::create_group(impl_->snapshots.get(), group_name, impl_->where(group_path));
   h5::write_double_attr(group.get(), "time", time, impl_->where(group_path));
+  for (const auto& a : data.attributes)
+    h5::write_double_attr(group.get(), a.first, a.second, impl_->where(group_path));
 
   XdmfSnapshot xs{time, group_path, rows, {}, {}};
   for (const auto& f : data.fields) {
@@ -429,6 +434,20 @@ double SnapshotReader::time(std::size_t i) const {
   const std::string obj = impl_->group_path(i);
   Handle g = h5::open_group(impl_->file.id(), obj, impl_->where(obj));
   return h5::read_double_attr(g.get(), "time", impl_->where(obj));
+}
+
+bool SnapshotReader::has_attribute(std::size_t i, const std::string& name) const {
+  const std::string obj = impl_->group_path(i);
+  Handle g = h5::open_group(impl_->file.id(), obj, impl_->where(obj));
+  return h5::has_attr(g.get(), name);
+}
+
+double SnapshotReader::attribute(std::size_t i, const std::string& name) const {
+  const std::string obj = impl_->group_path(i);
+  Handle g = h5::open_group(impl_->file.id(), obj, impl_->where(obj));
+  if (!h5::has_attr(g.get(), name))
+    h5::fail(impl_->file.path(), obj, "no attribute '" + name + "'");
+  return h5::read_double_attr(g.get(), name, impl_->where(obj));
 }
 
 std::vector<std::string> SnapshotReader::field_names(std::size_t i) const {

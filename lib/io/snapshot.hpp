@@ -37,6 +37,9 @@ struct IntField {
 struct SnapshotData {
   std::vector<Field> fields;
   std::vector<IntField> int_fields;
+  // Extra float64 attributes of the snapshot group (restart data: last_dt, steps, ...);
+  // "time" and "complete" are reserved.
+  std::map<std::string, double> attributes;
 };
 
 struct Series {
@@ -89,6 +92,9 @@ class SnapshotReader {
   // Snapshot groups present but never marked complete (0 unless the writer died mid-snapshot).
   std::size_t incomplete() const;
   double time(std::size_t i) const;
+  // Attributes written from SnapshotData::attributes (IoError naming it if absent).
+  bool has_attribute(std::size_t i, const std::string& name) const;
+  double attribute(std::size_t i, const std::string& name) const;
   std::vector<std::string> field_names(std::size_t i) const;
   Field read_field(std::size_t i, const std::string& name) const;
   IntField read_int_field(std::size_t i, const std::string& name) const;

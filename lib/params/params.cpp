@@ -356,6 +356,21 @@ void Params::load_file(const std::string& path) {
   entries_.swap(staged);
 }
 
+void Params::load_string(const std::string& text, const std::string& source) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& err) {
+    const auto& b = err.source().begin;
+    throw ConfigError(source + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
+                      ": TOML syntax error: " + std::string(err.description()));
+  }
+  auto staged = entries_;  // all-or-nothing
+  FileWalker walker{&entries_, &staged, source};
+  walker.walk(root, "");
+  entries_.swap(staged);
+}
+
 void Params::apply_override(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos)

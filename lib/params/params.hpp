@@ -30,6 +30,8 @@ class Params {
 
   // All-or-nothing: a file with any bad entry leaves the registry unchanged.
   void load_file(const std::string& path);
+  // The same for TOML text; `source` names it in messages (e.g. "run.h5:/@parameters").
+  void load_string(const std::string& text, const std::string& source);
   // "key=value" from `--set`; the value is parsed by the declared type.
   void apply_override(const std::string& assignment);
 

@@ -204,6 +204,7 @@ struct Integrator::Impl {
   Real t = 0;
   std::vector<Real> y;    // the state; y_nv wraps its storage (never resized)
   std::vector<Real> tmp;  // f_I scratch for explicit_sum
+  const volatile std::sig_atomic_t* stop_flag = nullptr;  // set_stop_flag
 
   // Declaration order is destruction order reversed: the stepper memory goes first, the
   // context last.
@@ -811,10 +812,13 @@ Real Integrator::advance_to(Real tout) {
     }
     d.t = (flag == ARK_TSTOP_RETURN) ? tout : tret;
     d.after_step();
+    if (d.stop_flag && *d.stop_flag) break;
   }
   d.wall_seconds += timer.seconds();
   return d.t;
 }
+
+void Integrator::set_stop_flag(const volatile std::sig_atomic_t* flag) { impl_->stop_flag = flag; }
 
 const std::vector<Real>& Integrator::state() const { return impl_->y; }
 Real Integrator::time() const { return impl_->t; }

@@ -2,6 +2,7 @@
 // Time integration of an OdeSystem with ARKODE (SUNDIALS 6.4): ERKStep for explicit runs,
 // ARKStep (additive ERK/DIRK pairs) for IMEX runs with KLU or preconditioned GMRES.
 // SUNDIALS stays behind the pimpl: only integrator.cpp includes its headers.
+#include <csignal>
 #include <memory>
 #include <string>
 #include <vector>
@@ -82,6 +83,11 @@ class Integrator {
   // internal step: OdeSystem::check_state, then OdeSystem::after_step; a true return or a new
   // pattern_version resets ARKODE at the current (t, y). Throws NumericalError on failure.
   Real advance_to(Real tout);
+
+  // While *flag is non-zero, advance_to returns after the step in progress (possibly before
+  // tout); the state is then that of the last accepted step. nullptr (the default): never.
+  // Meant for an async-signal-safe flag set by a SIGINT/SIGTERM handler.
+  void set_stop_flag(const volatile std::sig_atomic_t* flag);
 
   const std::vector<Real>& state() const;
   Real time() const;

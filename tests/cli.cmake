@@ -1,0 +1,48 @@
+# Command-line tests of the drivers (labels regression and cli): exit codes and messages for bad
+# input, refusal to clobber, SIGINT/SIGTERM checkpoints, and restarts (docs/exit-codes.md).
+add_executable(snapshot_tool ${CMAKE_CURRENT_SOURCE_DIR}/cli/snapshot_tool.cpp)
+target_link_libraries(snapshot_tool PRIVATE mlsale)
+
+set(MLSALE_CLI ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set(MLSALE_CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli)
+set(MLSALE_SOD ${PROJECT_BINARY_DIR}/bin/sod)
+set(MLSALE_SOD_CI ${PROJECT_SOURCE_DIR}/cases/sod/ci.toml)
+file(MAKE_DIRECTORY ${MLSALE_CLI_OUT})
+
+# mlsale_cli_test(name RC REGEX NOT_REGEX command...): exit status RC, output matching REGEX and
+# not NOT_REGEX ("" for none).
+function(mlsale_cli_test name rc regex not_regex)
+  add_test(NAME ${name} COMMAND bash ${MLSALE_CLI}/expect.sh ${rc} ${regex} ${not_regex} -- ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS "regression;cli" ENVIRONMENT "OMP_NUM_THREADS=1")
+endfunction()
+
+mlsale_cli_test(cli_unknown_key 2 "unknown (key|parameter).*'?foo" "particles"
+  ${MLSALE_SOD} --case ${MLSALE_SOD_CI} --set foo=1)
+mlsale_cli_test(cli_unknown_option 2 "unknown option '--bogus'" "particles"
+  ${MLSALE_SOD} --case ${MLSALE_SOD_CI} --bogus)
+mlsale_cli_test(cli_out_of_range 2 "resolution.*1" "particles"
+  ${MLSALE_SOD} --case ${MLSALE_SOD_CI} --set resolution=1)
+mlsale_cli_test(cli_missing_case 3 "case file '.*no_such.toml' does not exist" ""
+  ${MLSALE_SOD} --case ${MLSALE_CLI_OUT}/no_such.toml)
+mlsale_cli_test(cli_unwritable_out 3 "cannot create output directory" "particles"
+  ${MLSALE_SOD} --case ${MLSALE_SOD_CI} --out ${MLSALE_SOD_CI}/sub)
+# An existing result file is refused before any work starts (no "particles" line).
+file(MAKE_DIRECTORY ${MLSALE_CLI_OUT}/existing)
+file(TOUCH ${MLSALE_CLI_OUT}/existing/sod.h5)
+mlsale_cli_test(cli_no_clobber 3 "sod.h5 exists. pass --force" "particles"
+  ${MLSALE_SOD} --case ${MLSALE_SOD_CI} --out ${MLSALE_CLI_OUT}/existing)
+mlsale_cli_test(cli_restart_missing 3 "restart file '.*missing.h5' does not exist" ""
+  ${MLSALE_SOD} --restart ${MLSALE_CLI_OUT}/missing.h5)
+mlsale_cli_test(cli_restart_not_hdf5 3 "ci.toml" "particles"
+  ${MLSALE_SOD} --restart ${MLSALE_SOD_CI})
+mlsale_cli_test(cli_restart_with_case 2 "--restart takes the parameters" ""
+  ${MLSALE_SOD} --restart x.h5 --case ${MLSALE_SOD_CI})
+
+add_test(NAME cli_restart COMMAND bash ${MLSALE_CLI}/restart.sh ${PROJECT_BINARY_DIR}
+  ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/restart)
+add_test(NAME cli_sigterm COMMAND bash ${MLSALE_CLI}/signal.sh ${PROJECT_BINARY_DIR}
+  ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/sigterm TERM)
+add_test(NAME cli_sigint COMMAND bash ${MLSALE_CLI}/signal.sh ${PROJECT_BINARY_DIR}
+  ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/sigint INT)
+set_tests_properties(cli_restart cli_sigterm cli_sigint PROPERTIES LABELS "regression;cli"
+  ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)

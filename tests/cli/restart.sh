@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# restart.sh BIN SRC WORK: an uninterrupted run against runs restarted from its snapshots.
+#   fixed steps:    restart from snapshot 2 (and from that restart's snapshot 1) is bit-identical
+#   adaptive steps: restart from snapshot 2 agrees to within the integrator tolerance
+set -euo pipefail
+bin=$1 src=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+sod="$bin/bin/sod"
+tool="$bin/tests/snapshot_tool"
+common=(--set t_end=0.1 --set output.interval=0.025 --set output.progress_seconds=0)
+echo "== fixed steps"
+"$sod" --case "$src/cases/sod/ci.toml" "${common[@]}" --set integrator.fixed_dt=1e-3 \
+  --out "$work/fixed" >/dev/null
+"$sod" --restart "$work/fixed/sod.h5:2" --out "$work/fixed_r" | grep -E "^restart from"
+"$tool" compare "$work/fixed/sod.h5" "$work/fixed_r/sod.h5" 0
+echo "== restart of a restart"
+"$sod" --restart "$work/fixed_r/sod.h5:1" --out "$work/fixed_rr" | grep -E "^restart from"
+"$tool" compare "$work/fixed/sod.h5" "$work/fixed_rr/sod.h5" 0
+echo "== adaptive steps (rtol 1e-6; measured differences about 1.5e-5 of the maximum, at the shock)"
+"$sod" --case "$src/cases/sod/ci.toml" "${common[@]}" --out "$work/adaptive" >/dev/null
+"$sod" --restart "$work/adaptive/sod.h5:2" --out "$work/adaptive_r" | grep -E "^restart from"
+"$tool" compare "$work/adaptive/sod.h5" "$work/adaptive_r/sod.h5" 1e-4
+echo "== the restart keeps the file's parameters and refuses to change the cloud"
+set +e
+"$sod" --restart "$work/fixed/sod.h5" --set resolution=50 --out "$work/bad" 2>&1 | tee "$work/bad.log"
+rc=${PIPESTATUS[0]}
+set -e
+[ "$rc" -eq 2 ] && grep -q "resolution" "$work/bad.log"
+echo "restart.sh: ok"
