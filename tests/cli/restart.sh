@@ -16,6 +16,21 @@ echo "== fixed steps"
 echo "== restart of a restart"
 "$sod" --restart "$work/fixed_r/sod.h5:1" --out "$work/fixed_rr" | grep -E "^restart from"
 "$tool" compare "$work/fixed/sod.h5" "$work/fixed_rr/sod.h5" 0
+echo "== fixed steps, moving (Lagrangian) cloud"
+"$sod" --case "$src/cases/sod/ci.toml" "${common[@]}" --set integrator.fixed_dt=1e-3 \
+  --set scheme.transport=lagrangian --out "$work/lagrangian" >/dev/null
+"$sod" --restart "$work/lagrangian/sod.h5:2" --out "$work/lagrangian_r" | grep -E "^restart from"
+"$tool" compare "$work/lagrangian/sod.h5" "$work/lagrangian_r/sod.h5" 0 conserved position_state \
+  position volume density
+echo "== fixed steps, Lagrangian vortex crossing the periodic boundary (unwrapped positions)"
+vortex="$bin/bin/isentropic_vortex"
+"$vortex" --case "$src/cases/isentropic_vortex/ci.toml" --set t_end=2 --set output.interval=0.5 \
+  --set output.progress_seconds=0 --set integrator.fixed_dt=0.02 --set scheme.transport=lagrangian \
+  --out "$work/vortex" >/dev/null
+"$vortex" --restart "$work/vortex/isentropic_vortex.h5:2" --out "$work/vortex_r" |
+  grep -E "^restart from"
+"$tool" compare "$work/vortex/isentropic_vortex.h5" "$work/vortex_r/isentropic_vortex.h5" 0 \
+  conserved position_state position volume density
 echo "== adaptive steps (rtol 1e-6; measured differences about 1.5e-5 of the maximum, at the shock)"
 "$sod" --case "$src/cases/sod/ci.toml" "${common[@]}" --out "$work/adaptive" >/dev/null
 "$sod" --restart "$work/adaptive/sod.h5:2" --out "$work/adaptive_r" | grep -E "^restart from"
