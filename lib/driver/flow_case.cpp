@@ -7,6 +7,8 @@
 
 #include "core/errors.hpp"
 #include "core/timer.hpp"
+#include "driver/checkpoint.hpp"
+#include "driver/signals.hpp"
 #include "io/snapshot.hpp"
 #include "particles/generators.hpp"
 #include "time/integrator.hpp"
@@ -108,6 +110,10 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   const Params& P = ctx.params;
   std::ostream& out = ctx.report();
   const SchemeSettings scheme = scheme_from_parameters(P);
+  // Before any work: the output file (clobbering, directory), then the restart point.
+  if (ctx.writes_output()) preflight_output(ctx.output_path("h5"), ctx.force, ctx.restart);
+  std::optional<RestartPoint<Dim>> restart;
+  if (!ctx.restart.empty()) restart = read_restart<Dim>(ctx.restart);
 
   // Cloud: `resolution` particles across the reference length, square cells.
   const Index resolution = P.get_int("resolution");
@@ -119,8 +125,8 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   spec.h_over_dx = scheme.effective_h_over_dx();
   spec.jitter = P.get_real("jitter");
   spec.seed = static_cast<std::uint64_t>(P.get_int("seed"));
-  ParticleSet<Dim> cloud = make_lattice(spec);
-  for (Index i = 0; i < cloud.size(); ++i)
+  ParticleSet<Dim> cloud = restart ? restart->cloud : make_lattice(spec);
+  for (Index i = 0; i < cloud.size() && !restart; ++i)
     cloud.U.col(i) = Euler<Dim>::to_conserved(fc.initial(cloud.x.col(i)), fc.physics.gas);
 
   Boundary<Dim> boundary;
@@ -158,8 +164,22 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     choice.set("method", method);
   }
   ctx.summary.set("method_choice", choice);
-  const IntegratorSettings is = integrator_settings(P, method);
-  Integrator integ(op, 0.0, op.initial_state(), is);
+  IntegratorSettings is = integrator_settings(P, method);
+  const Real t0 = restart ? restart->time : 0.0;
+  const long steps_before = restart ? restart->steps : 0;
+  if (restart) {
+    if (is.fixed_dt <= 0) is.initial_dt = restart->last_dt;
+    is.max_steps = std::max(1L, is.max_steps - steps_before);
+    out << "restart from " << restart->path << " snapshot " << restart->index << ": t = " << t0
+        << ", step " << steps_before << "\n";
+  }
+  Integrator integ(op, t0, restart ? restart_state(op, *restart) : op.initial_state(), is);
+  integ.set_stop_flag(interrupt_flag());
+  auto snapshot = [&]() {  // visualisation fields plus the restart data of the current state
+    SnapshotData s = snapshot_of(op.particles_of(integ.state().data()), fc.physics.gas);
+    add_restart_data(s, op, integ.state(), integ.stats(), steps_before);
+    return s;
+  };
   out << "integrator: " << integ.describe() << "\n";
 
   std::optional<SnapshotWriter> writer;
@@ -170,7 +190,7 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     ra.scheme_toml = scheme.to_toml();
     ra.parameters_toml = P.to_toml();
     writer.emplace(ctx.output_path("h5"), ra, ctx.force);
-    writer->write_snapshot(0.0, snapshot_of(op.particles_of(integ.state().data()), fc.physics.gas));
+    writer->write_snapshot(t0, snapshot());
   }
   const auto totals0 = op.totals(integ.state().data());
 
@@ -180,11 +200,13 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   const Real progress_s = P.get_real("output.progress_seconds");
   // Few progress stops: each one ends a step on it, which would cap adaptive implicit steps.
   const int chunks = 10;
-  Real next_output = interval > 0 ? interval : t_end;
+  Real next_output =
+      resume_output_clock(t0, interval > 0 ? interval : t_end, interval > 0 ? interval : t_end);
   const Timer wall;
   double last_progress = 0;
-  Real t = 0;
+  Real t = t0;
   std::vector<std::vector<double>> history;  // t, density L1, density L2, velocity L2, pressure L2
+  const InterruptHandlers handlers;  // SIGINT/SIGTERM: finish the step, checkpoint, exit 6
   try {
     while (t < t_end) {
       // Progress stops must not shorten fixed steps: with fixed_dt they are whole multiples of it.
@@ -192,18 +214,26 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
       if (is.fixed_dt > 0) chunk = is.fixed_dt * std::max(1.0, std::round(chunk / is.fixed_dt));
       const Real target = std::min({t_end, next_output, t + chunk});
       t = integ.advance_to(target);
-      if (interval > 0 && t >= next_output * (1 - 1e-12)) {
+      const bool at_output = interval > 0 && t >= next_output * (1 - 1e-12);
+      const bool output_time = writer && at_output && t < t_end;
+      if (output_time) writer->write_snapshot(t, snapshot());
+      if (at_output && fc.exact) {  // error history at every output time
         const ParticleSet<Dim> now = op.particles_of(integ.state().data());
-        if (writer && t < t_end) writer->write_snapshot(t, snapshot_of(now, fc.physics.gas));
-        if (fc.exact) {  // error history at every output time
-          const FlowErrors e = flow_errors<Dim>(now, fc.physics.gas, fc.exact, t);
-          history.push_back({t, e.density.l1, e.density.l2, e.velocity.l2, e.pressure.l2});
-          char line[160];
-          std::snprintf(line, sizeof line,
-                        "t = %-10.4g density L2 %.4e  velocity L2 %.4e  pressure L2 %.4e\n", t,
-                        e.density.l2, e.velocity.l2, e.pressure.l2);
-          out << line;
-        }
+        const FlowErrors e = flow_errors<Dim>(now, fc.physics.gas, fc.exact, t);
+        history.push_back({t, e.density.l1, e.density.l2, e.velocity.l2, e.pressure.l2});
+        char line[160];
+        std::snprintf(line, sizeof line,
+                      "t = %-10.4g density L2 %.4e  velocity L2 %.4e  pressure L2 %.4e\n", t,
+                      e.density.l2, e.velocity.l2, e.pressure.l2);
+        out << line;
+      }
+      if (interrupt_signal() != 0 && t < t_end) {
+        const std::size_t k = !writer       ? 0
+                              : output_time ? writer->count() - 1
+                                            : writer->write_snapshot(t, snapshot());
+        throw Interrupted(interrupt_message(ctx.name, interrupt_signal(), t,
+                                            steps_before + integ.stats().steps,
+                                            writer ? writer->path() : "", k));
       }
       if (t >= next_output * (1 - 1e-12)) next_output += interval > 0 ? interval : t_end;
       if (progress_s > 0 && wall.seconds() - last_progress > progress_s) {
@@ -217,8 +247,7 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   } catch (const NumericalError& e) {
     // Keep the last good state: the integrator's state is the last accepted step.
     if (writer) {
-      writer->write_snapshot(integ.time(),
-                             snapshot_of(op.particles_of(integ.state().data()), fc.physics.gas));
+      writer->write_snapshot(integ.time(), snapshot());
       std::cerr << ctx.name << ": last good state (t = " << integ.time() << ") written to "
                 << ctx.output_path("h5") << "\n";
     }
@@ -226,7 +255,7 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   }
   const ParticleSet<Dim> final_state = op.particles_of(integ.state().data());
   if (writer) {
-    SnapshotData snap = snapshot_of(final_state, fc.physics.gas);
+    SnapshotData snap = snapshot();
     if (fc.exact) {  // the exact solution beside the numerical one, for plots and checks
       Field rho{"exact_density", {}, 1}, vel{"exact_velocity", {}, Dim},
           pre{"exact_pressure", {}, 1};
@@ -253,7 +282,7 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     drift.push(res.conservation_drift.back());
   }
   const auto st = integ.stats();
-  res.steps = st.steps;
+  res.steps = steps_before + st.steps;
   res.final_state = final_state;
 
   JsonValue stats = JsonValue::object();

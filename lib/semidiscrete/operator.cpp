@@ -177,6 +177,9 @@ void SemiDiscreteOperator<Dim>::prepare_states(Real t, const Real* y) {
   for (Index i = 0; i < n_; ++i) {
     Values qmin = prim_.col(i), qmax = prim_.col(i);
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      // Only interacting pairs: list entries inside the Verlet skin but outside both supports
+      // must not change the result, or it would depend on when the list was last rebuilt.
+      if (geom_.area(k).squaredNorm() == 0) continue;
       qmin = qmin.cwiseMin(prim_.col(nl.neighbor(k)));
       qmax = qmax.cwiseMax(prim_.col(nl.neighbor(k)));
     }
@@ -185,7 +188,7 @@ void SemiDiscreteOperator<Dim>::prepare_states(Real t, const Real* y) {
     Values phi = Values::Ones();
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       const Index j = nl.neighbor(k);
-      if (j == i) continue;
+      if (j == i || geom_.area(k).squaredNorm() == 0) continue;
       const Vec<Dim> half = 0.5 * box.displacement(p_.x.col(i), p_.x.col(j));
       Values delta = Values::Zero();
       for (int a = 0; a < Dim; ++a)
