@@ -46,3 +46,10 @@ add_test(NAME cli_sigint COMMAND bash ${MLSALE_CLI}/signal.sh ${PROJECT_BINARY_D
   ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/sigint INT)
 set_tests_properties(cli_restart cli_sigterm cli_sigint PROPERTIES LABELS "regression;cli"
   ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
+
+add_test(NAME cli_numerical_failure COMMAND bash ${MLSALE_CLI}/failure.sh ${PROJECT_BINARY_DIR}
+  ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/failure)
+add_test(NAME cli_sigkill COMMAND bash ${MLSALE_CLI}/kill.sh ${PROJECT_BINARY_DIR}
+  ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/sigkill)
+set_tests_properties(cli_numerical_failure cli_sigkill PROPERTIES LABELS "regression;cli"
+  ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
