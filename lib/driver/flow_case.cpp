@@ -206,7 +206,7 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   double last_progress = 0;
   Real t = t0;
   std::vector<std::vector<double>> history;  // t, density L1, density L2, velocity L2, pressure L2
-  const InterruptHandlers handlers;  // SIGINT/SIGTERM: finish the step, checkpoint, exit 6
+  const InterruptHandlers handlers;          // SIGINT/SIGTERM: finish the step, checkpoint, exit 6
   try {
     while (t < t_end) {
       // Progress stops must not shorten fixed steps: with fixed_dt they are whole multiples of it.
