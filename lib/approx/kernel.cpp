@@ -12,30 +12,30 @@ namespace {
 constexpr Real pi = 3.14159265358979323846;
 
 // Gauss–Legendre nodes on [-1, 1] (20 points; exact for polynomials of degree 39).
+// Legendre polynomial P_n(z) and its derivative, by the three-term recurrence.
+void legendre(int n, Real z, Real& p, Real& dp) {
+  Real p0 = 1, p1 = z;
+  for (int k = 2; k <= n; ++k) {
+    const Real p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+    p0 = p1;
+    p1 = p2;
+  }
+  p = p1;
+  dp = n * (z * p1 - p0) / (z * z - 1);
+}
+
 void gauss_legendre(int n, std::vector<Real>& x, std::vector<Real>& w) {
   x.assign(n, 0);
   w.assign(n, 0);
   for (int i = 0; i < n; ++i) {
-    Real z = std::cos(pi * (i + 0.75) / (n + 0.5));
-    for (int it = 0; it < 100; ++it) {
-      Real p0 = 1, p1 = z;
-      for (int k = 2; k <= n; ++k) {
-        const Real p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      const Real dp = n * (z * p1 - p0) / (z * z - 1);
-      const Real dz = p1 / dp;
+    Real z = std::cos(pi * (i + 0.75) / (n + 0.5)), p = 0, dp = 1;
+    for (int it = 0; it < 100; ++it) {  // Newton on P_n
+      legendre(n, z, p, dp);
+      const Real dz = p / dp;
       z -= dz;
       if (std::abs(dz) < 1e-16) break;
     }
-    Real p0 = 1, p1 = z;
-    for (int k = 2; k <= n; ++k) {
-      const Real p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-      p0 = p1;
-      p1 = p2;
-    }
-    const Real dp = n * (z * p1 - p0) / (z * z - 1);
+    legendre(n, z, p, dp);
     x[i] = z;
     w[i] = 2 / ((1 - z * z) * dp * dp);
   }

@@ -101,26 +101,6 @@ void SemiDiscreteOperator<Dim>::sync_geometry(const Real* y) {
   }
   geom_.update(p_.x, p_.volume, p_.h);
   ++counters_.geometry_updates;
-
-  phys_.validate();
-  viscous_ = phys_.viscous();
-  if (viscous_) {
-    // The Jacobian of the diffusive part is exact only for a fixed geometry: moving clouds would
-    // need the derivatives of g_ij and A_ij with respect to the positions.
-    if (moving_)
-      throw ConfigError(
-          "viscous flow (mu > 0) needs scheme.transport = \"eulerian\"; moving "
-          "particles with the implicit diffusive part are not implemented");
-    wv_.setZero(Dim + 1, n_);
-    wgrad_.setZero((Dim + 1) * Dim, n_);
-    self_coef_.setZero(Dim, n_);
-    const auto& nl = geom_.neighbors();
-    const auto& sf = geom_.shape();
-    for (Index i = 0; i < n_; ++i)
-      for (Index k = nl.begin(i); k < nl.end(i); ++k)
-        if (nl.neighbor(k) != i) self_coef_.col(i) -= sf.grad.col(k);
-    build_jacobian_pattern();
-  }
 }
 
 template <int Dim>
