@@ -19,5 +19,6 @@ mlsale_driver_test(driver_isentropic_vortex_quadratic isentropic_vortex ci
 mlsale_driver_test(driver_shear_wave shear_wave ci)
 mlsale_driver_test(driver_taylor_green taylor_green ci)
 mlsale_driver_test(driver_couette couette ci)
+mlsale_driver_test(driver_poiseuille poiseuille ci)  # measured 1.86e-2; ci.toml sets check.velocity_rel = 4e-2
 mlsale_driver_test(driver_taylor_green_jittered taylor_green ci --set jitter=0.25
   --set check.velocity_rel=2e-2)  # measured 1.45e-2: the jittered-cloud defect, docs/verification.md
