@@ -68,19 +68,7 @@ int main(int argc, char** argv) {
     fc.initial = [=](const Vec<2>& x) { return field(x, 0.0); };
     fc.exact = field;
     const FlowResult<2> r = run_flow_case<2>(ctx, fc);
-    Real norm = 0, vol = 0;
-    for (Index i = 0; i < r.final_state.size(); ++i) {
-      const Real u = field(r.final_state.x.col(i), r.t_end)[1];
-      norm += r.final_state.volume[i] * u * u;
-      vol += r.final_state.volume[i];
-    }
-    const Real rel = r.errors->velocity.l2 / std::sqrt(norm / vol),
-               tol = p.get_real("check.velocity_rel");
-    ctx.summary.set("velocity_rel_l2", rel);
-    ctx.metrics.push_back({"velocity_rel_l2", rel});
-    ctx.report() << "relative L2 velocity error " << rel << "\ncheck: " << rel
-                 << (rel <= tol ? " <= " : " > ") << tol << "\n";
-    return rel <= tol;
+    return check_relative_velocity_error<2>(ctx, fc, r);
   };
   return run_driver(argc, argv, spec);
 }

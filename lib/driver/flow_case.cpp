@@ -361,6 +361,26 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   return res;
 }
 
+template <int Dim>
+bool check_relative_velocity_error(DriverContext& ctx, const FlowCase<Dim>& fc,
+                                   const FlowResult<Dim>& r) {
+  Real norm = 0, vol = 0;
+  for (Index i = 0; i < r.final_state.size(); ++i) {
+    const auto q = fc.exact(r.final_state.x.col(i), r.t_end);
+    norm += r.final_state.volume[i] * q.template segment<Dim>(1).squaredNorm();
+    vol += r.final_state.volume[i];
+  }
+  const Real rel = r.errors->velocity.l2 / std::sqrt(norm / vol);
+  const Real tol = ctx.params.get_real("check.velocity_rel");
+  ctx.summary.set("velocity_rel_l2", rel);
+  ctx.metrics.push_back({"velocity_rel_l2", rel});
+  ctx.report() << "relative L2 velocity error " << rel << "\ncheck: " << rel
+               << (rel <= tol ? " <= " : " > ") << tol << "\n";
+  return rel <= tol;
+}
+
+template bool check_relative_velocity_error<2>(DriverContext&, const FlowCase<2>&,
+                                               const FlowResult<2>&);
 template FlowErrors flow_errors<2>(const ParticleSet<2>&, const IdealGas&,
                                    const std::function<Euler<2>::Primitive(const Vec<2>&, Real)>&,
                                    Real);

@@ -51,4 +51,11 @@ FlowErrors flow_errors(
 template <int Dim>
 FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc);
 
+// Relative L2 velocity error ||u - u_exact|| / ||u_exact|| at the end of run r, with both norms
+// volume-weighted over the final cloud; stored as `velocity_rel_l2` (summary and --ladder
+// metric), printed with the check against the key check.velocity_rel, whose result it returns.
+template <int Dim>
+bool check_relative_velocity_error(DriverContext& ctx, const FlowCase<Dim>& fc,
+                                   const FlowResult<Dim>& r);
+
 }  // namespace mlsale
