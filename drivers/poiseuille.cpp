@@ -8,7 +8,6 @@
 // t_end is given in diffusion times H^2 / nu (key `t_diffusion`).
 // --check: velocity L2 error relative to the L2 norm of the exact profile below check.velocity_rel.
 #include <cmath>
-#include <cstdio>
 
 #include "driver/flow_case.hpp"
 
@@ -21,24 +20,14 @@ int main(int argc, char** argv) {
       "body-force-driven start-up channel flow between no-slip walls, against the Fourier series";
   spec.declare = [](Params& p) {
     declare_common_parameters(p, 20, 0.0);
-    p.declare_real("re", 1.0, "Reynolds number U H / nu (U: steady centreline speed)", 1e-6, 1e8);
-    p.declare_real("mach", 0.1, "Mach number of the steady centreline speed", 1e-4, 10.0);
-    p.declare_real("prandtl", 0.72, "Prandtl number", 1e-3, 1e3);
-    p.declare_real("t_diffusion", 0.1, "final time in diffusion times H^2/nu (if t_end = 0)", 0.0,
-                   1e6);
-    p.declare_real("wall_temperature", 0.0, "wall temperature (<= 0: adiabatic walls)", 0.0, 1e6);
-    p.declare_int("strip_width", 6, "particles along the periodic direction", 4, 64);
-    p.declare_real("check.velocity_rel", 1e-2, "--check: largest relative velocity L2 error", 0.0,
-                   1e3);
+    declare_viscous_parameters(p, 1.0, "Reynolds number U H / nu (U: steady centreline speed)",
+                               "Mach number of the steady centreline speed", 1e-2);
+    declare_channel_parameters(p);
   };
   spec.run = [](DriverContext& ctx) {
     Params& p = ctx.params;
     const Real gamma = 1.4, nu = 1.0 / p.get_real("re"), H = 1.0, f = 8 * nu / (H * H);
-    if (p.get_real("t_end") <= 0) {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "t_end=%.17g", p.get_real("t_diffusion") * H * H / nu);
-      p.apply_override(buf);
-    }
+    resolve_diffusion_time(p, H * H / nu);
     const Real p0 = 1.0 / (gamma * std::pow(p.get_real("mach"), 2));
     const Real dx = H / static_cast<Real>(p.get_int("resolution"));
     FlowCase<2> fc;

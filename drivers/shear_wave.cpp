@@ -19,13 +19,11 @@ int main(int argc, char** argv) {
   spec.description = "decaying shear wave on the periodic unit square (viscous part only)";
   spec.declare = [](Params& p) {
     declare_common_parameters(p, 24, 0.05);
-    p.declare_real("re", 1.0, "Reynolds number V L / nu", 1e-6, 1e8);
-    p.declare_real("mach", 0.1, "Mach number of the wave amplitude", 1e-4, 10.0);
-    p.declare_real("prandtl", 0.72, "Prandtl number", 1e-3, 1e3);
+    declare_viscous_parameters(p, 1.0, "Reynolds number V L / nu",
+                               "Mach number of the wave amplitude", 1e-2);
     p.declare_real("amplitude", 1.0, "wave amplitude V", 0.0, 1e3);
-    p.declare_real("check.velocity_rel", 1e-2, "--check: largest relative velocity L2 error", 0.0,
-                   1e3);
   };
+
   spec.run = [](DriverContext& ctx) {
     const Params& p = ctx.params;
     const Real V = p.get_real("amplitude"), gamma = 1.4;

@@ -21,12 +21,9 @@ int main(int argc, char** argv) {
   spec.description = "2D Taylor-Green vortex decay on the periodic unit square";
   spec.declare = [](Params& p) {
     declare_common_parameters(p, 32, 0.5);
-    p.declare_real("re", 100.0, "Reynolds number U L / nu", 1e-6, 1e8);
-    p.declare_real("mach", 0.1, "Mach number U / c0", 1e-4, 10.0);
-    p.declare_real("prandtl", 0.72, "Prandtl number", 1e-3, 1e3);
-    p.declare_real("check.velocity_rel", 5e-2, "--check: largest relative velocity L2 error", 0.0,
-                   1e3);
+    declare_viscous_parameters(p, 100.0, "Reynolds number U L / nu", "Mach number U / c0", 5e-2);
   };
+
   spec.run = [](DriverContext& ctx) {
     const Params& p = ctx.params;
     const Real gamma = 1.4, re = p.get_real("re");

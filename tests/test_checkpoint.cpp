@@ -13,6 +13,7 @@
 #include "driver/signals.hpp"
 #include "io/snapshot.hpp"
 #include "params/params.hpp"
+#include "support/tmp_dir.hpp"
 #include "time/integrator.hpp"
 
 using namespace mlsale;
@@ -21,12 +22,7 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-fs::path tmp_dir() {
-  const char* env = std::getenv("MLSALE_TEST_TMP");
-  fs::path dir = (env ? fs::path(env) : fs::temp_directory_path() / "mlsale_test") / "checkpoint";
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path tmp_dir() { return testing::test_tmp_dir("checkpoint"); }
 
 struct Decay : OdeSystem {
   Index size() const override { return 1; }

@@ -17,6 +17,7 @@
 #include "core/errors.hpp"
 #include "io/json.hpp"
 #include "io/snapshot.hpp"
+#include "support/tmp_dir.hpp"
 
 using namespace mlsale;
 namespace fs = std::filesystem;
@@ -24,12 +25,7 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-fs::path tmp_dir() {
-  const char* env = std::getenv("MLSALE_TEST_TMP");
-  fs::path dir = (env ? fs::path(env) : fs::temp_directory_path() / "mlsale_test") / "io";
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path tmp_dir() { return testing::test_tmp_dir("io"); }
 
 fs::path fresh(const std::string& name) {
   fs::path p = tmp_dir() / name;

@@ -7,6 +7,7 @@
 
 #include "core/errors.hpp"
 #include "params/params.hpp"
+#include "support/tmp_dir.hpp"
 
 using namespace mlsale;
 namespace fs = std::filesystem;
@@ -14,12 +15,7 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-fs::path tmp_dir() {
-  const char* env = std::getenv("MLSALE_TEST_TMP");
-  fs::path dir = env ? fs::path(env) : fs::temp_directory_path() / "mlsale_test";
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path tmp_dir() { return testing::test_tmp_dir(); }
 
 fs::path write_file(const std::string& name, const std::string& text) {
   fs::path p = tmp_dir() / name;

@@ -14,6 +14,7 @@
 #include "core/errors.hpp"
 #include "params/params.hpp"
 #include "scheme/scheme_settings.hpp"
+#include "support/tmp_dir.hpp"
 
 using namespace mlsale;
 using Catch::Matchers::Contains;
@@ -39,12 +40,7 @@ std::string error_of(const std::vector<std::string>& sets) {
   return "";
 }
 
-fs::path tmp_dir() {
-  const char* env = std::getenv("MLSALE_TEST_TMP");
-  fs::path dir = env ? fs::path(env) : fs::temp_directory_path() / "mlsale_test";
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path tmp_dir() { return testing::test_tmp_dir(); }
 
 }  // namespace
 

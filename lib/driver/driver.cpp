@@ -169,6 +169,29 @@ void declare_common_parameters(Params& p, long resolution, double t_end) {
                  "seconds between progress lines on stderr (0: never)", 0.0, 1e6);
 }
 
+void declare_viscous_parameters(Params& p, double re, const std::string& re_doc,
+                                const std::string& mach_doc, double check_velocity_rel) {
+  p.declare_real("re", re, re_doc, 1e-6, 1e8);
+  p.declare_real("mach", 0.1, mach_doc, 1e-4, 10.0);
+  p.declare_real("prandtl", 0.72, "Prandtl number", 1e-3, 1e3);
+  p.declare_real("check.velocity_rel", check_velocity_rel,
+                 "--check: largest relative velocity L2 error", 0.0, 1e3);
+}
+
+void declare_channel_parameters(Params& p) {
+  p.declare_real("t_diffusion", 0.1, "final time in diffusion times H^2/nu (if t_end = 0)", 0.0,
+                 1e6);
+  p.declare_real("wall_temperature", 0.0, "wall temperature (<= 0: adiabatic walls)", 0.0, 1e6);
+  p.declare_int("strip_width", 6, "particles along the periodic direction", 4, 64);
+}
+
+void resolve_diffusion_time(Params& p, double diffusion_time) {
+  if (p.get_real("t_end") > 0) return;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "t_end=%.17g", p.get_real("t_diffusion") * diffusion_time);
+  p.apply_override(buf);
+}
+
 int run_driver(int argc, char** argv, const DriverSpec& spec) {
   DriverContext ctx;
   ctx.name = spec.name;

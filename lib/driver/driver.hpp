@@ -54,4 +54,14 @@ int run_driver(int argc, char** argv, const DriverSpec& spec);
 // integrator.*, output.*), with the given defaults for resolution and t_end.
 void declare_common_parameters(Params& p, long resolution, double t_end);
 
+// Keys of the viscous drivers: re (Reynolds number, re_doc names its velocity and length), mach
+// (mach_doc names its velocity), prandtl, and check.velocity_rel (relative L2 velocity error).
+void declare_viscous_parameters(Params& p, double re, const std::string& re_doc,
+                                const std::string& mach_doc, double check_velocity_rel);
+// Keys of the channel drivers (walls at y = 0 and H, periodic in x): t_diffusion,
+// wall_temperature, strip_width.
+void declare_channel_parameters(Params& p);
+// Sets t_end = t_diffusion * diffusion_time unless the user gave t_end > 0.
+void resolve_diffusion_time(Params& p, double diffusion_time);
+
 }  // namespace mlsale

@@ -125,6 +125,24 @@ void diffusive_flux(const S* w, const S* G, const ViscousCoefficients<Dim>& c, b
   }
 }
 
+// MLS value and gradient of (u, T) at boundary quadrature point q: w_q = sum_j N_j(x_q) w_j and
+// G = sum_j w_j grad N_j(x_q), gradients stored per variable (G[v Dim + d] = d w_v / d x_d).
+template <int Dim>
+void wall_values(const Geometry<Dim>& geom, const Eigen::Matrix<Real, Dim + 1, Eigen::Dynamic>& wv,
+                 Index q, Eigen::Matrix<Real, Dim + 1, 1>& wq,
+                 Eigen::Matrix<Real, (Dim + 1) * Dim, 1>& G) {
+  constexpr int nw = Dim + 1;
+  wq.setZero();
+  G.setZero();
+  for (Index a = geom.bq_begin(q); a < geom.bq_end(q); ++a) {
+    const Index j = geom.bq_particle(a);
+    wq += geom.bq_value(a) * wv.col(j);
+    const Vec<Dim> g = geom.bq_grad(a);
+    for (int v = 0; v < nw; ++v)
+      for (int d = 0; d < Dim; ++d) G[v * Dim + d] += wv(v, j) * g[d];
+  }
+}
+
 }  // namespace
 
 template <int Dim>
@@ -231,15 +249,9 @@ void SemiDiscreteOperator<Dim>::add_boundary_diffusive_fluxes(Real* ydot) const 
     const BoundaryCondition<Dim>& bc = b.conditions[b.condition[q]];
     if (bc.type != BoundaryType::no_slip_wall) continue;
     const Vec<Dim> n = b.normal[q];
-    Eigen::Matrix<Real, nw, 1> wq = Eigen::Matrix<Real, nw, 1>::Zero();
-    Eigen::Matrix<Real, nw * Dim, 1> G = Eigen::Matrix<Real, nw * Dim, 1>::Zero();
-    for (Index a = geom_.bq_begin(q); a < geom_.bq_end(q); ++a) {
-      const Index j = geom_.bq_particle(a);
-      wq += geom_.bq_value(a) * wv_.col(j);
-      const Vec<Dim> g = geom_.bq_grad(a);
-      for (int v = 0; v < nw; ++v)
-        for (int d = 0; d < Dim; ++d) G[v * Dim + d] += wv_(v, j) * g[d];
-    }
+    Eigen::Matrix<Real, nw, 1> wq;
+    Eigen::Matrix<Real, nw * Dim, 1> G;
+    wall_values<Dim>(geom_, wv_, q, wq, G);
     const bool iso = bc.temperature > 0;
     Eigen::Matrix<Real, nw, 1> wb = wq;
     wb.template head<Dim>() = bc.velocity;
@@ -508,15 +520,9 @@ void SemiDiscreteOperator<Dim>::jacobian_implicit(Real, const Real* y, CsrMatrix
     const BoundaryCondition<Dim>& bc = b.conditions[b.condition[q]];
     if (bc.type != BoundaryType::no_slip_wall) continue;
     const Vec<Dim> n = b.normal[q];
-    Eigen::Matrix<Real, nw, 1> wq = Eigen::Matrix<Real, nw, 1>::Zero();
-    Eigen::Matrix<Real, nw * Dim, 1> G = Eigen::Matrix<Real, nw * Dim, 1>::Zero();
-    for (Index a = geom_.bq_begin(q); a < geom_.bq_end(q); ++a) {
-      const Index j = geom_.bq_particle(a);
-      wq += geom_.bq_value(a) * wv_.col(j);
-      const Vec<Dim> g = geom_.bq_grad(a);
-      for (int v = 0; v < nw; ++v)
-        for (int d = 0; d < Dim; ++d) G[v * Dim + d] += wv_(v, j) * g[d];
-    }
+    Eigen::Matrix<Real, nw, 1> wq;
+    Eigen::Matrix<Real, nw * Dim, 1> G;
+    wall_values<Dim>(geom_, wv_, q, wq, G);
     const bool iso = bc.temperature > 0;
     Eigen::Matrix<Real, nw, 1> wb = wq, mask = Eigen::Matrix<Real, nw, 1>::Zero();
     wb.template head<Dim>() = bc.velocity;
