@@ -267,3 +267,58 @@ TEST_CASE("explicit stable step includes the viscous limit only for explicit tre
   CHECK(lambda * visc < 2.0);
   CHECK(lambda * visc > 0.5);  // not needlessly small
 }
+
+// Per-point wall velocities (a regularised cavity lid): the same values as the condition's
+// velocity give bit-identical right-hand sides, a varying profile changes only rows next to the
+// lid, and the exact Jacobian still matches finite differences.
+TEST_CASE("per-point wall velocity: uniform profile is the condition, a profile is local",
+          "[viscous][boundary]") {
+  auto p = testing::unit_cloud<2>(10, 0.25, false, 1.3, 5);
+  random_smooth_state(p, IdealGas{}, 17);
+  std::array<BoundaryCondition<2>, 4> sides{};
+  for (auto& b : sides) {
+    b.type = BoundaryType::no_slip_wall;
+    b.temperature = 1.0;
+  }
+  sides[3].velocity = Vec<2>(1.0, 0.0);
+  const Box<2> box = testing::unit_box<2>(false);
+  const auto plain = make_box_boundary(box, 0.1, p.h[0], sides);
+  auto same = plain, profile = plain;
+  for (Index q = 0; q < plain.size(); ++q) {
+    same.velocity.push_back(plain.conditions[plain.condition[q]].velocity);
+    const Real x = plain.point[q][0];
+    const bool lid = plain.normal[q][1] > 0.5;
+    profile.velocity.push_back(lid ? Vec<2>(16 * x * x * (1 - x) * (1 - x), 0.0) : Vec<2>::Zero());
+  }
+  auto rhs = [&](const Boundary<2>& b, bool implicit) {
+    SemiDiscreteOperator<2> op(p, box, b, SchemeSettings{}, viscous_physics(false));
+    op.set_diffusion_treatment(DiffusionTreatment::implicit);
+    auto y = op.initial_state();
+    std::vector<Real> f(y.size());
+    if (implicit)
+      op.rhs_implicit(0, y.data(), f.data());
+    else
+      op.rhs_explicit(0, y.data(), f.data());
+    return f;
+  };
+  for (bool implicit : {false, true}) {
+    const auto f0 = rhs(plain, implicit), f1 = rhs(same, implicit), f2 = rhs(profile, implicit);
+    CHECK(f0 == f1);
+    Real far = 0, near = 0;
+    for (Index i = 0; i < p.size(); ++i)
+      for (int v = 0; v < 4; ++v) {
+        const Real d = std::abs(f2[i * 4 + v] - f0[i * 4 + v]);
+        Real& worst = p.x(1, i) < 1 - 2.2 * p.h[0] ? far : near;  // two-ring reach of the lid
+        worst = std::max(worst, d);
+      }
+    INFO((implicit ? "implicit" : "explicit")
+         << ": change near the lid " << near << ", away " << far);
+    CHECK(near > 1e-3);
+    CHECK(far == 0.0);
+  }
+  SemiDiscreteOperator<2> op(p, box, profile, SchemeSettings{}, viscous_physics(false));
+  const auto r = check_jacobian(op);
+  INFO("worst relative " << r.worst_rel << ", worst absolute/scale " << r.worst_abs);
+  CHECK(r.worst_rel < 1e-6);
+  CHECK(r.outside == 0);
+}

@@ -185,6 +185,14 @@ void declare_channel_parameters(Params& p) {
   p.declare_int("strip_width", 6, "particles along the periodic direction", 4, 64);
 }
 
+void declare_steady_parameters(Params& p, double tolerance, double interval) {
+  p.declare_real("steady.tolerance", tolerance,
+                 "stop when ||u(t) - u(t - steady.interval)|| / (steady.interval ||u(t)||) falls "
+                 "below this (0: run to t_end, which is otherwise the time limit)",
+                 0.0, 1.0);
+  p.declare_real("steady.interval", interval, "time between steady-state checks", 1e-9, 1e6);
+}
+
 void resolve_diffusion_time(Params& p, double diffusion_time) {
   if (p.get_real("t_end") > 0) return;
   char buf[64];

@@ -61,6 +61,10 @@ void declare_viscous_parameters(Params& p, double re, const std::string& re_doc,
 // Keys of the channel drivers (walls at y = 0 and H, periodic in x): t_diffusion,
 // wall_temperature, strip_width.
 void declare_channel_parameters(Params& p);
+// Keys of steady-state runs: steady.tolerance (stop when the relative change of the velocity
+// field per unit time, ||u(t) - u(t - dt_s)|| / (dt_s ||u(t)||), falls below it; 0: run to
+// t_end) and steady.interval (dt_s, the time between checks). t_end becomes the time limit.
+void declare_steady_parameters(Params& p, double tolerance, double interval);
 // Sets t_end = t_diffusion * diffusion_time unless the user gave t_end > 0.
 void resolve_diffusion_time(Params& p, double diffusion_time);
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "core/errors.hpp"
@@ -64,6 +65,38 @@ IntegratorSettings integrator_settings(const Params& p, const std::string& metho
   s.lsetup_frequency = static_cast<int>(p.get_int("integrator.lsetup_frequency"));
   s.max_steps_between_jac = static_cast<int>(p.get_int("integrator.max_steps_between_jac"));
   return s;
+}
+
+// Index into FlowCase::sides of the side that carries boundary point q (its outward normal).
+template <int Dim>
+int side_of(const FlowCase<Dim>& fc, const Boundary<Dim>& b, Index q) {
+  (void)fc;
+  for (int k = 0; k < Dim; ++k) {
+    if (b.normal[q][k] < -0.5) return 2 * k;
+    if (b.normal[q][k] > 0.5) return 2 * k + 1;
+  }
+  return 0;
+}
+
+// Velocity field of a state (Dim x n), for the steady-state criterion.
+template <int Dim>
+Eigen::Matrix<Real, Dim, Eigen::Dynamic> velocity_field(const ParticleSet<Dim>& p) {
+  Eigen::Matrix<Real, Dim, Eigen::Dynamic> u(Dim, p.size());
+  for (Index i = 0; i < p.size(); ++i) u.col(i) = p.U.col(i).template segment<Dim>(1) / p.U(0, i);
+  return u;
+}
+
+// Relative change of the velocity field per unit time, volume-weighted L2 norms.
+template <int Dim>
+Real steady_residual(const ParticleSet<Dim>& p, const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& u,
+                     const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& u_prev, Real dt) {
+  Real du = 0, un = 0;
+  for (Index i = 0; i < p.size(); ++i) {
+    du += p.volume[i] * (u.col(i) - u_prev.col(i)).squaredNorm();
+    un += p.volume[i] * u.col(i).squaredNorm();
+  }
+  if (!(un > 0)) return du > 0 ? std::numeric_limits<Real>::infinity() : 0;
+  return std::sqrt(du / un) / dt;
 }
 
 JsonValue norms_json(const ErrorNorms& e) {
@@ -132,6 +165,9 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   Boundary<Dim> boundary;
   if constexpr (Dim == 2) {
     boundary = make_box_boundary(fc.box, dx, cloud.h[0], fc.sides);
+    if (fc.wall_velocity)
+      for (Index q = 0; q < boundary.size(); ++q)
+        boundary.velocity.push_back(fc.wall_velocity(boundary.point[q], side_of(fc, boundary, q)));
   }
 
   out << ctx.name << ": " << cloud.size() << " particles, spacing " << dx << ", h " << cloud.h[0]
@@ -206,14 +242,33 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   double last_progress = 0;
   Real t = t0;
   std::vector<std::vector<double>> history;  // t, density L1, density L2, velocity L2, pressure L2
-  const InterruptHandlers handlers;          // SIGINT/SIGTERM: finish the step, checkpoint, exit 6
+  // Steady-state criterion: relative change of the velocity field per unit time between checks.
+  const Real steady_tol = P.is_declared("steady.tolerance") ? P.get_real("steady.tolerance") : 0;
+  const Real steady_dt = steady_tol > 0 ? P.get_real("steady.interval") : 0;
+  Real next_steady = steady_tol > 0 ? t0 + steady_dt : std::numeric_limits<Real>::infinity();
+  Real t_prev_steady = t0;
+  Eigen::Matrix<Real, Dim, Eigen::Dynamic> u_prev;
+  if (steady_tol > 0) u_prev = velocity_field(op.particles_of(integ.state().data()));
+  std::vector<std::vector<double>> steady_history;  // t, residual
+  bool steady = false;
+  const InterruptHandlers handlers;  // SIGINT/SIGTERM: finish the step, checkpoint, exit 6
   try {
     while (t < t_end) {
       // Progress stops must not shorten fixed steps: with fixed_dt they are whole multiples of it.
       Real chunk = t_end / chunks;
       if (is.fixed_dt > 0) chunk = is.fixed_dt * std::max(1.0, std::round(chunk / is.fixed_dt));
-      const Real target = std::min({t_end, next_output, t + chunk});
+      const Real target = std::min({t_end, next_output, t + chunk, next_steady});
       t = integ.advance_to(target);
+      if (t >= next_steady * (1 - 1e-12)) {
+        const ParticleSet<Dim> now = op.particles_of(integ.state().data());
+        Eigen::Matrix<Real, Dim, Eigen::Dynamic> u = velocity_field(now);
+        const Real r = steady_residual(now, u, u_prev, t - t_prev_steady);
+        steady_history.push_back({t, r});
+        u_prev = std::move(u);
+        t_prev_steady = t;
+        next_steady = t + steady_dt;
+        steady = r < steady_tol;
+      }
       const bool at_output = interval > 0 && t >= next_output * (1 - 1e-12);
       const bool output_time = writer && at_output && t < t_end;
       if (output_time) writer->write_snapshot(t, snapshot());
@@ -239,10 +294,15 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
       if (progress_s > 0 && wall.seconds() - last_progress > progress_s) {
         last_progress = wall.seconds();
         const auto st = integ.stats();
-        std::fprintf(stderr, "%s: t = %.6g / %.6g (%3.0f%%), steps %ld, dt %.3e, wall %.1f s\n",
+        std::fprintf(stderr, "%s: t = %.6g / %.6g (%3.0f%%), steps %ld, dt %.3e, wall %.1f s",
                      ctx.name.c_str(), t, t_end, 100 * t / t_end, st.steps, st.last_dt,
                      wall.seconds());
+        if (!steady_history.empty())
+          std::fprintf(stderr, ", steady residual %.3e (stop below %.3e)", steady_history.back()[1],
+                       steady_tol);
+        std::fprintf(stderr, "\n");
       }
+      if (steady) break;
     }
   } catch (const NumericalError& e) {
     // Keep the last good state: the integrator's state is the last accepted step.
@@ -274,6 +334,8 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
 
   FlowResult<Dim> res;
   res.t_end = t;
+  res.steady = steady;
+  res.steady_time = steady ? t : 0;
   const auto totals1 = op.totals(integ.state().data());
   JsonValue drift = JsonValue::array();
   for (int v = 0; v < Euler<Dim>::nvar; ++v) {
@@ -312,10 +374,24 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   ctx.summary.set("integrator", integ.describe());
   ctx.summary.set("t_end", t);
   ctx.summary.set("conservation_drift", drift);
+  if (steady_tol > 0) {
+    ctx.summary.set("steady", steady);
+    if (steady) ctx.summary.set("steady_time", t);
+    if (!steady_history.empty()) ctx.summary.set("steady_residual", steady_history.back()[1]);
+  }
 
   out << "\nrun: t = " << t << ", " << st.steps << " steps, " << st.rhs_explicit_evals
       << " explicit RHS, " << st.rhs_implicit_evals << " implicit RHS, " << st.newton_iters
       << " Newton, " << st.linear_setups << " linear setups, wall " << wall.seconds() << " s\n";
+  if (steady_tol > 0) {
+    if (steady)
+      out << "steady state at t = " << t << ": velocity change " << steady_history.back()[1]
+          << " per unit time < " << steady_tol << "\n";
+    else
+      out << "steady state NOT reached by t_end = " << t_end << ": velocity change "
+          << (steady_history.empty() ? 0.0 : steady_history.back()[1])
+          << " per unit time (tolerance " << steady_tol << ")\n";
+  }
   out << "conservation drift (mass, momentum..., energy):";
   for (Real d : res.conservation_drift) out << " " << d;
   out << "\n";
@@ -326,6 +402,7 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
                                            {"newton_iters", double(st.newton_iters)},
                                            {"linear_setups", double(st.linear_setups)},
                                            {"wall_seconds", wall.seconds()}};
+  if (steady) numbers["steady_time"] = t;
   if (fc.exact) {
     res.errors = flow_errors<Dim>(final_state, fc.physics.gas, fc.exact, t);
     const FlowErrors& e = *res.errors;
@@ -350,6 +427,9 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     errs.set("pressure", norms_json(e.pressure));
     ctx.summary.set("errors", errs);
   }
+  if (writer && !steady_history.empty())
+    writer->write_series("steady_residual", {"time", "velocity_change_per_time"}, steady_history);
+  if (fc.finish) fc.finish(final_state, writer ? &*writer : nullptr);
   if (writer && !history.empty())
     writer->write_series(
         "errors", {"time", "density_l1", "density_l2", "velocity_l2", "pressure_l2"}, history);

@@ -12,6 +12,8 @@
 
 namespace mlsale {
 
+class SnapshotWriter;
+
 template <int Dim>
 struct FlowCase {
   using Prim = typename Euler<Dim>::Primitive;
@@ -22,6 +24,11 @@ struct FlowCase {
   Real reference_length = 1;  // `resolution` particles across this length
   std::function<Prim(const Vec<Dim>&)> initial;
   std::function<Prim(const Vec<Dim>&, Real)> exact;  // empty when no exact solution exists
+  // Wall velocity varying along a side (side index as in `sides`); empty: sides[k].velocity.
+  std::function<Vec<Dim>(const Vec<Dim>& x, int side)> wall_velocity;
+  // Driver-specific results from the final state (profiles, forces), called once after the run
+  // and before the summary is written; writer is null when the run writes no files.
+  std::function<void(const ParticleSet<Dim>& final_state, SnapshotWriter* writer)> finish;
 };
 
 struct ErrorNorms {
@@ -38,6 +45,10 @@ struct FlowResult {
   std::optional<FlowErrors> errors;
   std::vector<Real> conservation_drift;  // |total(t_end) - total(0)| / max(|total(0)|, scale)
   long steps = 0;
+  // Steady-state runs (steady.tolerance > 0): whether the criterion was met before t_end, and
+  // when; the run stops there.
+  bool steady = false;
+  Real steady_time = 0;
   ParticleSet<Dim> final_state;  // particles at t_end (for driver-specific error measures)
 };
 

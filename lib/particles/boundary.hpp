@@ -36,8 +36,14 @@ struct Boundary {
   std::vector<Real> weight;      // length (2D) or area (3D) carried by the point
   std::vector<int> condition;    // index into conditions
   std::vector<Real> h;           // smoothing length used for MLS at the point
+  // Wall or inflow velocity at each point where it varies along a side (a regularised lid, an
+  // inflow profile); empty: every point takes its condition's velocity.
+  std::vector<Vec<Dim>> velocity;
 
   Index size() const { return static_cast<Index>(point.size()); }
+  Vec<Dim> velocity_at(Index q) const {
+    return velocity.empty() ? conditions[condition[q]].velocity : velocity[q];
+  }
   bool empty() const { return point.empty(); }
   Real total_measure() const;
 };

@@ -34,23 +34,24 @@ void SemiDiscreteOperator<Dim>::add_boundary_fluxes(Real* ydot) const {
     const BoundaryCondition<Dim>& bc = b.conditions[b.condition[q]];
     Prim ghost = qb;
     const Vec<Dim> u = qb.template segment<Dim>(1);
+    const Vec<Dim> ub = b.velocity_at(q);
     switch (bc.type) {
       case BoundaryType::slip_wall:  // mirror the normal velocity relative to the wall
-        ghost.template segment<Dim>(1) = u - 2 * (u - bc.velocity).dot(n) * n;
+        ghost.template segment<Dim>(1) = u - 2 * (u - ub).dot(n) * n;
         break;
       case BoundaryType::no_slip_wall:  // mirror the whole relative velocity
-        ghost.template segment<Dim>(1) = 2 * bc.velocity - u;
+        ghost.template segment<Dim>(1) = 2 * ub - u;
         break;
       case BoundaryType::inflow:  // subsonic: density and velocity in, pressure from inside
         ghost[0] = bc.density;
-        ghost.template segment<Dim>(1) = bc.velocity;
+        ghost.template segment<Dim>(1) = ub;
         break;
       case BoundaryType::outflow:  // subsonic: pressure imposed, the rest from inside
         ghost[nvar - 1] = bc.pressure;
         break;
       case BoundaryType::far_field:
         ghost[0] = bc.density;
-        ghost.template segment<Dim>(1) = bc.velocity;
+        ghost.template segment<Dim>(1) = ub;
         ghost[nvar - 1] = bc.pressure;
         break;
     }

@@ -254,7 +254,7 @@ void SemiDiscreteOperator<Dim>::add_boundary_diffusive_fluxes(Real* ydot) const 
     wall_values<Dim>(geom_, wv_, q, wq, G);
     const bool iso = bc.temperature > 0;
     Eigen::Matrix<Real, nw, 1> wb = wq;
-    wb.template head<Dim>() = bc.velocity;
+    wb.template head<Dim>() = b.velocity_at(q);
     if (iso) wb[Dim] = bc.temperature;
     const Real pen = 2 * scheme_.effective_h_over_dx() / b.h[q];  // 2 / dx_q
     for (int v = 0; v < nw; ++v)
@@ -525,7 +525,7 @@ void SemiDiscreteOperator<Dim>::jacobian_implicit(Real, const Real* y, CsrMatrix
     wall_values<Dim>(geom_, wv_, q, wq, G);
     const bool iso = bc.temperature > 0;
     Eigen::Matrix<Real, nw, 1> wb = wq, mask = Eigen::Matrix<Real, nw, 1>::Zero();
-    wb.template head<Dim>() = bc.velocity;
+    wb.template head<Dim>() = b.velocity_at(q);
     mask.template head<Dim>().setOnes();
     if (iso) {
       wb[Dim] = bc.temperature;

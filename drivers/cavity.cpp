@@ -1,0 +1,248 @@
+// cavity: lid-driven square cavity [0, L]^2 (L = 1), no-slip isothermal walls at the initial
+// temperature, the lid y = L moving with u = U = 1 (or the regularised profile
+// u = 16 U x^2 (L - x)^2 / L^4 with `lid = regularized`, which removes the corner velocity
+// jumps), the fluid at rest at t = 0. Re = U L / nu (key `re`), lid Mach number `mach`.
+// `resolution` particles across the side (a resolution^2 lattice; walls weakly, no ghosts).
+//
+// Runs until the steady-state criterion holds (steady.tolerance: relative change of the velocity
+// field per unit time, checked every steady.interval) or t_end, the time limit. Then:
+//  - u(0.5, y) and v(x, 0.5), interpolated with the run's MLS shape functions, against Ghia,
+//    Ghia & Shin (1982) at their interior points (Re 100, 400, 1000; tables in reference_dir);
+//    ghia_max_deviation = max |numerical - Ghia| / U over both centrelines;
+//  - the primary vortex centre: the minimum of the stream function psi(x, y) = int_0^y u dy'
+//    on a 129^2 grid, refined by a quadratic fit;
+//  - series centreline_u, centreline_v (129 points), ghia_u, ghia_v, stream_function_min in the
+//    HDF5 output (tools/plot_cavity.py draws them).
+// --check: steady state reached and ghia_max_deviation <= check.ghia_max_deviation.
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "analysis/probe.hpp"
+#include "core/errors.hpp"
+#include "driver/flow_case.hpp"
+#include "io/snapshot.hpp"
+
+using namespace mlsale;
+
+namespace {
+
+// Ghia et al. (1982), Table I/II: coordinate and one Reynolds-number column.
+struct GhiaProfile {
+  std::vector<Real> s, value;
+};
+
+GhiaProfile read_ghia(const std::string& path, Real re) {
+  std::ifstream in(path);
+  if (!in) throw IoError("cavity: cannot read the Ghia table '" + path + "' (key reference_dir)");
+  const std::string column = std::to_string(static_cast<long>(std::lround(re)));
+  std::string line;
+  int col = -1;
+  GhiaProfile g;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (col < 0) {  // header: s,u_Re100,u_Re400,u_Re1000
+      for (std::size_t k = 1; k < cells.size(); ++k)
+        if (cells[k].size() > column.size() + 3 &&
+            cells[k].compare(cells[k].size() - column.size() - 2, std::string::npos,
+                             "Re" + column) == 0)
+          col = static_cast<int>(k);
+      if (col < 0) return {};  // no column for this Reynolds number
+      continue;
+    }
+    if (static_cast<int>(cells.size()) <= col)
+      throw IoError("cavity: malformed line in '" + path + "': " + line);
+    g.s.push_back(std::stod(cells[0]));
+    g.value.push_back(std::stod(cells[static_cast<std::size_t>(col)]));
+  }
+  return g;
+}
+
+// Minimum of a function sampled on a uniform grid, refined by a quadratic through the minimum
+// and its neighbours in each direction (the grid spacing bounds the correction).
+struct GridMin {
+  Real value = 0, x = 0, y = 0;
+};
+
+GridMin refined_min(const Eigen::MatrixXd& f, Real d) {
+  Index im = 0, jm = 0;
+  const Real fmin = f.minCoeff(&im, &jm);
+  GridMin m{fmin, im * d, jm * d};
+  auto shift = [](Real a, Real b, Real c) {
+    const Real den = a - 2 * b + c;
+    return den > 0 ? std::clamp(0.5 * (a - c) / den, -1.0, 1.0) : 0.0;
+  };
+  if (im > 0 && im + 1 < f.rows()) m.x += d * shift(f(im - 1, jm), fmin, f(im + 1, jm));
+  if (jm > 0 && jm + 1 < f.cols()) m.y += d * shift(f(im, jm - 1), fmin, f(im, jm + 1));
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  DriverSpec spec;
+  spec.name = "cavity";
+  spec.description = "lid-driven square cavity to steady state, against Ghia, Ghia & Shin (1982)";
+  spec.declare = [](Params& p) {
+    declare_common_parameters(p, 64, 200.0);
+    p.declare_real("re", 100.0, "Reynolds number U L / nu (lid speed, side)", 1e-3, 1e5);
+    p.declare_real("mach", 0.1, "Mach number of the lid speed", 1e-3, 0.3);
+    p.declare_real("prandtl", 0.72, "Prandtl number", 1e-3, 1e3);
+    p.declare_string("lid", "uniform", "lid velocity: uniform (Ghia's) or regularized 16x^2(1-x)^2",
+                     {"uniform", "regularized"});
+    p.declare_string("reference_dir", MLSALE_SOURCE_DIR "/cases/cavity/reference",
+                     "folder with ghia1982_u_vertical_centerline.csv and "
+                     "ghia1982_v_horizontal_centerline.csv");
+    p.declare_real("check.ghia_max_deviation", 0.02,
+                   "--check: largest centreline deviation from Ghia, in units of U", 0.0, 10.0);
+    declare_steady_parameters(p, 1e-4, 0.5);
+  };
+  spec.run = [](DriverContext& ctx) {
+    Params& p = ctx.params;
+    const Real gamma = 1.4, L = 1, U = 1, re = p.get_real("re"), nu = U * L / re;
+    const Real p0 = 1.0 / (gamma * std::pow(p.get_real("mach"), 2));
+    const bool regularized = p.get_string("lid") == "regularized";
+    const std::string ref = p.get_string("reference_dir");
+    const GhiaProfile gu = read_ghia(ref + "/ghia1982_u_vertical_centerline.csv", re);
+    const GhiaProfile gv = read_ghia(ref + "/ghia1982_v_horizontal_centerline.csv", re);
+    const bool have_ghia = !gu.s.empty() && !gv.s.empty();
+    if (!have_ghia)
+      ctx.report() << "cavity: Ghia et al. tabulate Re 100, 400, 1000 only; no comparison at Re "
+                   << re << "\n";
+
+    FlowCase<2> fc;
+    fc.box.hi = Vec<2>(L, L);
+    fc.box.periodic = {false, false};
+    fc.reference_length = L;
+    fc.physics.gas = IdealGas(gamma);
+    fc.physics.mu = nu;  // rho0 = 1
+    fc.physics.prandtl = p.get_real("prandtl");
+    const Real T0 = fc.physics.gas.temperature(1.0, p0);
+    for (auto& s : fc.sides) {
+      s.type = BoundaryType::no_slip_wall;
+      s.temperature = T0;
+    }
+    fc.sides[3].velocity = Vec<2>(U, 0.0);
+    if (regularized)
+      fc.wall_velocity = [=](const Vec<2>& x, int side) {
+        const Real s = x[0] / L;
+        return side == 3 ? Vec<2>(16 * U * s * s * (1 - s) * (1 - s), 0.0) : Vec<2>::Zero();
+      };
+    fc.initial = [=](const Vec<2>&) { return Euler<2>::primitive(1.0, Vec<2>::Zero(), p0); };
+
+    Real deviation = -1;
+    fc.finish = [&](const ParticleSet<2>& ps, SnapshotWriter* writer) {
+      const SchemeSettings scheme = scheme_from_parameters(p);
+      const Kernel W(scheme.approx.kernel, 2);
+      const int degree = std::max(1, scheme.approx.degree);
+      Eigen::MatrixXd vel(2, ps.size());
+      for (Index i = 0; i < ps.size(); ++i) vel.col(i) = ps.U.col(i).segment<2>(1) / ps.U(0, i);
+      auto sample = [&](const std::vector<Vec<2>>& pts) {
+        return interpolate_at<2>(ps.x, ps.h, fc.box, W, degree, vel, pts);
+      };
+      // Centrelines on 129 points (Ghia's grid) for the plots.
+      const int nc = 129;
+      std::vector<Vec<2>> vert, horiz;
+      for (int k = 0; k < nc; ++k) {
+        const Real s = L * k / (nc - 1);
+        vert.emplace_back(0.5 * L, s);
+        horiz.emplace_back(s, 0.5 * L);
+      }
+      const Eigen::MatrixXd uv = sample(vert), uh = sample(horiz);
+      std::vector<std::vector<double>> cu, cv;
+      for (int k = 0; k < nc; ++k) {
+        cu.push_back({vert[k][1], uv(0, k) / U});
+        cv.push_back({horiz[k][0], uh(1, k) / U});
+      }
+      // Ghia's interior points (walls excluded: there the value is the boundary condition).
+      std::vector<std::vector<double>> ghia_u, ghia_v;
+      if (have_ghia) {
+        deviation = 0;
+        auto compare = [&](const GhiaProfile& g, bool vertical,
+                           std::vector<std::vector<double>>& rows) {
+          std::vector<Vec<2>> pts;
+          std::vector<Real> ref_values;
+          for (std::size_t k = 0; k < g.s.size(); ++k) {
+            if (g.s[k] <= 0 || g.s[k] >= 1) continue;
+            pts.push_back(vertical ? Vec<2>(0.5 * L, g.s[k] * L) : Vec<2>(g.s[k] * L, 0.5 * L));
+            ref_values.push_back(g.value[k]);
+          }
+          const Eigen::MatrixXd v = sample(pts);
+          for (std::size_t k = 0; k < pts.size(); ++k) {
+            const Real num = v(vertical ? 0 : 1, static_cast<Index>(k)) / U;
+            rows.push_back({vertical ? pts[k][1] : pts[k][0], ref_values[k], num});
+            deviation = std::max(deviation, std::abs(num - ref_values[k]));
+          }
+        };
+        compare(gu, true, ghia_u);
+        compare(gv, false, ghia_v);
+      }
+      // Stream function psi = int_0^y u dy' (trapezoid) on a 129^2 grid; its minimum is the
+      // primary vortex centre (clockwise vortex under a lid moving in +x).
+      const int ng = 129;
+      const Real d = L / (ng - 1);
+      std::vector<Vec<2>> grid;
+      for (int i = 0; i < ng; ++i)
+        for (int j = 0; j < ng; ++j) grid.emplace_back(i * d, j * d);
+      const Eigen::MatrixXd ug = sample(grid);
+      Eigen::MatrixXd psi = Eigen::MatrixXd::Zero(ng, ng);
+      for (int i = 0; i < ng; ++i)
+        for (int j = 1; j < ng; ++j)
+          psi(i, j) = psi(i, j - 1) + 0.5 * d * (ug(0, i * ng + j - 1) + ug(0, i * ng + j));
+      const GridMin vc = refined_min(psi, d);
+
+      char line[200];
+      ctx.report() << "\ncavity at Re " << re << ", " << (regularized ? "regularized" : "uniform")
+                   << " lid, " << ps.size() << " particles\n";
+      std::snprintf(line, sizeof line,
+                    "primary vortex: psi_min %.6f at (%.4f, %.4f)  [Ghia Re 100: -0.103423 at "
+                    "(0.6172, 0.7344)]\n",
+                    vc.value, vc.x, vc.y);
+      ctx.report() << line;
+      JsonValue centre = JsonValue::array();
+      centre.push(vc.x);
+      centre.push(vc.y);
+      ctx.summary.set("vortex_center", centre);
+      ctx.summary.set("psi_min", vc.value);
+      if (have_ghia) {
+        ctx.report() << "centreline   coordinate      Ghia  numerical  deviation\n";
+        for (auto [name, rows] :
+             {std::pair<const char*, const std::vector<std::vector<double>>*>{"u(0.5,y)", &ghia_u},
+              {"v(x,0.5)", &ghia_v}})
+          for (const auto& r : *rows) {
+            std::snprintf(line, sizeof line, "%-10s %12.4f %9.5f %10.5f %10.5f\n", name, r[0], r[1],
+                          r[2], r[2] - r[1]);
+            ctx.report() << line;
+          }
+        ctx.report() << "ghia_max_deviation " << deviation << " U\n";
+        ctx.summary.set("ghia_max_deviation", deviation);
+        ctx.metrics.push_back({"ghia_max_deviation", deviation});
+      }
+      if (writer) {
+        writer->write_series("centreline_u", {"y", "u"}, cu);
+        writer->write_series("centreline_v", {"x", "v"}, cv);
+        if (have_ghia) {
+          writer->write_series("ghia_u", {"y", "u_ghia", "u"}, ghia_u);
+          writer->write_series("ghia_v", {"x", "v_ghia", "v"}, ghia_v);
+        }
+        std::map<std::string, double> numbers = {
+            {"re", re}, {"psi_min", vc.value}, {"vortex_x", vc.x}, {"vortex_y", vc.y}};
+        if (have_ghia) numbers["ghia_max_deviation"] = deviation;
+        writer->write_summary(numbers);
+      }
+    };
+    const FlowResult<2> r = run_flow_case<2>(ctx, fc);
+    if (!r.steady)
+      ctx.report() << "check: steady state not reached by t_end = " << r.t_end
+                   << " (raise t_end or steady.tolerance)\n";
+    if (!have_ghia) return r.steady;
+    const Real tol = p.get_real("check.ghia_max_deviation");
+    ctx.report() << "check: ghia_max_deviation " << deviation << (deviation <= tol ? " <= " : " > ")
+                 << tol << "\n";
+    return r.steady && deviation <= tol;
+  };
+  return run_driver(argc, argv, spec);
+}

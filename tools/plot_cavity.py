@@ -1,0 +1,135 @@
+#!/usr/bin/python3
+"""Cavity plots from mlsale HDF5 output: centreline profiles against Ghia, Ghia & Shin (1982),
+the velocity field with the stream-function minimum, and the steady-state residual history.
+
+    tools/plot_cavity.py RESULTS_DIR OUTPUT_DIR IMAGE_DIR
+        RESULTS_DIR: cavity-<run>.json summary lines (bench/validation/cavity.sh)
+        OUTPUT_DIR:  cavity-<run>/cavity.h5
+        IMAGE_DIR:   writes cavity_re<Re>_profiles.png, cavity_residual.png, cavity_re<Re>_field.png
+    tools/plot_cavity.py --file out/cavity.h5 -o cavity.png   (one run's profiles)
+
+Ghia's points come from the series the driver stored (ghia_u, ghia_v), so the plot shows
+exactly the values the error measure used.
+"""
+import argparse
+import glob
+import json
+import os
+import re
+from collections import defaultdict
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+
+def series(f, name):
+    return f["series"][name][:] if name in f["series"] else None
+
+
+def profiles(ax_u, ax_v, f, label, ghia=True):
+    cu, cv = series(f, "centreline_u"), series(f, "centreline_v")
+    ax_u.plot(cu[:, 1], cu[:, 0], "-", lw=1.2, label=label)
+    ax_v.plot(cv[:, 0], cv[:, 1], "-", lw=1.2, label=label)
+    gu, gv = series(f, "ghia_u"), series(f, "ghia_v")
+    if ghia and gu is not None:
+        ax_u.plot(gu[:, 1], gu[:, 0], "ko", mfc="none", ms=5, label="Ghia et al. 1982")
+        ax_v.plot(gv[:, 0], gv[:, 1], "ko", mfc="none", ms=5, label="Ghia et al. 1982")
+
+
+def style(ax_u, ax_v, title):
+    ax_u.set_xlabel("u / U at x = 0.5")
+    ax_u.set_ylabel("y / L")
+    ax_v.set_xlabel("x / L")
+    ax_v.set_ylabel("v / U at y = 0.5")
+    for ax in (ax_u, ax_v):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    ax_u.set_title(title, fontsize=9, loc="left")
+
+
+def field_plot(path, out):
+    with h5py.File(path, "r") as f:
+        names = sorted(k for k in f["snapshots"] if f["snapshots"][k].attrs.get("complete", 0) == 1)
+        g = f["snapshots"][names[-1]]
+        x, u = g["position"][:], g["velocity"][:]
+        s = f["summary"].attrs
+        fig, ax = plt.subplots(figsize=(4.6, 4.2))
+        speed = np.hypot(u[:, 0], u[:, 1])
+        sc = ax.tricontourf(x[:, 0], x[:, 1], speed, levels=24, cmap="viridis")
+        n = int(round(np.sqrt(len(x))))
+        stride = max(1, n // 24)  # about 24 arrows across on a lattice
+        ij = np.arange(len(x))
+        pick = ((ij // n) % stride == 0) & ((ij % n) % stride == 0)
+        ax.quiver(x[pick, 0], x[pick, 1], u[pick, 0], u[pick, 1], color="w", scale=10, width=0.003)
+        if "vortex_x" in s:
+            ax.plot([s["vortex_x"]], [s["vortex_y"]], "r+", ms=12, mew=2, label="psi minimum")
+            ax.legend(fontsize=7, loc="lower right")
+        fig.colorbar(sc, ax=ax, label="|u| / U")
+        ax.set_aspect("equal")
+        ax.set_title(f"Re {s['re']:.0f}, {len(x)} particles, t = {g.attrs['time']:.1f}", fontsize=9)
+        fig.tight_layout()
+        fig.savefig(out, dpi=130)
+        plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("dirs", nargs="*")
+    ap.add_argument("--file")
+    ap.add_argument("-o", "--output")
+    a = ap.parse_args()
+    if a.file:
+        fig, (au, av) = plt.subplots(1, 2, figsize=(9, 4))
+        with h5py.File(a.file, "r") as f:
+            profiles(au, av, f, "mlsale")
+        style(au, av, os.path.basename(a.file))
+        fig.tight_layout()
+        fig.savefig(a.output or "cavity.png", dpi=130)
+        return
+    results, outputs, images = a.dirs
+    os.makedirs(images, exist_ok=True)
+    runs = defaultdict(list)  # (re, lid) -> [(n, run, summary)]
+    for js in sorted(glob.glob(os.path.join(results, "cavity-*.json"))):
+        run = os.path.basename(js)[len("cavity-"):-len(".json")]
+        m = re.match(r"re(\d+)-(\d+)(?:-(\w+))?$", run)
+        h5 = os.path.join(outputs, "cavity-" + run, "cavity.h5")
+        if not m or not os.path.exists(h5):
+            continue
+        text = open(js).read().strip()
+        if not text:  # still running, or failed before its summary
+            continue
+        summary = json.loads(text)
+        runs[(int(m.group(1)), m.group(3) or "uniform")].append((int(m.group(2)), run, summary, h5))
+    fig_r, ax_r = plt.subplots(figsize=(5.5, 3.6))
+    for (re_, lid), lst in sorted(runs.items()):
+        lst.sort()
+        fig, (au, av) = plt.subplots(1, 2, figsize=(9, 4))
+        for k, (n, run, summary, h5) in enumerate(lst):
+            dev = summary.get("ghia_max_deviation")
+            label = f"{n}$^2$" + (f", max dev {dev:.4f} U" if dev is not None else "")
+            with h5py.File(h5, "r") as f:
+                profiles(au, av, f, label, ghia=(k == len(lst) - 1))
+                r = series(f, "steady_residual")
+                if r is not None:
+                    ax_r.semilogy(r[:, 0], r[:, 1], label=f"Re {re_} {lid} {n}$^2$")
+        style(au, av, f"lid-driven cavity, Re {re_}, {lid} lid")
+        fig.tight_layout()
+        suffix = "" if lid == "uniform" else "_" + lid
+        fig.savefig(os.path.join(images, f"cavity_re{re_}{suffix}_profiles.png"), dpi=130)
+        plt.close(fig)
+        if lid == "uniform":
+            field_plot(lst[-1][3], os.path.join(images, f"cavity_re{re_}_field.png"))
+    ax_r.set_xlabel("t U / L")
+    ax_r.set_ylabel("||u(t) - u(t - 0.5)|| / (0.5 ||u||)")
+    ax_r.grid(alpha=0.3, which="both")
+    ax_r.legend(fontsize=7)
+    fig_r.tight_layout()
+    fig_r.savefig(os.path.join(images, "cavity_residual.png"), dpi=130)
+
+
+if __name__ == "__main__":
+    main()
