@@ -141,6 +141,10 @@ void declare_common_parameters(Params& p, long resolution, double t_end) {
   p.declare_real("t_end", t_end, "final time", 0.0, 1e12);
   p.declare_real("jitter", 0.0, "initial random displacement, fraction of the spacing", 0.0, 0.49);
   p.declare_int("seed", 1, "random seed of the jitter", 0, 1L << 62);
+  p.declare_string("initial_from", "",
+                   "HDF5 output of an earlier run of this case: its last snapshot, interpolated "
+                   "onto this cloud, replaces the initial condition (grid sequencing; t restarts "
+                   "at 0)");
   declare_scheme_parameters(p);
   p.declare_string("integrator.method", "auto",
                    "explicit (ERK), imex (ARK), or auto (IMEX only where the viscous limit pays)",

@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "analysis/probe.hpp"
 #include "core/errors.hpp"
 #include "core/timer.hpp"
 #include "driver/checkpoint.hpp"
@@ -99,6 +100,50 @@ Real steady_residual(const ParticleSet<Dim>& p, const Eigen::Matrix<Real, Dim, E
   return std::sqrt(du / un) / dt;
 }
 
+// Grid sequencing: the primitive variables of the last complete snapshot of `path`, MLS-
+// interpolated (the scheme's kernel, degree >= 1) onto `cloud`, replace its initial state.
+template <int Dim>
+void interpolate_initial_state(const std::string& path, const Box<Dim>& box,
+                               const SchemeSettings& scheme, const IdealGas& gas,
+                               ParticleSet<Dim>& cloud, std::ostream& out) {
+  const SnapshotReader r(path);
+  if (r.dim() != Dim)
+    throw ConfigError("initial_from: " + path + " is " + std::to_string(r.dim()) + "-D");
+  if (r.count() == 0) throw IoError("initial_from: " + path + " has no complete snapshot");
+  const std::size_t k = r.count() - 1;
+  const Field pos = r.read_field(k, "position"), h = r.read_field(k, "smoothing_length");
+  const Field rho = r.read_field(k, "density"), vel = r.read_field(k, "velocity"),
+              pre = r.read_field(k, "pressure");
+  const Index m = static_cast<Index>(pos.rows());
+  Eigen::Matrix<Real, Dim, Eigen::Dynamic> xs(Dim, m);
+  Eigen::VectorXd hs(m);
+  Eigen::MatrixXd values(Dim + 2, m);
+  for (Index j = 0; j < m; ++j) {
+    for (int a = 0; a < Dim; ++a) {
+      xs(a, j) = pos.data[j * Dim + a];
+      values(1 + a, j) = vel.data[j * Dim + a];
+    }
+    hs[j] = h.data[j];
+    values(0, j) = rho.data[j];
+    values(Dim + 1, j) = pre.data[j];
+  }
+  std::vector<Vec<Dim>> targets;
+  for (Index i = 0; i < cloud.size(); ++i) targets.emplace_back(cloud.x.col(i));
+  const Kernel W(scheme.approx.kernel, Dim);
+  const Eigen::MatrixXd q =
+      interpolate_at<Dim>(xs, hs, box, W, std::max(1, scheme.approx.degree), values, targets);
+  for (Index i = 0; i < cloud.size(); ++i) {
+    const typename Euler<Dim>::Primitive qi = q.col(i);
+    if (!(qi[0] > 0 && qi[Dim + 1] > 0))
+      throw NumericalError("initial_from: interpolated density or pressure not positive at (" +
+                           std::to_string(cloud.x(0, i)) + ", " + std::to_string(cloud.x(1, i)) +
+                           ")");
+    cloud.U.col(i) = Euler<Dim>::to_conserved(qi, gas);
+  }
+  out << "initial state interpolated from " << path << " (snapshot " << k << ", t = " << r.time(k)
+      << ", " << m << " particles)\n";
+}
+
 JsonValue norms_json(const ErrorNorms& e) {
   JsonValue o = JsonValue::object();
   o.set("l1", e.l1);
@@ -161,6 +206,10 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   ParticleSet<Dim> cloud = restart ? restart->cloud : make_lattice(spec);
   for (Index i = 0; i < cloud.size() && !restart; ++i)
     cloud.U.col(i) = Euler<Dim>::to_conserved(fc.initial(cloud.x.col(i)), fc.physics.gas);
+  const std::string initial_from =
+      P.is_declared("initial_from") ? P.get_string("initial_from") : std::string();
+  if (!initial_from.empty() && !restart)
+    interpolate_initial_state(initial_from, fc.box, scheme, fc.physics.gas, cloud, out);
 
   Boundary<Dim> boundary;
   if constexpr (Dim == 2) {

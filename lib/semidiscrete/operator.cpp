@@ -234,6 +234,13 @@ void SemiDiscreteOperator<Dim>::rhs_explicit(Real t, const Real* y, Real* ydot) 
       ydot[i * nvar + nvar - 1] += m * phys_.body_force.dot(prim_.col(i).template segment<Dim>(1));
     }
   }
+  if (phys_.source) {
+    State S;
+    for (Index i = 0; i < n_; ++i) {
+      phys_.source(Vec<Dim>(p_.x.col(i)), t, S.data());
+      for (int v = 0; v < nvar; ++v) ydot[i * nvar + v] += p_.volume[i] * S[v];
+    }
+  }
 }
 
 template <int Dim>

@@ -10,6 +10,7 @@
 //   [ x_i ]      Dim * N    only when particles move (transport != eulerian)
 //   [ V_i ]      N          only when particles move
 // With w = 0 positions and volumes leave the state and the geometry is built once.
+#include <functional>
 #include <string>
 
 #include "particles/particle_set.hpp"
@@ -28,6 +29,10 @@ template <int Dim>
 struct FlowPhysics {
   IdealGas gas;
   Vec<Dim> body_force = Vec<Dim>::Zero();
+  // Volumetric source S(x, t) of every conserved variable (manufactured solutions): fills
+  // S[0..Dim+1]. Explicit part, integrated with one-point quadrature V_i S(x_i, t) like the body
+  // force. Empty: none.
+  std::function<void(const Vec<Dim>& x, Real t, Real* S)> source = nullptr;
   // constant: mu(T) = mu. sutherland: mu(T) = mu (T/T_ref)^(3/2) (T_ref + S)/(T + S).
   Real mu = 0;
   ViscosityLaw viscosity_law = ViscosityLaw::constant;
