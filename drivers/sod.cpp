@@ -3,6 +3,8 @@
 // The error is measured against the exact Riemann solution (Toro 2009, ch. 4).
 //
 // resolution: particles along the tube (the strip is `strip_width` particles wide).
+// The case files set the Barth-Jespersen limiter; without one the preset's limiter applies (none
+// for every preset): scheme fields come from the preset and from case files or --set only.
 // --check: density L1 error (volume-weighted over the tube) below check.density_l1.
 //
 //   sod --case cases/sod/default.toml
@@ -17,7 +19,6 @@ int main(int argc, char** argv) {
   spec.description = "Sod's shock tube on a periodic strip, against the exact Riemann solution";
   spec.declare = [](Params& p) {
     declare_common_parameters(p, 400, 0.2);
-    p.set_default("scheme.limiter", "barth_jespersen");
     p.declare_int("strip_width", 8, "particles across the periodic strip", 6, 64);
     p.declare_real("check.density_l1", 3.0e-3, "--check: largest density L1 error", 0.0, 1e3);
   };

@@ -53,3 +53,13 @@ add_test(NAME cli_sigkill COMMAND bash ${MLSALE_CLI}/kill.sh ${PROJECT_BINARY_DI
   ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/sigkill)
 set_tests_properties(cli_numerical_failure cli_sigkill PROPERTIES LABELS "regression;cli"
   ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
+
+# integrator.method = auto: IMEX for a long stiff run, explicit when the run is too short in
+# explicit steps to amortise the factorisations, even though the viscous limit is far below the
+# advective one (flow_case.cpp, docs/viscous.md).
+mlsale_cli_test(cli_auto_imex_long_stiff 0 "method: imex \\(auto\\)" ""
+  ${PROJECT_BINARY_DIR}/bin/couette --set resolution=8 --set re=0.0125
+  --set t_diffusion=2)
+mlsale_cli_test(cli_auto_explicit_short 0 "method: explicit \\(auto\\)" ""
+  ${PROJECT_BINARY_DIR}/bin/couette --set resolution=8 --set re=0.0125
+  --set t_diffusion=0.05)

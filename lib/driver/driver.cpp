@@ -118,8 +118,18 @@ bool run_ladder(const DriverSpec& spec, DriverContext& ctx, const std::vector<lo
     out << "wrote " << ctx.output_path("ladder.csv") << "\n";
   }
   JsonValue orders = JsonValue::object();
-  for (std::size_t c = 0; c < names.size(); ++c)
-    orders.set(names[c], table->order(table->rows() - 1, c));
+  const Real min_order =
+      ctx.params.is_declared("check.min_order") ? ctx.params.get_real("check.min_order") : 0.0;
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    const Real order = table->order(table->rows() - 1, c);
+    orders.set(names[c], order);
+    if (min_order > 0) {
+      const bool ok = order >= min_order;
+      out << "check: observed order of " << names[c] << " " << order << (ok ? " >= " : " < ")
+          << min_order << "\n";
+      passed = passed && ok;
+    }
+  }
   ctx.summary.set("ladder", runs);
   ctx.summary.set("observed_orders", orders);
   return passed;
@@ -141,6 +151,10 @@ void declare_common_parameters(Params& p, long resolution, double t_end) {
   p.declare_real("t_end", t_end, "final time", 0.0, 1e12);
   p.declare_real("jitter", 0.0, "initial random displacement, fraction of the spacing", 0.0, 0.49);
   p.declare_int("seed", 1, "random seed of the jitter", 0, 1L << 62);
+  p.declare_real("check.min_order", 0.0,
+                 "--check with --ladder: smallest observed order of every error measure over the "
+                 "last two resolutions (0: not checked)",
+                 0.0, 20.0);
   p.declare_string("initial_from", "",
                    "HDF5 output of an earlier run of this case: its last snapshot, interpolated "
                    "onto this cloud, replaces the initial condition (grid sequencing; t restarts "

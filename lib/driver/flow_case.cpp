@@ -48,7 +48,14 @@ SnapshotData snapshot_of(const ParticleSet<Dim>& p, const IdealGas& gas) {
 // the advective/acoustic one. Both limits come from the operator on the initial state: the
 // viscous one is C dx^2 / nu_eff with C measured from the MLS stencil (operator.hpp), so the
 // rule compares the actual explicit limits, not textbook 5-point values.
-constexpr Real imex_pays_below = 0.5;  // pick imex when dt_visc < 0.5 dt_adv
+// The implicit side also pays a Newton iteration per stage and KLU factorisations of the two-ring
+// Jacobian, which a short run never amortises: measured (docs/viscous.md, docs/benchmarks.md),
+// Taylor-Green at Re = 1 over one decay time (~150 explicit steps) is 5-8x slower with IMEX, the
+// shear wave at Re = 0.01 (~200 steps) 10x, while Couette at Re = 1 from 1800 explicit steps on
+// and Couette/Poiseuille at Re = 0.0125 (36000) are 2.4x and 74-118x faster with IMEX. So IMEX
+// needs both a viscous limit well below the advective one and a run long in explicit steps.
+constexpr Real imex_pays_below = 0.5;           // dt_visc < 0.5 dt_adv
+constexpr Real imex_min_explicit_steps = 1000;  // t_span / (cfl dt_visc) above this
 
 IntegratorSettings integrator_settings(const Params& p, const std::string& method) {
   IntegratorSettings s;
@@ -230,19 +237,26 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     const Real dt_adv = op.advective_stable_dt(y0.data());
     const Real dt_visc = op.viscous_stable_dt(y0.data());
     const std::string asked = method;
+    const Real t_span = P.get_real("t_end") - (restart ? restart->time : 0.0);
+    const Real explicit_steps = t_span / (P.get_real("integrator.cfl") * std::min(dt_adv, dt_visc));
     if (method == "auto") {
-      method = op.has_implicit() && dt_visc < imex_pays_below * dt_adv ? "imex" : "explicit";
+      method = op.has_implicit() && dt_visc < imex_pays_below * dt_adv &&
+                       explicit_steps > imex_min_explicit_steps
+                   ? "imex"
+                   : "explicit";
     }
     if (op.has_implicit()) {
       op.set_diffusion_treatment(method == "imex" ? DiffusionTreatment::implicit
                                                   : DiffusionTreatment::explicit_);
       out << "method: " << method << (asked == "auto" ? " (auto)" : "")
           << ": explicit limits dt_adv " << dt_adv << ", dt_visc " << dt_visc
-          << " (imex when dt_visc < " << imex_pays_below << " dt_adv); jacobian nnz "
-          << op.jacobian_pattern().nnz() << " ("
+          << ", explicit steps ~" << std::llround(explicit_steps) << " (imex when dt_visc < "
+          << imex_pays_below << " dt_adv and over " << imex_min_explicit_steps
+          << " explicit steps); jacobian nnz " << op.jacobian_pattern().nnz() << " ("
           << double(op.jacobian_pattern().nnz()) / double(op.size()) << " per row)\n";
       choice.set("dt_advective", dt_adv);
       choice.set("dt_viscous", dt_visc);
+      choice.set("explicit_steps_estimate", explicit_steps);
       choice.set("jacobian_nnz", op.jacobian_pattern().nnz());
     }
     choice.set("asked", asked);

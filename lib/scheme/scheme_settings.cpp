@@ -205,6 +205,8 @@ void declare_scheme_parameters(Params& p) {
                  2.0);
 }
 
+// The preset fills every field; only keys given in a case file or with --set override it (a
+// driver's set_default on a scheme key would be silently ignored, so drivers leave them alone).
 SchemeSettings scheme_from_parameters(const Params& p) {
   SchemeSettings s = scheme_preset(p.get_string("scheme.preset"));
   auto set = [&](const char* k) { return p.is_set(std::string("scheme.") + k); };
