@@ -51,7 +51,9 @@ add_test(NAME cli_numerical_failure COMMAND bash ${MLSALE_CLI}/failure.sh ${PROJ
   ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/failure)
 add_test(NAME cli_sigkill COMMAND bash ${MLSALE_CLI}/kill.sh ${PROJECT_BINARY_DIR}
   ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/sigkill)
-set_tests_properties(cli_numerical_failure cli_sigkill PROPERTIES LABELS "regression;cli"
+add_test(NAME cli_geometry_failure COMMAND bash ${MLSALE_CLI}/geometry_failure.sh
+  ${PROJECT_BINARY_DIR} ${MLSALE_CLI_OUT}/geometry_failure)
+set_tests_properties(cli_numerical_failure cli_sigkill cli_geometry_failure PROPERTIES LABELS "regression;cli"
   ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
 
 # integrator.method = auto: IMEX for a long stiff run, explicit when the run is too short in

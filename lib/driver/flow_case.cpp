@@ -252,12 +252,15 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
           << ": explicit limits dt_adv " << dt_adv << ", dt_visc " << dt_visc
           << ", explicit steps ~" << std::llround(explicit_steps) << " (imex when dt_visc < "
           << imex_pays_below << " dt_adv and over " << imex_min_explicit_steps
-          << " explicit steps); jacobian nnz " << op.jacobian_pattern().nnz() << " ("
-          << double(op.jacobian_pattern().nnz()) / double(op.size()) << " per row)\n";
+          << " explicit steps)";
+      if (method == "imex")  // the pattern is built on first use: explicit runs never build it
+        out << "; jacobian nnz " << op.jacobian_pattern().nnz() << " ("
+            << double(op.jacobian_pattern().nnz()) / double(op.size()) << " per row)";
+      out << "\n";
       choice.set("dt_advective", dt_adv);
       choice.set("dt_viscous", dt_visc);
       choice.set("explicit_steps_estimate", explicit_steps);
-      choice.set("jacobian_nnz", op.jacobian_pattern().nnz());
+      if (method == "imex") choice.set("jacobian_nnz", op.jacobian_pattern().nnz());
     }
     choice.set("asked", asked);
     choice.set("method", method);
@@ -321,7 +324,9 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
       Real chunk = t_end / chunks;
       if (is.fixed_dt > 0) chunk = is.fixed_dt * std::max(1.0, std::round(chunk / is.fixed_dt));
       const Real target = std::min({t_end, next_output, t + chunk, next_steady});
-      t = integ.advance_to(target);
+      // Only outputs and t_end are hard stops; progress and steady checks take the first step
+      // end past them, so they never shorten a step (which would refactor IMEX Jacobians).
+      t = integ.advance_until(target, std::min(t_end, next_output));
       if (t >= next_steady * (1 - 1e-12)) {
         const ParticleSet<Dim> now = op.particles_of(integ.state().data());
         Eigen::Matrix<Real, Dim, Eigen::Dynamic> u = velocity_field(now);
@@ -375,6 +380,18 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
                 << ctx.output_path("h5") << "\n";
     }
     throw;
+  } catch (const GeometryError& e) {
+    // A moving cloud degraded (singular MLS moment matrix, too few neighbours) inside a right-hand
+    // side: same handling, and the message gains the time and step it happened at.
+    if (writer) {
+      writer->write_snapshot(integ.time(), snapshot());
+      std::cerr << ctx.name << ": last good state (t = " << integ.time() << ") written to "
+                << ctx.output_path("h5") << "\n";
+    }
+    std::ostringstream m;
+    m << e.what() << " (during the step from t = " << integ.time() << ", step "
+      << steps_before + integ.stats().steps + 1 << ")";
+    throw GeometryError(m.str());
   }
   const ParticleSet<Dim> final_state = op.particles_of(integ.state().data());
   if (writer) {

@@ -290,7 +290,8 @@ void SemiDiscreteOperator<Dim>::rhs_implicit(Real, const Real* y, Real* ydot) {
 }
 
 template <int Dim>
-void SemiDiscreteOperator<Dim>::build_jacobian_pattern() {
+void SemiDiscreteOperator<Dim>::build_jacobian_pattern() const {
+  if (pattern_ready_) return;
   // Two-ring of the neighbour graph (rhs_i reads grad w_j, j in N(i), which reads N(j)), plus
   // every pair of particles sharing a wall quadrature point. Mass rows have no diffusive flux:
   // only their diagonal is stored (written as an explicit zero).
@@ -346,17 +347,20 @@ void SemiDiscreteOperator<Dim>::build_jacobian_pattern() {
   }
   P.val.assign(P.col.size(), 0.0);
   ++counters_.pattern_builds;
+  pattern_ready_ = true;
 }
 
 template <int Dim>
 const CsrMatrix& SemiDiscreteOperator<Dim>::jacobian_pattern() const {
   if (!viscous_) throw Error("jacobian_pattern: the operator has no implicit part (mu = 0)");
+  build_jacobian_pattern();
   return pattern_;
 }
 
 template <int Dim>
 void SemiDiscreteOperator<Dim>::jacobian_implicit(Real, const Real* y, CsrMatrix& J) {
   if (!viscous_) throw Error("jacobian_implicit: the operator has no implicit part (mu = 0)");
+  build_jacobian_pattern();
   ++counters_.jacobian_evals;
   prepare_diffusion(y);
   if (J.row_ptr != pattern_.row_ptr || J.col.size() != pattern_.col.size()) {
@@ -624,7 +628,7 @@ template void SemiDiscreteOperator<2>::prepare_diffusion(const Real*);
 template void SemiDiscreteOperator<2>::add_diffusive_fluxes(Real*) const;
 template void SemiDiscreteOperator<2>::add_boundary_diffusive_fluxes(Real*) const;
 template void SemiDiscreteOperator<2>::rhs_implicit(Real, const Real*, Real*);
-template void SemiDiscreteOperator<2>::build_jacobian_pattern();
+template void SemiDiscreteOperator<2>::build_jacobian_pattern() const;
 template const CsrMatrix& SemiDiscreteOperator<2>::jacobian_pattern() const;
 template void SemiDiscreteOperator<2>::jacobian_implicit(Real, const Real*, CsrMatrix&);
 template Real SemiDiscreteOperator<2>::viscous_stable_dt(const Real*) const;

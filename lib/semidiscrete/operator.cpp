@@ -48,7 +48,6 @@ SemiDiscreteOperator<Dim>::SemiDiscreteOperator(const ParticleSet<Dim>& initial,
     for (Index i = 0; i < n_; ++i)
       for (Index k = nl.begin(i); k < nl.end(i); ++k)
         if (nl.neighbor(k) != i) self_coef_.col(i) -= sf.grad.col(k);
-    build_jacobian_pattern();
   }
 }
 

@@ -130,7 +130,8 @@ class SemiDiscreteOperator : public OdeSystem {
   void prepare_diffusion(const Real* y);
   void add_diffusive_fluxes(Real* ydot) const;
   void add_boundary_diffusive_fluxes(Real* ydot) const;
-  void build_jacobian_pattern();
+  // Built on first use (jacobian_pattern, jacobian_implicit): an explicit run never pays for it.
+  void build_jacobian_pattern() const;
   [[noreturn]] void fail_state(Real t, Index i, const std::string& what) const;
 
   Index n_ = 0;
@@ -141,11 +142,12 @@ class SemiDiscreteOperator : public OdeSystem {
   RiemannSolver riemann_;
   ParticleSet<Dim> p_;  // current positions, volumes, h; U is the conserved state of the RHS
   Geometry<Dim> geom_;
-  OperatorCounters counters_;
+  mutable OperatorCounters counters_;  // statistics, also counted by the lazy pattern build
   bool viscous_ = false;
   DiffusionTreatment treatment_ = DiffusionTreatment::implicit;
-  CsrMatrix pattern_;
-  std::vector<Index> ring_offsets_, ring_;  // two-ring (plus wall couplings) of each particle
+  mutable CsrMatrix pattern_;
+  mutable bool pattern_ready_ = false;
+  mutable std::vector<Index> ring_offsets_, ring_;  // two-ring (plus wall couplings) per particle
   Eigen::Matrix<Real, Dim, Eigen::Dynamic> self_coef_;  // -sum_{j != i} g_ij: weight of phi_i
   Eigen::Matrix<Real, Dim + 1, Eigen::Dynamic> wv_;     // (u, T) per particle
   Eigen::Matrix<Real, (Dim + 1) * Dim, Eigen::Dynamic> wgrad_;  // d w_v / d x_a at (v Dim + a)

@@ -788,17 +788,20 @@ Integrator::Integrator(OdeSystem& sys, Real t0, std::vector<Real> y0,
 
 Integrator::~Integrator() = default;
 
-Real Integrator::advance_to(Real tout) {
+Real Integrator::advance_to(Real tout) { return advance_until(tout, tout); }
+
+Real Integrator::advance_until(Real soft, Real tout) {
   Impl& d = *impl_;
-  if (tout == d.t) return d.t;
-  if (!(tout > d.t))
-    throw Error("Integrator::advance_to: tout = " + fmt(tout) + " is behind t = " + fmt(d.t));
+  if (soft == d.t || tout == d.t) return d.t;
+  if (!(tout > d.t) || !(soft <= tout))
+    throw Error("Integrator::advance_until: soft " + fmt(soft) + ", hard " + fmt(tout) +
+                " must satisfy t = " + fmt(d.t) + " < hard and soft <= hard");
   Timer timer;
-  while (d.t < tout) {
+  while (d.t < soft) {
     if (d.num_steps() >= d.set.max_steps)
       throw NumericalError("time integration stopped at t = " + fmt(d.t) +
                            ": integrator.max_steps = " + std::to_string(d.set.max_steps) +
-                           " steps reached before t = " + fmt(tout));
+                           " steps reached before t = " + fmt(soft));
     // tstop is cleared whenever ARKODE reaches it or is reset, so set it before every step.
     d.set_stop_time(tout);
     d.ark_message.clear();

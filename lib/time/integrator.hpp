@@ -83,6 +83,10 @@ class Integrator {
   // internal step: OdeSystem::check_state, then OdeSystem::after_step; a true return or a new
   // pattern_version resets ARKODE at the current (t, y). Throws NumericalError on failure.
   Real advance_to(Real tout);
+  // Steps until t >= soft without cutting a step to land on it (a progress or check point, where
+  // a cut step would shrink the next one and force an IMEX refactorisation); steps are cut only
+  // to land exactly on hard >= soft (an output time, t_end). Returns the time reached.
+  Real advance_until(Real soft, Real hard);
 
   // While *flag is non-zero, advance_to returns after the step in progress (possibly before
   // tout); the state is then that of the last accepted step. nullptr (the default): never.
