@@ -329,6 +329,7 @@ def moving(quick, md):
                         r"failing evaluation at t = [^)]*\): (.*)", msg)
         if m:
             where, msg = "%s, %.3g" % (m.group(1), float(m.group(2))), m.group(3)
+        msg = msg.split("; ARKODE:")[0]  # ARKODE's own text repeats the cause
         md.append("| %s | %s | %s | %s | %s | %.3g | %s | %s | %s |" % (
             label, r["outcome"], r.get("t_reached") or r.get("last_good_t") or "-",
             r.get("steps") or "-", common.fmt(r.get("density_l2")), r["cpu_seconds"], where,
