@@ -155,7 +155,7 @@ def pareto(points):
     """points: list of (cpu, err, row); the non-dominated ones, by increasing CPU."""
     front, best = [], math.inf
     for p in sorted(points, key=lambda p: (p[0], p[1])):
-        if p[1] < best:
+        if p[1] < best * 0.995:  # a real improvement, not a rounding-level one
             front.append(p)
             best = p[1]
     return front
