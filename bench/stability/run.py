@@ -3,8 +3,8 @@
 particle disorder, long runs, Mach sweep with and without the low-Mach fix, ALE with strong
 shifting and Lagrangian clouds until they degrade.
 
-    /usr/bin/python3 bench/stability/run.py            # full suite (about 10 CPU minutes)
-    /usr/bin/python3 bench/stability/run.py --quick    # under 10 minutes (about 3)
+    /usr/bin/python3 bench/stability/run.py            # full suite (about 7 CPU minutes)
+    /usr/bin/python3 bench/stability/run.py --quick    # under 10 minutes (about 2 CPU minutes)
     /usr/bin/python3 bench/stability/run.py --only step,mach   # some sections
 
 Needs the drivers built (`./mlsale build`); builds nothing. One driver at a time,

@@ -3,8 +3,8 @@
 start-up (Re = 1, 0.01), explicit against IMEX, over resolution, MLS degree, reconstruction,
 preset, ARK order and tolerance (a chosen subset, not the Cartesian product: docs/benchmarks.md).
 
-    /usr/bin/python3 bench/work_precision/run.py            # full sweep (about 15 CPU minutes)
-    /usr/bin/python3 bench/work_precision/run.py --quick    # under 10 minutes (about 2)
+    /usr/bin/python3 bench/work_precision/run.py            # full sweep (about 18 CPU minutes)
+    /usr/bin/python3 bench/work_precision/run.py --quick    # under 10 minutes (about 75 CPU seconds)
 
 Needs the drivers built (`./mlsale build`); builds nothing. Runs one driver at a time with
 OMP_NUM_THREADS=1 and measures each run's CPU time with getrusage(RUSAGE_CHILDREN).
