@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Cavity validation against Ghia, Ghia & Shin (1982): every number in docs/cases/cavity.md.
-#   bench/validation/cavity.sh [RUN...]      runs: re100-32 re100-64 re100-128 re400-64 re1000-64
-#                                            re100-64-regularized (default: all)
+#   bench/validation/cavity.sh [RUN...]      runs: re<Re>-<resolution>[-regularized]
+#                                            (default: re100-32 re100-64 re400-64 re1000-64
+#                                            re100-32-regularized re100-128)
+# A 128^2 run starts from the 64^2 run's steady state when that output exists (grid sequencing,
+# key initial_from): the steady state is the same, the transient is skipped.
 # Needs ./mlsale build first. Each run writes out/validation/cavity-<run>/cavity.h5 and its
 # summary line to bench/validation/results/cavity-<run>.json (cpu_seconds, steady_time,
 # ghia_max_deviation, vortex_center, ...); then tools/plot_cavity.py draws the profiles.
@@ -11,13 +14,15 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 export OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}" OMP_WAIT_POLICY=PASSIVE
 runs=("$@")
-[[ ${#runs[@]} -gt 0 ]] || runs=(re100-32 re100-64 re400-64 re1000-64 re100-64-regularized re100-128)
+[[ ${#runs[@]} -gt 0 ]] || runs=(re100-32 re100-64 re400-64 re1000-64 re100-32-regularized re100-128)
 mkdir -p bench/validation/results out/validation
 for run in "${runs[@]}"; do
   IFS=- read -r re n lid <<<"$run"
   args=(--case cases/cavity/default.toml --set "re=${re#re}" --set "resolution=$n"
         --set output.interval=10 --out "out/validation/cavity-$run" --force --summary-json)
   [[ -z "$lid" ]] || args+=(--set "lid=$lid")
+  coarse="out/validation/cavity-$re-$((n / 2))/cavity.h5"
+  [[ $n -lt 128 || ! -f "$coarse" ]] || args+=(--set "initial_from=$coarse")
   echo "== cavity $run: build/bin/cavity ${args[*]}"
   build/bin/cavity "${args[@]}" >"bench/validation/results/cavity-$run.json" \
     2>"out/validation/cavity-$run.log" || echo "   exit code $? (log: out/validation/cavity-$run.log)"
