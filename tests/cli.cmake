@@ -65,3 +65,9 @@ mlsale_cli_test(cli_auto_imex_long_stiff 0 "method: imex \\(auto\\)" ""
 mlsale_cli_test(cli_auto_explicit_short 0 "method: explicit \\(auto\\)" ""
   ${PROJECT_BINARY_DIR}/bin/couette --set resolution=8 --set re=0.0125
   --set t_diffusion=0.05)
+
+# Cylinder machinery (coarse, short): forces, zero lift, wake measures, series in the output.
+add_test(NAME cli_cylinder COMMAND bash ${MLSALE_CLI}/cylinder.sh ${PROJECT_BINARY_DIR}
+  ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/cylinder)
+set_tests_properties(cli_cylinder PROPERTIES LABELS "regression;cli"
+  ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")

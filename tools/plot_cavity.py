@@ -123,6 +123,19 @@ def main():
         plt.close(fig)
         if lid == "uniform":
             field_plot(lst[-1][3], os.path.join(images, f"cavity_re{re_}_field.png"))
+    # The table of docs/cases/cavity.md, from the summary lines.
+    print("| Re | lid | particles | steady at t U/L | final residual | max deviation from Ghia / U "
+          "| vortex centre | psi_min | steps | CPU s |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for (re_, lid), lst in sorted(runs.items()):
+        for n, run, s_, h5 in sorted(lst):
+            dev = s_.get("ghia_max_deviation")
+            vc = s_.get("vortex_center", [float("nan")] * 2)
+            steady = f"{s_['steady_time']:g}" if s_.get("steady") else f"not by {s_.get('t_end', 0):g}"
+            print(f"| {re_} | {lid} | {n}² | {steady} | {s_.get('steady_residual', float('nan')):.2e} | "
+                  + (f"{dev:.4f}" if dev is not None else "–")
+                  + f" | ({vc[0]:.4f}, {vc[1]:.4f}) | {s_.get('psi_min', float('nan')):.5f} | "
+                  f"{s_['statistics']['steps']} | {s_.get('cpu_seconds', float('nan')):.0f} |")
     ax_r.set_xlabel("t U / L")
     ax_r.set_ylabel("||u(t) - u(t - 0.5)|| / (0.5 ||u||)")
     ax_r.grid(alpha=0.3, which="both")

@@ -23,6 +23,36 @@ Eigen::MatrixXd interpolate_at(const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x
   return out;
 }
 
+template <int Dim>
+void interpolate_with_gradient_at(const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x,
+                                  const Eigen::VectorXd& h, const Box<Dim>& box, const Kernel& W,
+                                  int degree, const Eigen::MatrixXd& values,
+                                  const std::vector<Vec<Dim>>& points,
+                                  const std::vector<Real>& h_points, Eigen::MatrixXd& value,
+                                  Eigen::MatrixXd& grad) {
+  NeighborList<Dim> nl;
+  nl.build(box, x, h, W.kappa(), 0.0);
+  const Index m = values.rows(), np = static_cast<Index>(points.size());
+  value = Eigen::MatrixXd::Zero(m, np);
+  grad = Eigen::MatrixXd::Zero(m * Dim, np);
+  PointShape<Dim> ps;
+  for (Index q = 0; q < np; ++q) {
+    const Real hq = h_points.empty() ? h.maxCoeff() : h_points[static_cast<std::size_t>(q)];
+    mls_at_point<Dim>(points[static_cast<std::size_t>(q)], hq, x, nl, W, degree, 1e-13, ps);
+    for (std::size_t a = 0; a < ps.index.size(); ++a)
+      for (Index v = 0; v < m; ++v) {
+        const Real f = values(v, ps.index[a]);
+        value(v, q) += ps.value[a] * f;
+        for (int d = 0; d < Dim; ++d) grad(v * Dim + d, q) += ps.grad[a][d] * f;
+      }
+  }
+}
+
+template void interpolate_with_gradient_at<2>(const Eigen::Matrix<Real, 2, Eigen::Dynamic>&,
+                                              const Eigen::VectorXd&, const Box<2>&, const Kernel&,
+                                              int, const Eigen::MatrixXd&,
+                                              const std::vector<Vec<2>>&, const std::vector<Real>&,
+                                              Eigen::MatrixXd&, Eigen::MatrixXd&);
 template Eigen::MatrixXd interpolate_at<2>(const Eigen::Matrix<Real, 2, Eigen::Dynamic>&,
                                            const Eigen::VectorXd&, const Box<2>&, const Kernel&,
                                            int, const Eigen::MatrixXd&, const std::vector<Vec<2>>&);

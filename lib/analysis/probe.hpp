@@ -20,4 +20,14 @@ Eigen::MatrixXd interpolate_at(const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x
                                int degree, const Eigen::MatrixXd& values,
                                const std::vector<Vec<Dim>>& points);
 
+// As interpolate_at, with the MLS gradients too: grad (m * Dim) x points.size(), row v * Dim + d
+// holding d(field v)/dx_d. h_points: the smoothing length at each point (empty: the largest h).
+template <int Dim>
+void interpolate_with_gradient_at(const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x,
+                                  const Eigen::VectorXd& h, const Box<Dim>& box, const Kernel& W,
+                                  int degree, const Eigen::MatrixXd& values,
+                                  const std::vector<Vec<Dim>>& points,
+                                  const std::vector<Real>& h_points, Eigen::MatrixXd& value,
+                                  Eigen::MatrixXd& grad);
+
 }  // namespace mlsale

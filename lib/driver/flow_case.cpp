@@ -210,7 +210,9 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   spec.h_over_dx = scheme.effective_h_over_dx();
   spec.jitter = P.get_real("jitter");
   spec.seed = static_cast<std::uint64_t>(P.get_int("seed"));
-  ParticleSet<Dim> cloud = restart ? restart->cloud : make_lattice(spec);
+  ParticleSet<Dim> cloud = restart         ? restart->cloud
+                           : fc.make_cloud ? fc.make_cloud(dx, spec.h_over_dx)
+                                           : make_lattice(spec);
   for (Index i = 0; i < cloud.size() && !restart; ++i)
     cloud.U.col(i) = Euler<Dim>::to_conserved(fc.initial(cloud.x.col(i)), fc.physics.gas);
   const std::string initial_from =
@@ -219,7 +221,9 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     interpolate_initial_state(initial_from, fc.box, scheme, fc.physics.gas, cloud, out);
 
   Boundary<Dim> boundary;
-  if constexpr (Dim == 2) {
+  if (fc.make_boundary) {
+    boundary = fc.make_boundary(cloud);
+  } else if constexpr (Dim == 2) {
     boundary = make_box_boundary(fc.box, dx, cloud.h[0], fc.sides);
     if (fc.wall_velocity)
       for (Index q = 0; q < boundary.size(); ++q)
@@ -317,16 +321,25 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   if (steady_tol > 0) u_prev = velocity_field(op.particles_of(integ.state().data()));
   std::vector<std::vector<double>> steady_history;  // t, residual
   bool steady = false;
+  const Real observe_dt = fc.observe ? fc.observe_interval : 0;
+  Real next_observe = observe_dt > 0 ? t0 + observe_dt : std::numeric_limits<Real>::infinity();
+  Real last_observed = t0;
+  if (fc.observe) fc.observe(t0, op.particles_of(integ.state().data()));
   const InterruptHandlers handlers;  // SIGINT/SIGTERM: finish the step, checkpoint, exit 6
   try {
     while (t < t_end) {
       // Progress stops must not shorten fixed steps: with fixed_dt they are whole multiples of it.
       Real chunk = t_end / chunks;
       if (is.fixed_dt > 0) chunk = is.fixed_dt * std::max(1.0, std::round(chunk / is.fixed_dt));
-      const Real target = std::min({t_end, next_output, t + chunk, next_steady});
+      const Real target = std::min({t_end, next_output, t + chunk, next_steady, next_observe});
       // Only outputs and t_end are hard stops; progress and steady checks take the first step
       // end past them, so they never shorten a step (which would refactor IMEX Jacobians).
       t = integ.advance_until(target, std::min(t_end, next_output));
+      if (fc.observe && t > last_observed && (t >= next_observe * (1 - 1e-12) || t >= t_end)) {
+        fc.observe(t, op.particles_of(integ.state().data()));
+        last_observed = t;
+        while (next_observe <= t * (1 + 1e-12)) next_observe += observe_dt;
+      }
       if (t >= next_steady * (1 - 1e-12)) {
         const ParticleSet<Dim> now = op.particles_of(integ.state().data());
         Eigen::Matrix<Real, Dim, Eigen::Dynamic> u = velocity_field(now);
@@ -394,6 +407,7 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     throw GeometryError(m.str());
   }
   const ParticleSet<Dim> final_state = op.particles_of(integ.state().data());
+  if (fc.observe && t > last_observed) fc.observe(t, final_state);
   if (writer) {
     SnapshotData snap = snapshot();
     if (fc.exact) {  // the exact solution beside the numerical one, for plots and checks

@@ -24,6 +24,15 @@ struct FlowCase {
   Real reference_length = 1;  // `resolution` particles across this length
   std::function<Prim(const Vec<Dim>&)> initial;
   std::function<Prim(const Vec<Dim>&, Real)> exact;  // empty when no exact solution exists
+  // Clouds and boundaries other than a lattice in a box (a body-fitted cloud around a cylinder):
+  // make_cloud(dx, h_over_dx) returns the particles (volumes and h set; U is then filled from
+  // `initial`), make_boundary(cloud) the boundary quadrature. Empty: lattice and box sides.
+  std::function<ParticleSet<Dim>(Real dx, Real h_over_dx)> make_cloud;
+  std::function<Boundary<Dim>(const ParticleSet<Dim>& cloud)> make_boundary;
+  // Called every observe_interval (soft stops, never shortening a step) and at the end with the
+  // current time and particles: force histories and other time series.
+  Real observe_interval = 0;
+  std::function<void(Real t, const ParticleSet<Dim>& state)> observe;
   // Wall velocity varying along a side (side index as in `sides`); empty: sides[k].velocity.
   std::function<Vec<Dim>(const Vec<Dim>& x, int side)> wall_velocity;
   // Driver-specific results from the final state (profiles, forces), called once after the run

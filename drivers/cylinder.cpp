@@ -1,0 +1,290 @@
+// cylinder: uniform flow (U = 1, +x) past a circular cylinder of diameter D = 1 at the origin,
+// Re = U D / nu (key `re`), free-stream Mach `mach` (at most 0.3). Body-fitted graded cloud of
+// staggered polar rings: `resolution` particles across the diameter sets the spacing at the body
+// (pi * resolution particles around it), every ring is as thick as it is wide along the ring
+// (r_{k+1/2} = r_{k-1/2} (1 + dtheta)), out to `far_field_radius` (in D) where a characteristic
+// far-field boundary holds the free stream. Volumes are the exact annular sectors, h is
+// h_over_dx times the local spacing. The body is an isothermal no-slip wall, weakly imposed on two
+// Gauss points per arc segment.
+//
+// Forces on the body per unit span, from the final or current state with the run's MLS shape
+// functions at the body's quadrature points: pressure part  sum_q w_q p_q n_q  and viscous part
+// -sum_q w_q tau_q . n_q (n_q points from the fluid into the body; tau from the MLS velocity
+// gradient with the same wall correction as the viscous wall flux, docs/viscous.md), as
+// cd = F_x / (rho U^2 D / 2), cl = F_y / (...), every `forces.interval` (series `forces`).
+// Steady runs (steady.tolerance > 0, for Re <= 40): cd, cd_pressure, cd_viscous, the
+// recirculation length behind the body (first zero of u on the axis, in D) and the separation
+// angle (sign change of the wall shear on the upper surface, degrees from the rear stagnation
+// point). Unsteady runs: strouhal (lift zero crossings over the second half of the run), mean cd
+// and cl_amplitude over the same window.
+// --check: cd within check.cd_tolerance of check.cd_expected (when expected > 0).
+#include <cmath>
+
+#include "analysis/probe.hpp"
+#include "core/errors.hpp"
+#include "driver/flow_case.hpp"
+#include "io/snapshot.hpp"
+
+using namespace mlsale;
+
+namespace {
+
+struct RingCloud {
+  std::vector<Real> r_face;  // ring boundaries r_{k-1/2}, K + 1 of them
+  int n_theta = 0;
+  Real dtheta = 0;
+};
+
+RingCloud ring_layout(Real R, Real R_out, int n_theta) {
+  RingCloud rc;
+  rc.n_theta = n_theta;
+  rc.dtheta = 2 * M_PI / n_theta;
+  rc.r_face.push_back(R);
+  while (rc.r_face.back() < R_out) rc.r_face.push_back(rc.r_face.back() * (1 + rc.dtheta));
+  return rc;
+}
+
+struct Forces {
+  Vec<2> pressure = Vec<2>::Zero(), viscous = Vec<2>::Zero();
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  DriverSpec spec;
+  spec.name = "cylinder";
+  spec.description = "flow past a circular cylinder: drag, lift, recirculation, Strouhal number";
+  spec.declare = [](Params& p) {
+    declare_common_parameters(p, 20, 60.0);
+    p.declare_real("re", 20.0, "Reynolds number U D / nu", 1e-3, 1e5);
+    p.declare_real("mach", 0.2, "free-stream Mach number", 1e-3, 0.3);
+    p.declare_real("prandtl", 0.72, "Prandtl number", 1e-3, 1e3);
+    p.declare_real("far_field_radius", 20.0, "radius of the far-field boundary, in D", 2.0, 1e3);
+    p.declare_real("forces.interval", 0.1, "time between force samples (series forces)", 1e-6, 1e6);
+    p.declare_real("check.cd_expected", 0.0, "--check: expected drag coefficient (0: no check)",
+                   0.0, 100.0);
+    p.declare_real("check.cd_tolerance", 0.05, "--check: allowed |cd - cd_expected|", 0.0, 100.0);
+    declare_steady_parameters(p, 1e-4, 0.5);
+  };
+  spec.run = [](DriverContext& ctx) {
+    Params& p = ctx.params;
+    const Real gamma = 1.4, D = 1, R = 0.5 * D, U = 1, re = p.get_real("re"), nu = U * D / re;
+    const Real p0 = 1.0 / (gamma * std::pow(p.get_real("mach"), 2));
+    const int n_theta = std::max(
+        16, static_cast<int>(std::lround(M_PI * D * static_cast<Real>(p.get_int("resolution")))));
+    const RingCloud rc = ring_layout(R, p.get_real("far_field_radius") * D, n_theta);
+    const Real r_out = rc.r_face.back();
+
+    FlowCase<2> fc;
+    fc.box.lo = Vec<2>(-r_out - 1, -r_out - 1);
+    fc.box.hi = Vec<2>(r_out + 1, r_out + 1);
+    fc.box.periodic = {false, false};
+    fc.reference_length = D;
+    fc.physics.gas = IdealGas(gamma);
+    fc.physics.mu = nu;
+    fc.physics.prandtl = p.get_real("prandtl");
+    const Real T0 = fc.physics.gas.temperature(1.0, p0);
+    const auto free_stream = Euler<2>::primitive(1.0, Vec<2>(U, 0.0), p0);
+    fc.initial = [=](const Vec<2>&) { return free_stream; };
+    fc.make_cloud = [rc](Real, Real h_over_dx) {
+      const std::size_t K = rc.r_face.size() - 1;
+      ParticleSet<2> c(static_cast<Index>(K) * rc.n_theta);
+      Index i = 0;
+      for (std::size_t k = 0; k < K; ++k) {
+        const Real a = rc.r_face[k], b = rc.r_face[k + 1], r = 0.5 * (a + b);
+        for (int m = 0; m < rc.n_theta; ++m, ++i) {
+          const Real th = (m + 0.5 * static_cast<Real>(k % 2)) * rc.dtheta;
+          c.x.col(i) = Vec<2>(r * std::cos(th), r * std::sin(th));
+          c.volume[i] = 0.5 * (b * b - a * a) * rc.dtheta;
+          c.h[i] = h_over_dx * (b - a);
+        }
+      }
+      return c;
+    };
+    // Body (condition 0, no-slip isothermal) and far field (condition 1), two Gauss points per arc.
+    fc.make_boundary = [=](const ParticleSet<2>& c) {
+      Boundary<2> b;
+      BoundaryCondition<2> wall;
+      wall.type = BoundaryType::no_slip_wall;
+      wall.temperature = T0;
+      BoundaryCondition<2> far;
+      far.type = BoundaryType::far_field;
+      far.density = 1.0;
+      far.velocity = Vec<2>(U, 0.0);
+      far.pressure = p0;
+      b.conditions = {wall, far};
+      const Real g = 0.5 / std::sqrt(3.0);
+      const Real h_in = c.h[0], h_out = c.h[c.size() - 1];
+      for (int side = 0; side < 2; ++side) {
+        const Real r = side == 0 ? R : r_out;
+        for (int m = 0; m < rc.n_theta; ++m)
+          for (Real off : {-g, g}) {
+            const Real th = (m + 0.5 + off) * rc.dtheta;
+            const Vec<2> e(std::cos(th), std::sin(th));
+            b.point.push_back(r * e);
+            b.normal.push_back(side == 0 ? Vec<2>(-e) : e);
+            b.weight.push_back(0.5 * r * rc.dtheta);
+            b.condition.push_back(side);
+            b.h.push_back(side == 0 ? h_in : h_out);
+          }
+      }
+      return b;
+    };
+
+    const SchemeSettings scheme = scheme_from_parameters(p);
+    const Kernel W(scheme.approx.kernel, 2);
+    const int degree = std::max(1, scheme.approx.degree);
+    const Real q_ref = 0.5 * 1.0 * U * U * D;
+    // Body quadrature (recomputed here: the same points and weights as make_boundary's side 0).
+    std::vector<Vec<2>> bp, bn;
+    std::vector<Real> bw;
+    {
+      const Real g = 0.5 / std::sqrt(3.0);
+      for (int m = 0; m < rc.n_theta; ++m)
+        for (Real off : {-g, g}) {
+          const Real th = (m + 0.5 + off) * rc.dtheta;
+          const Vec<2> e(std::cos(th), std::sin(th));
+          bp.push_back(R * e);
+          bn.push_back(-e);
+          bw.push_back(0.5 * R * rc.dtheta);
+        }
+    }
+    const Real mu = nu, lambda = -2.0 / 3.0 * mu;
+    // Pressure and viscous forces, and the wall shear tau_t = t . tau . n at every body point.
+    auto forces = [&](const ParticleSet<2>& s, std::vector<Real>* shear) {
+      Eigen::MatrixXd vals(3, s.size());
+      for (Index i = 0; i < s.size(); ++i) {
+        const auto q = Euler<2>::to_primitive(Euler<2>::State(s.U.col(i)), fc.physics.gas);
+        vals.col(i) << q[1], q[2], q[3];
+      }
+      Eigen::MatrixXd v, gr;
+      interpolate_with_gradient_at<2>(s.x, s.h, fc.box, W, degree, vals, bp,
+                                      std::vector<Real>(bp.size(), s.h[0]), v, gr);
+      Forces f;
+      const Real pen = 2 * scheme.effective_h_over_dx() / s.h[0];  // 2 / dx at the wall
+      for (std::size_t q = 0; q < bp.size(); ++q) {
+        const Index c = static_cast<Index>(q);
+        const Vec<2> n = bn[q];
+        Eigen::Matrix2d G;  // G(a, d) = d u_a / d x_d, with the wall value u = 0 imposed
+        for (int a = 0; a < 2; ++a)
+          for (int d = 0; d < 2; ++d) G(a, d) = gr(a * 2 + d, c) + pen * (0.0 - v(a, c)) * n[d];
+        const Eigen::Matrix2d tau =
+            mu * (G + G.transpose()) + lambda * G.trace() * Eigen::Matrix2d::Identity();
+        f.pressure += bw[q] * v(2, c) * n;
+        f.viscous -= bw[q] * tau * n;
+        if (shear) shear->push_back(Vec<2>(-n[1], n[0]).dot(tau * n));
+      }
+      return f;
+    };
+    std::vector<std::vector<double>> history;  // t, cd, cd_p, cd_v, cl
+    fc.observe_interval = p.get_real("forces.interval");
+    fc.observe = [&](Real t, const ParticleSet<2>& s) {
+      const Forces f = forces(s, nullptr);
+      const Vec<2> tot = f.pressure + f.viscous;
+      history.push_back(
+          {t, tot[0] / q_ref, f.pressure[0] / q_ref, f.viscous[0] / q_ref, tot[1] / q_ref});
+    };
+    JsonValue& summary = ctx.summary;
+    Real cd_final = 0;
+    fc.finish = [&](const ParticleSet<2>& s, SnapshotWriter* writer) {
+      std::vector<Real> shear;
+      const Forces f = forces(s, &shear);
+      cd_final = (f.pressure[0] + f.viscous[0]) / q_ref;
+      summary.set("cd", cd_final);
+      summary.set("cd_pressure", f.pressure[0] / q_ref);
+      summary.set("cd_viscous", f.viscous[0] / q_ref);
+      summary.set("cl", (f.pressure[1] + f.viscous[1]) / q_ref);
+      char line[200];
+      std::snprintf(line, sizeof line,
+                    "\ncylinder at Re %g, %ld particles (%d around the body, %zu rings, far field "
+                    "at %.1f D)\ncd %.4f (pressure %.4f, viscous %.4f), cl %.4f\n",
+                    re, static_cast<long>(s.size()), rc.n_theta, rc.r_face.size() - 1, r_out / D,
+                    cd_final, f.pressure[0] / q_ref, f.viscous[0] / q_ref,
+                    (f.pressure[1] + f.viscous[1]) / q_ref);
+      ctx.report() << line;
+      // Recirculation: u on the axis behind the body, first sign change from negative to positive.
+      std::vector<Vec<2>> axis;
+      for (Real x = R + 0.005 * D; x < std::min(R + 10 * D, r_out); x += 0.005 * D)
+        axis.emplace_back(x, 0.0);
+      Eigen::MatrixXd vel(2, s.size());
+      for (Index i = 0; i < s.size(); ++i) vel.col(i) = s.U.col(i).segment<2>(1) / s.U(0, i);
+      Eigen::MatrixXd ua, ga;
+      std::vector<Real> ha;
+      for (const auto& x : axis) ha.push_back(s.h[0] * std::max(1.0, x.norm() / R));
+      interpolate_with_gradient_at<2>(s.x, s.h, fc.box, W, degree, vel, axis, ha, ua, ga);
+      Real L = 0;
+      if (ua(0, 0) < 0)
+        for (Index k = 1; k < ua.cols(); ++k)
+          if (ua(0, k) >= 0) {
+            const Real x0 = axis[k - 1][0], x1 = axis[k][0];
+            const Real xz = x0 + (x1 - x0) * ua(0, k - 1) / (ua(0, k - 1) - ua(0, k));
+            L = (xz - R) / D;
+            break;
+          }
+      // Separation: on the upper surface (0 < theta < pi) the wall shear changes sign where the
+      // attached boundary layer leaves; the angle is measured from the rear (theta = 0).
+      Real sep = 0;
+      for (std::size_t q = 1; q < bp.size() / 2; ++q)
+        if ((shear[q - 1] < 0) != (shear[q] < 0)) {
+          const Real t0 = std::atan2(bp[q - 1][1], bp[q - 1][0]),
+                     t1 = std::atan2(bp[q][1], bp[q][0]);
+          sep = (t0 + (t1 - t0) * shear[q - 1] / (shear[q - 1] - shear[q])) * 180 / M_PI;
+          break;
+        }
+      summary.set("recirculation_length", L);
+      summary.set("separation_angle_deg", sep);
+      std::snprintf(line, sizeof line,
+                    "recirculation length %.4f D, separation angle %.2f deg from the rear\n", L,
+                    sep);
+      ctx.report() << line;
+      // Unsteady measures over the second half of the force history.
+      if (history.size() > 8) {
+        const Real t_half = 0.5 * history.back()[0];
+        std::vector<Real> crossings;
+        Real cd_sum = 0, cl_min = 1e300, cl_max = -1e300;
+        int count = 0;
+        for (std::size_t k = 1; k < history.size(); ++k) {
+          if (history[k][0] < t_half) continue;
+          cd_sum += history[k][1];
+          ++count;
+          cl_min = std::min(cl_min, history[k][4]);
+          cl_max = std::max(cl_max, history[k][4]);
+          const Real a = history[k - 1][4], b = history[k][4];
+          if ((a < 0) != (b < 0))
+            crossings.push_back(history[k - 1][0] +
+                                (history[k][0] - history[k - 1][0]) * a / (a - b));
+        }
+        summary.set("cd_mean", cd_sum / std::max(1, count));
+        summary.set("cl_amplitude", 0.5 * (cl_max - cl_min));
+        if (crossings.size() >= 3) {
+          const Real period = 2 * (crossings.back() - crossings.front()) / (crossings.size() - 1.0);
+          summary.set("strouhal", D / (U * period));
+          std::snprintf(line, sizeof line,
+                        "second half: mean cd %.4f, cl amplitude %.4f, Strouhal %.4f (%zu lift "
+                        "zero crossings)\n",
+                        cd_sum / std::max(1, count), 0.5 * (cl_max - cl_min), D / (U * period),
+                        crossings.size());
+          ctx.report() << line;
+        }
+      }
+      if (writer) {
+        writer->write_series("forces", {"time", "cd", "cd_pressure", "cd_viscous", "cl"}, history);
+        std::vector<std::vector<double>> wall;
+        for (std::size_t q = 0; q < bp.size(); ++q)
+          wall.push_back({std::atan2(bp[q][1], bp[q][0]) * 180 / M_PI, shear[q]});
+        writer->write_series("wall_shear", {"theta_deg", "tau_w"}, wall);
+        writer->write_summary(
+            {{"cd", cd_final}, {"recirculation_length", L}, {"separation_angle_deg", sep}});
+      }
+    };
+    const FlowResult<2> r = run_flow_case<2>(ctx, fc);
+    (void)r;
+    const Real expected = p.get_real("check.cd_expected"), tol = p.get_real("check.cd_tolerance");
+    if (expected <= 0) return true;
+    const bool ok = std::abs(cd_final - expected) <= tol;
+    ctx.report() << "check: cd " << cd_final << (ok ? " within " : " not within ") << tol << " of "
+                 << expected << "\n";
+    return ok;
+  };
+  return run_driver(argc, argv, spec);
+}
