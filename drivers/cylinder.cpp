@@ -60,6 +60,9 @@ int main(int argc, char** argv) {
     p.declare_real("mach", 0.2, "free-stream Mach number", 1e-3, 0.3);
     p.declare_real("prandtl", 0.72, "Prandtl number", 1e-3, 1e3);
     p.declare_real("far_field_radius", 20.0, "radius of the far-field boundary, in D", 2.0, 1e3);
+    p.declare_real("perturbation", 0.0,
+                   "initial transverse velocity blob behind the body, in U (starts shedding)", 0.0,
+                   1.0);
     p.declare_real("forces.interval", 0.1, "time between force samples (series forces)", 1e-6, 1e6);
     p.declare_real("check.cd_expected", 0.0, "--check: expected drag coefficient (0: no check)",
                    0.0, 100.0);
@@ -85,7 +88,14 @@ int main(int argc, char** argv) {
     fc.physics.prandtl = p.get_real("prandtl");
     const Real T0 = fc.physics.gas.temperature(1.0, p0);
     const auto free_stream = Euler<2>::primitive(1.0, Vec<2>(U, 0.0), p0);
-    fc.initial = [=](const Vec<2>&) { return free_stream; };
+    // A symmetric cloud keeps a symmetric wake for a long time: `perturbation` adds a transverse
+    // velocity blob eps U exp(-|x - (D, 0)|^2 / (D/2)^2) behind the body to start the shedding.
+    const Real eps = p.get_real("perturbation");
+    fc.initial = [=](const Vec<2>& x) {
+      auto q = free_stream;
+      q[2] += eps * U * std::exp(-(x - Vec<2>(D, 0.0)).squaredNorm() / (0.25 * D * D));
+      return q;
+    };
     fc.make_cloud = [rc](Real, Real h_over_dx) {
       const std::size_t K = rc.r_face.size() - 1;
       ParticleSet<2> c(static_cast<Index>(K) * rc.n_theta);
