@@ -15,6 +15,7 @@
 //    HDF5 output (tools/plot_cavity.py draws them).
 // --check: steady state reached and ghia_max_deviation <= check.ghia_max_deviation.
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -134,6 +135,7 @@ int main(int argc, char** argv) {
     fc.initial = [=](const Vec<2>&) { return Euler<2>::primitive(1.0, Vec<2>::Zero(), p0); };
 
     Real deviation = -1;
+    std::string deviation_at;  // "u(0.5, y = ...)" or "v(x = ..., 0.5)"
     fc.finish = [&](const ParticleSet<2>& ps, SnapshotWriter* writer) {
       const SchemeSettings scheme = scheme_from_parameters(p);
       const Kernel W(scheme.approx.kernel, 2);
@@ -174,7 +176,13 @@ int main(int argc, char** argv) {
           for (std::size_t k = 0; k < pts.size(); ++k) {
             const Real num = v(vertical ? 0 : 1, static_cast<Index>(k)) / U;
             rows.push_back({vertical ? pts[k][1] : pts[k][0], ref_values[k], num});
-            deviation = std::max(deviation, std::abs(num - ref_values[k]));
+            if (std::abs(num - ref_values[k]) > deviation) {
+              deviation = std::abs(num - ref_values[k]);
+              char where[64];
+              std::snprintf(where, sizeof where, vertical ? "u(0.5, y = %.4f)" : "v(x = %.4f, 0.5)",
+                            vertical ? pts[k][1] : pts[k][0]);
+              deviation_at = where;
+            }
           }
         };
         compare(gu, true, ghia_u);
@@ -217,8 +225,9 @@ int main(int argc, char** argv) {
                           r[2], r[2] - r[1]);
             ctx.report() << line;
           }
-        ctx.report() << "ghia_max_deviation " << deviation << " U\n";
+        ctx.report() << "ghia_max_deviation " << deviation << " U at " << deviation_at << "\n";
         ctx.summary.set("ghia_max_deviation", deviation);
+        ctx.summary.set("ghia_max_deviation_at", deviation_at);
         ctx.metrics.push_back({"ghia_max_deviation", deviation});
       }
       if (writer) {
