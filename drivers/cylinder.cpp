@@ -222,9 +222,17 @@ int main(int argc, char** argv) {
       std::vector<Real> ha;
       for (const auto& x : axis) ha.push_back(s.h[0] * std::max(1.0, x.norm() / R));
       interpolate_with_gradient_at<2>(s.x, s.h, fc.box, W, degree, vel, axis, ha, ua, ga);
+      // Right behind the body u is ~0 (no slip) and its sign there is noise: the bubble starts at
+      // the first reversed point within 0.5 D and ends where u turns positive again.
       Real L = 0;
-      if (ua(0, 0) < 0)
-        for (Index k = 1; k < ua.cols(); ++k)
+      Index first = -1;
+      for (Index k = 0; k < ua.cols() && axis[k][0] < R + 0.5 * D; ++k)
+        if (ua(0, k) < 0) {
+          first = k;
+          break;
+        }
+      if (first >= 0)
+        for (Index k = first + 1; k < ua.cols(); ++k)
           if (ua(0, k) >= 0) {
             const Real x0 = axis[k - 1][0], x1 = axis[k][0];
             const Real xz = x0 + (x1 - x0) * ua(0, k - 1) / (ua(0, k - 1) - ua(0, k));
