@@ -44,6 +44,22 @@ RingCloud ring_layout(Real R, Real R_out, int n_theta) {
   return rc;
 }
 
+// Appends a circle of radius r: two Gauss points per arc segment of the ring layout, normals out
+// of the fluid (into the body for the body, outwards for the far field).
+void add_circle(Boundary<2>& b, const RingCloud& rc, Real r, bool body, int condition, Real h) {
+  const Real g = 0.5 / std::sqrt(3.0);
+  for (int m = 0; m < rc.n_theta; ++m)
+    for (Real off : {-g, g}) {
+      const Real th = (m + 0.5 + off) * rc.dtheta;
+      const Vec<2> e(std::cos(th), std::sin(th));
+      b.point.push_back(r * e);
+      b.normal.push_back(body ? Vec<2>(-e) : e);
+      b.weight.push_back(0.5 * r * rc.dtheta);
+      b.condition.push_back(condition);
+      b.h.push_back(h);
+    }
+}
+
 struct Forces {
   Vec<2> pressure = Vec<2>::Zero(), viscous = Vec<2>::Zero();
 };
@@ -123,21 +139,8 @@ int main(int argc, char** argv) {
       far.velocity = Vec<2>(U, 0.0);
       far.pressure = p0;
       b.conditions = {wall, far};
-      const Real g = 0.5 / std::sqrt(3.0);
-      const Real h_in = c.h[0], h_out = c.h[c.size() - 1];
-      for (int side = 0; side < 2; ++side) {
-        const Real r = side == 0 ? R : r_out;
-        for (int m = 0; m < rc.n_theta; ++m)
-          for (Real off : {-g, g}) {
-            const Real th = (m + 0.5 + off) * rc.dtheta;
-            const Vec<2> e(std::cos(th), std::sin(th));
-            b.point.push_back(r * e);
-            b.normal.push_back(side == 0 ? Vec<2>(-e) : e);
-            b.weight.push_back(0.5 * r * rc.dtheta);
-            b.condition.push_back(side);
-            b.h.push_back(side == 0 ? h_in : h_out);
-          }
-      }
+      add_circle(b, rc, R, true, 0, c.h[0]);
+      add_circle(b, rc, r_out, false, 1, c.h[c.size() - 1]);
       return b;
     };
 
@@ -145,20 +148,11 @@ int main(int argc, char** argv) {
     const Kernel W(scheme.approx.kernel, 2);
     const int degree = std::max(1, scheme.approx.degree);
     const Real q_ref = 0.5 * 1.0 * U * U * D;
-    // Body quadrature (recomputed here: the same points and weights as make_boundary's side 0).
-    std::vector<Vec<2>> bp, bn;
-    std::vector<Real> bw;
-    {
-      const Real g = 0.5 / std::sqrt(3.0);
-      for (int m = 0; m < rc.n_theta; ++m)
-        for (Real off : {-g, g}) {
-          const Real th = (m + 0.5 + off) * rc.dtheta;
-          const Vec<2> e(std::cos(th), std::sin(th));
-          bp.push_back(R * e);
-          bn.push_back(-e);
-          bw.push_back(0.5 * R * rc.dtheta);
-        }
-    }
+    // The body's quadrature points, the same as the first circle of make_boundary.
+    Boundary<2> body;
+    add_circle(body, rc, R, true, 0, 0.0);
+    const std::vector<Vec<2>>&bp = body.point, &bn = body.normal;
+    const std::vector<Real>& bw = body.weight;
     const Real mu = nu, lambda = -2.0 / 3.0 * mu;
     // Pressure and viscous forces, and the wall shear tau_t = t . tau . n at every body point.
     auto forces = [&](const ParticleSet<2>& s, std::vector<Real>* shear) {

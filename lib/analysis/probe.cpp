@@ -6,24 +6,6 @@
 namespace mlsale {
 
 template <int Dim>
-Eigen::MatrixXd interpolate_at(const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x,
-                               const Eigen::VectorXd& h, const Box<Dim>& box, const Kernel& W,
-                               int degree, const Eigen::MatrixXd& values,
-                               const std::vector<Vec<Dim>>& points) {
-  NeighborList<Dim> nl;
-  nl.build(box, x, h, W.kappa(), 0.0);
-  const Real hp = h.maxCoeff();
-  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(values.rows(), static_cast<Index>(points.size()));
-  PointShape<Dim> ps;
-  for (std::size_t q = 0; q < points.size(); ++q) {
-    mls_at_point<Dim>(points[q], hp, x, nl, W, degree, 1e-13, ps);
-    for (std::size_t a = 0; a < ps.index.size(); ++a)
-      out.col(static_cast<Index>(q)) += ps.value[a] * values.col(ps.index[a]);
-  }
-  return out;
-}
-
-template <int Dim>
 void interpolate_with_gradient_at(const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x,
                                   const Eigen::VectorXd& h, const Box<Dim>& box, const Kernel& W,
                                   int degree, const Eigen::MatrixXd& values,
@@ -53,6 +35,17 @@ template void interpolate_with_gradient_at<2>(const Eigen::Matrix<Real, 2, Eigen
                                               int, const Eigen::MatrixXd&,
                                               const std::vector<Vec<2>>&, const std::vector<Real>&,
                                               Eigen::MatrixXd&, Eigen::MatrixXd&);
+// Values only: the same shape functions (the gradients cost a few flops more per neighbour).
+template <int Dim>
+Eigen::MatrixXd interpolate_at(const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x,
+                               const Eigen::VectorXd& h, const Box<Dim>& box, const Kernel& W,
+                               int degree, const Eigen::MatrixXd& values,
+                               const std::vector<Vec<Dim>>& points) {
+  Eigen::MatrixXd value, grad;
+  interpolate_with_gradient_at<Dim>(x, h, box, W, degree, values, points, {}, value, grad);
+  return value;
+}
+
 template Eigen::MatrixXd interpolate_at<2>(const Eigen::Matrix<Real, 2, Eigen::Dynamic>&,
                                            const Eigen::VectorXd&, const Box<2>&, const Kernel&,
                                            int, const Eigen::MatrixXd&, const std::vector<Vec<2>>&);

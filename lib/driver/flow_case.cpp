@@ -385,23 +385,19 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
       }
       if (steady) break;
     }
-  } catch (const NumericalError& e) {
-    // Keep the last good state: the integrator's state is the last accepted step.
+  } catch (const Error& e) {
+    // Numerical failures, and a moving cloud that degraded inside a right-hand side (singular MLS
+    // moment matrix, too few neighbours): keep the last good state, the integrator's last
+    // accepted step. Other errors (configuration, I/O) pass through untouched.
+    const bool geometry = dynamic_cast<const GeometryError*>(&e) != nullptr;
+    if (!geometry && !dynamic_cast<const NumericalError*>(&e)) throw;
     if (writer) {
       writer->write_snapshot(integ.time(), snapshot());
       std::cerr << ctx.name << ": last good state (t = " << integ.time() << ") written to "
                 << ctx.output_path("h5") << "\n";
     }
-    throw;
-  } catch (const GeometryError& e) {
-    // A moving cloud degraded (singular MLS moment matrix, too few neighbours) inside a right-hand
-    // side: same handling, and the message gains the time and step it happened at.
-    if (writer) {
-      writer->write_snapshot(integ.time(), snapshot());
-      std::cerr << ctx.name << ": last good state (t = " << integ.time() << ") written to "
-                << ctx.output_path("h5") << "\n";
-    }
-    std::ostringstream m;
+    if (!geometry) throw;
+    std::ostringstream m;  // geometry messages gain the time and step they happened at
     m << e.what() << " (during the step from t = " << integ.time() << ", step "
       << steps_before + integ.stats().steps + 1 << ")";
     throw GeometryError(m.str());
