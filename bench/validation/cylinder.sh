@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Cylinder validation runs behind docs/cases/cylinder.md.
 #   bench/validation/cylinder.sh [RUN...]   runs: re<Re>-<resolution>[-ff<far-field radius in D>]
+#                                                 [-m<free-stream Mach>]
 #                                           (default: re20-20 re40-20 re20-20-ff40 re100-20)
 # Needs ./mlsale build first. Steady runs (Re <= 40) stop at the steady-state criterion; Re 100
 # runs to t = 150 with a small initial perturbation to start the shedding. Each run writes
@@ -14,11 +15,20 @@ runs=("$@")
 [[ ${#runs[@]} -gt 0 ]] || runs=(re20-20 re40-20 re20-20-ff40 re100-20)
 mkdir -p bench/validation/results out/validation docs/img
 for run in "${runs[@]}"; do
-  IFS=- read -r re n ff <<<"$run"
+  IFS=- read -r re n opts <<<"$run"
   re=${re#re}
+  ff="" mach=""
+  for o in ${opts//-/ }; do
+    case "$o" in
+      ff*) ff=$o ;;
+      m*) mach=${o#m} ;;
+      *) echo "unknown run option '$o' in '$run'" >&2; exit 2 ;;
+    esac
+  done
   args=(--case cases/cylinder/default.toml --set "re=$re" --set "resolution=$n"
         --set forces.interval=0.25 --out "out/validation/cylinder-$run" --force --summary-json)
   [[ -z "$ff" ]] || args+=(--set "far_field_radius=${ff#ff}")
+  [[ -z "$mach" ]] || args+=(--set "mach=$mach")
   if (( ${re%.*} > 50 )); then
     args+=(--set t_end=150 --set steady.tolerance=0 --set perturbation=0.1 --set forces.interval=0.1)
   fi

@@ -171,9 +171,15 @@ void declare_common_parameters(Params& p, long resolution, double t_end) {
   p.declare_real("integrator.cfl", 0.5, "safety factor on the explicit stability limit", 1e-3,
                  10.0);
   p.declare_int("integrator.max_steps", 10000000, "total step limit", 1, 1L << 40);
-  p.declare_string("integrator.linear_solver", "direct",
-                   "direct (KLU on the exact Jacobian) or gmres (KLU-preconditioned SPGMR)",
-                   {"direct", "gmres"});
+  p.declare_string("integrator.linear_solver", "auto",
+                   "IMEX: direct (KLU on the exact Jacobian), gmres (preconditioned SPGMR) or auto "
+                   "(direct while the KLU factors of the Jacobian are estimated small)",
+                   {"auto", "direct", "gmres"});
+  p.declare_string("integrator.preconditioner", "auto",
+                   "gmres: jacobian (KLU of I - gamma J, the exact Jacobian), diffusion (KLU of "
+                   "one scalar one-ring diffusion matrix; no Jacobian assembled) or auto "
+                   "(diffusion)",
+                   {"auto", "jacobian", "diffusion"});
   p.declare_real("integrator.delta_gamma_max", 0.0,
                  "IMEX: relative change of gamma = h a_ii that forces a refactorisation (0: 0.2)",
                  0.0, 100.0);

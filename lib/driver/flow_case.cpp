@@ -68,6 +68,7 @@ IntegratorSettings integrator_settings(const Params& p, const std::string& metho
   s.fixed_dt = p.get_real("integrator.fixed_dt");
   s.max_steps = static_cast<long>(p.get_int("integrator.max_steps"));
   s.linear_solver = p.get_string("integrator.linear_solver");
+  s.preconditioner = p.get_string("integrator.preconditioner");
   s.cfl_safety = p.get_real("integrator.cfl");
   s.delta_gamma_max = p.get_real("integrator.delta_gamma_max");
   s.lsetup_frequency = static_cast<int>(p.get_int("integrator.lsetup_frequency"));
@@ -450,9 +451,12 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   stats.set("newton_conv_fails", st.newton_conv_fails);
   stats.set("resets", st.resets);
   stats.set("factor_seconds", st.factor_seconds);
+  stats.set("prec_solve_seconds", st.prec_solve_seconds);
   stats.set("jacobian_nnz", st.jacobian_nnz);
-  stats.set("factor_seconds", st.factor_seconds);
-  stats.set("jacobian_nnz", st.jacobian_nnz);
+  if (const SparseLu* lu = op.preconditioner_factor(); lu && lu->factored()) {
+    stats.set("preconditioner_nnz", op.preconditioner_matrix().nnz());
+    stats.set("preconditioner_lu_nnz", lu->lu_nnz());
+  }
   stats.set("last_dt", st.last_dt);
   stats.set("integrator_wall_seconds", st.wall_seconds);
   stats.set("neighbor_builds", op.geometry().neighbor_builds());

@@ -29,8 +29,13 @@
 
 #include "core/errors.hpp"
 #include "semidiscrete/operator.hpp"
+#include "semidiscrete/viscous_law.hpp"
 
 namespace mlsale {
+
+using detail::coefficients;
+using detail::viscosity;
+using detail::ViscousCoefficients;
 
 namespace {
 
@@ -76,31 +81,6 @@ Dual<N> sqrt(const Dual<N>& a) {
   return r;
 }
 using std::sqrt;
-
-template <int Dim>
-struct ViscousCoefficients {
-  Real mu = 0, T_ref = 1, S = 0, bulk_ratio = 0, cp_over_pr = 0;
-  bool sutherland = false;
-};
-
-template <int Dim>
-ViscousCoefficients<Dim> coefficients(const FlowPhysics<Dim>& ph) {
-  ViscousCoefficients<Dim> c;
-  c.mu = ph.mu;
-  c.T_ref = ph.T_ref;
-  c.S = ph.sutherland_S;
-  c.bulk_ratio = ph.bulk_ratio;
-  c.cp_over_pr = ph.gas.cp() / ph.prandtl;
-  c.sutherland = ph.viscosity_law == ViscosityLaw::sutherland;
-  return c;
-}
-
-template <class S, int Dim>
-S viscosity(const S& T, const ViscousCoefficients<Dim>& c) {
-  if (!c.sutherland) return S(c.mu);
-  const S r = T / S(c.T_ref);
-  return S(c.mu) * r * sqrt(r) * S(c.T_ref + c.S) / (T + S(c.S));
-}
 
 // D (Eq. 1) from w = (u, T) and G = grad w (G[v * Dim + a] = d w_v / d x_a). D[v * Dim + a] is
 // component v (conserved-variable index) of D^a. heat = false drops k grad T (adiabatic wall).

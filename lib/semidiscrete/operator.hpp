@@ -11,8 +11,10 @@
 //   [ V_i ]      N          only when particles move
 // With w = 0 positions and volumes leave the state and the geometry is built once.
 #include <functional>
+#include <memory>
 #include <string>
 
+#include "linalg/sparse_lu.hpp"
 #include "particles/particle_set.hpp"
 #include "physics/euler.hpp"
 #include "riemann/riemann.hpp"
@@ -87,6 +89,17 @@ class SemiDiscreteOperator : public OdeSystem {
   std::uint64_t pattern_version() const override { return 0; }
   void jacobian_implicit(Real t, const Real* y, CsrMatrix& J) override;
 
+  // Diffusion preconditioner (preconditioner.cpp, docs/viscous.md): I - gamma J approximated by
+  // one scalar one-ring matrix S = diag(V rho) - gamma K (the two-point part of the compact
+  // viscous flux plus the wall penalty, with mu), factored by KLU once per setup and applied to
+  // every momentum component and to the energy; mass rows are the identity.
+  bool has_preconditioner() const override { return viscous_; }
+  void preconditioner_setup(Real t, const Real* y, Real gamma) override;
+  void preconditioner_solve(const Real* r, Real* z) override;
+  // Scalar matrix of the last setup and its factorisation (statistics, tests).
+  const CsrMatrix& preconditioner_matrix() const { return prec_; }
+  const SparseLu* preconditioner_factor() const { return prec_lu_.get(); }
+
   void set_diffusion_treatment(DiffusionTreatment t) { treatment_ = t; }
   DiffusionTreatment diffusion_treatment() const { return treatment_; }
   // Advective/acoustic limit V_i^(1/d) / (|u - w| + c), minimised over particles.
@@ -145,6 +158,13 @@ class SemiDiscreteOperator : public OdeSystem {
   mutable OperatorCounters counters_;  // statistics, also counted by the lazy pattern build
   bool viscous_ = false;
   DiffusionTreatment treatment_ = DiffusionTreatment::implicit;
+  CsrMatrix prec_;                      // scalar preconditioner matrix (n_ x n_)
+  std::vector<Index> prec_diag_;        // position of each row's diagonal in prec_
+  std::vector<Real> prec_mass_;         // V_i rho_i of the last setup
+  mutable std::vector<Real> prec_rhs_;  // nvar - 1 right-hand sides, column-major
+  std::unique_ptr<SparseLu> prec_lu_;
+  long prec_neighbor_builds_ = -1;  // neighbour build the pattern of prec_ belongs to
+  void build_preconditioner_pattern();
   mutable CsrMatrix pattern_;
   mutable bool pattern_ready_ = false;
   mutable std::vector<Index> ring_offsets_, ring_;  // two-ring (plus wall couplings) per particle

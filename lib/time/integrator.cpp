@@ -25,6 +25,7 @@
 
 #include "core/errors.hpp"
 #include "core/timer.hpp"
+#include "linalg/sparse_lu.hpp"
 
 namespace mlsale {
 namespace {
@@ -199,6 +200,8 @@ struct Integrator::Impl {
   bool imex = false;          // ARKStep with implicit f_I
   bool explicit_sum = false;  // ERKStep on f_E + f_I
   bool gmres = false;
+  bool own_prec = false;  // gmres with the system's preconditioner
+  bool need_J = false;    // the assembled Jacobian is used (direct, jacobian prec, assembled J v)
   std::string erk_name, dirk_name;
 
   Real t = 0;
@@ -235,6 +238,7 @@ struct Integrator::Impl {
   double max_dt = 0;
   double wall_seconds = 0;
   double factor_seconds = 0;
+  double prec_solve_seconds = 0;
   bool first_step_capped = false;
 
   // Newton convergence-rate estimate (see newton_conv_test_cb) and the gamma of the matrix
@@ -327,11 +331,34 @@ struct Integrator::Impl {
   }
 
   void reinit_linear_algebra() {
+    if (!klu) return;  // the system's own preconditioner tracks its pattern itself
     const sunindextype nnz = J.nnz();
     if (SUNLinSol_KLUReInit(klu.get(), A.get(), nnz, SUNKLU_REINIT_FULL) != 0)
       throw NumericalError("SUNLinSol_KLUReInit failed after a Jacobian pattern change");
     use_amd(klu.get());
     write_pattern(A.get());
+  }
+
+  // linear_solver = auto (docs/viscous.md): KLU on the exact Jacobian while its factors stay
+  // small, GMRES with the system's diffusion preconditioner otherwise. The measure is AMD's
+  // estimate of nnz(L + U) per unknown from a symbolic analysis of the Jacobian's pattern;
+  // above kAutoDirectMaxUnknowns the pattern is not even built.
+  static constexpr Index kAutoDirectMaxUnknowns = 20000;
+  static constexpr double kAutoMaxLuPerRow = 250;
+  double auto_lu_per_row = 0;  // the estimate the choice was made on (0: not analysed)
+  void choose_linear_solver() {
+    if (!sys.has_preconditioner() || set.preconditioner == "jacobian") {
+      set.linear_solver = "direct";
+      return;
+    }
+    if (n > kAutoDirectMaxUnknowns) {
+      set.linear_solver = "gmres";
+      return;
+    }
+    SparseLu probe;
+    probe.analyse(sys.jacobian_pattern());
+    auto_lu_per_row = probe.estimated_lu_nnz() / static_cast<double>(n);
+    set.linear_solver = auto_lu_per_row > kAutoMaxLuPerRow ? "gmres" : "direct";
   }
 
   // ---- setup ----
@@ -443,8 +470,34 @@ int prec_setup_cb(realtype t, N_Vector y, N_Vector, booleantype jok, booleantype
 int prec_solve_cb(realtype, N_Vector, N_Vector, N_Vector r, N_Vector z, realtype, realtype, int,
                   void* data) {
   auto* d = static_cast<Impl*>(data);
+  Timer timer;
   int flag = SUNLinSolSolve(d->klu.get(), d->A.get(), z, r, 0.0);
+  d->prec_solve_seconds += timer.seconds();
   return flag == 0 ? 0 : (flag > 0 ? 1 : -1);
+}
+
+// The system's own preconditioner: rebuilt for the current gamma at every setup (it is cheap);
+// no Jacobian is evaluated, so ARKODE is told the "Jacobian" data is current.
+int own_prec_setup_cb(realtype t, N_Vector y, N_Vector, booleantype, booleantype* jcur,
+                      realtype gamma, void* data) {
+  auto* d = static_cast<Impl*>(data);
+  *jcur = SUNTRUE;
+  return d->guarded([&] {
+    Timer timer;
+    d->sys.preconditioner_setup(t, NV_DATA_S(y), gamma);
+    d->factor_seconds += timer.seconds();
+    d->setup_gamma = gamma;
+  });
+}
+
+int own_prec_solve_cb(realtype, N_Vector, N_Vector, N_Vector r, N_Vector z, realtype, realtype, int,
+                      void* data) {
+  auto* d = static_cast<Impl*>(data);
+  return d->guarded([&] {
+    Timer timer;
+    d->sys.preconditioner_solve(NV_DATA_S(r), NV_DATA_S(z));
+    d->prec_solve_seconds += timer.seconds();
+  });
 }
 
 // J v with the assembled Jacobian of the last evaluation (exact for f_I linear in y).
@@ -611,15 +664,33 @@ void Integrator::Impl::create() {
     ImexPair p = imex_tables(set);
     erk_name = p.erk;
     dirk_name = p.dirk;
+    if (set.linear_solver == "auto") choose_linear_solver();
+    if (set.preconditioner == "auto")
+      set.preconditioner =
+          set.linear_solver == "gmres" && sys.has_preconditioner() ? "diffusion" : "jacobian";
     if (set.linear_solver == "gmres")
       gmres = true;
     else if (set.linear_solver != "direct")
       throw ConfigError("integrator.linear_solver = '" + set.linear_solver +
-                        "' is unknown (use direct or gmres)");
+                        "' is unknown (use auto, direct or gmres)");
     if (set.jtimes != "dq" && set.jtimes != "assembled")
       throw ConfigError("integrator.jtimes = '" + set.jtimes +
                         "' is unknown (use dq or assembled)");
     if (gmres && set.krylov_dim <= 0) throw ConfigError("integrator.krylov_dim must be > 0");
+    if (set.preconditioner == "diffusion") {
+      if (!gmres)
+        throw ConfigError(
+            "integrator.preconditioner = diffusion needs integrator.linear_solver = gmres");
+      if (!sys.has_preconditioner())
+        throw ConfigError(
+            "integrator.preconditioner = diffusion: this system has no preconditioner of its "
+            "own");
+      own_prec = true;
+    } else if (set.preconditioner != "jacobian") {
+      throw ConfigError("integrator.preconditioner = '" + set.preconditioner +
+                        "' is unknown (use jacobian or diffusion)");
+    }
+    need_J = !own_prec || set.jtimes == "assembled";
   } else if (set.method == "explicit") {
     erk_name = explicit_table(set);
     explicit_sum = sys.has_implicit();
@@ -645,21 +716,28 @@ void Integrator::Impl::create() {
     if (SUNNonlinSolSetConvTestFn(nls.get(), newton_conv_test_cb, this) != 0)
       throw NumericalError("SUNNonlinSolSetConvTestFn failed");
 
-    load_pattern();
-    A.reset(SUNSparseMatrix(n, n, std::max<Index>(J.nnz(), 1), CSR_MAT, context.ctx));
-    if (!A) throw NumericalError("SUNSparseMatrix failed");
-    write_pattern(A.get());
-    klu.reset(SUNLinSol_KLU(y_nv.get(), A.get(), context.ctx));
-    if (!klu) throw NumericalError("SUNLinSol_KLU failed");
-    use_amd(klu.get());
+    if (need_J) load_pattern();
+    if (!own_prec) {
+      A.reset(SUNSparseMatrix(n, n, std::max<Index>(J.nnz(), 1), CSR_MAT, context.ctx));
+      if (!A) throw NumericalError("SUNSparseMatrix failed");
+      write_pattern(A.get());
+      klu.reset(SUNLinSol_KLU(y_nv.get(), A.get(), context.ctx));
+      if (!klu) throw NumericalError("SUNLinSol_KLU failed");
+      use_amd(klu.get());
+    }
     if (gmres) {
-      // KLU here only factors the preconditioner; ARKODE sees a matrix-free SPGMR.
-      if (SUNLinSolInitialize(klu.get()) != 0) throw NumericalError("KLU initialisation failed");
+      // KLU here only factors a preconditioner; ARKODE sees a matrix-free SPGMR.
+      if (klu && SUNLinSolInitialize(klu.get()) != 0)
+        throw NumericalError("KLU initialisation failed");
       ls.reset(SUNLinSol_SPGMR(y_nv.get(), SUN_PREC_LEFT, set.krylov_dim, context.ctx));
       if (!ls) throw NumericalError("SUNLinSol_SPGMR failed");
       check_flag(ARKStepSetLinearSolver(m, ls.get(), nullptr), "ARKStepSetLinearSolver");
-      check_flag(ARKStepSetPreconditioner(m, prec_setup_cb, prec_solve_cb),
-                 "ARKStepSetPreconditioner");
+      if (own_prec)
+        check_flag(ARKStepSetPreconditioner(m, own_prec_setup_cb, own_prec_solve_cb),
+                   "ARKStepSetPreconditioner");
+      else
+        check_flag(ARKStepSetPreconditioner(m, prec_setup_cb, prec_solve_cb),
+                   "ARKStepSetPreconditioner");
       if (set.jtimes == "assembled")
         check_flag(ARKStepSetJacTimes(m, nullptr, jtimes_cb), "ARKStepSetJacTimes");
     } else {
@@ -712,7 +790,7 @@ void Integrator::Impl::after_step() {
 
   sys.check_state(t, y.data());
   bool must_reset = sys.after_step(t, y.data());
-  if (imex && sys.pattern_version() != pattern_version) {
+  if (need_J && sys.pattern_version() != pattern_version) {
     // New neighbours: KLU must redo its symbolic analysis, and ARKODE must forget the saved
     // Jacobian, or the old analysis is silently reused on the new pattern.
     load_pattern();
@@ -830,7 +908,7 @@ void Integrator::reset(Real t, const Real* y) {
   Impl& d = *impl_;
   std::copy(y, y + d.n, d.y.begin());
   d.t = t;
-  if (d.imex && d.sys.pattern_version() != d.pattern_version) {
+  if (d.need_J && d.sys.pattern_version() != d.pattern_version) {
     d.load_pattern();
     d.reinit_linear_algebra();
     ++d.pattern_resets;
@@ -865,8 +943,9 @@ IntegratorStats Integrator::stats() const {
     }
     ARKStepGetLastStep(m, &h);
     s.jacobian_nnz = d.J.nnz();
-    if (const sun_klu_symbolic* sym = SUNLinSol_KLUGetSymbolic(d.klu.get()))
-      s.analysed_nnz = sym->nz;
+    if (d.klu)
+      if (const sun_klu_symbolic* sym = SUNLinSol_KLUGetSymbolic(d.klu.get()))
+        s.analysed_nnz = sym->nz;
   } else {
     long nfe = 0;
     ERKStepGetNumSteps(m, &s.steps);
@@ -883,6 +962,7 @@ IntegratorStats Integrator::stats() const {
   s.resets = d.resets;
   s.wall_seconds = d.wall_seconds;
   s.factor_seconds = d.factor_seconds;
+  s.prec_solve_seconds = d.prec_solve_seconds;
   return s;
 }
 
@@ -906,9 +986,13 @@ std::string Integrator::describe() const {
     Real dgmax = s.delta_gamma_max > 0 ? s.delta_gamma_max : kDefaultDeltaGammaMax;
     if (d.gmres)
       o << " linear_solver=gmres(SPGMR krylov_dim=" << s.krylov_dim << " jtimes=" << s.jtimes
-        << " prec=KLU(AMD) of I-gamma*J)";
+        << (d.own_prec ? " prec=diffusion(system's own, KLU AMD)" : " prec=KLU(AMD) of I-gamma*J")
+        << ")";
     else
       o << " linear_solver=direct(KLU AMD)";
+    if (d.auto_lu_per_row > 0)
+      o << " (auto: estimated nnz(L+U)/row " << fmt(d.auto_lu_per_row) << ", threshold "
+        << fmt(Impl::kAutoMaxLuPerRow) << ")";
     o << " lsetup_frequency=" << msbp << " max_steps_between_jac=" << msbj
       << " delta_gamma_max=" << fmt(dgmax) << " jacobian_nnz=" << d.J.nnz();
   }

@@ -28,9 +28,15 @@ struct IntegratorSettings {
   Real fixed_dt = 0;    // 0: adaptive; > 0: fixed steps (the last one shortened to land on tout)
   Real initial_dt = 0;  // 0: ARKODE's estimate (capped by the explicit stable step)
   long max_steps = 10000000;  // total over the Integrator's life, not per advance_to
-  // "direct": KLU (AMD ordering) on I - gamma J. "gmres": SPGMR, KLU factors of I - gamma J
-  // as left preconditioner, refreshed only at linear-solver setups.
-  std::string linear_solver = "direct";
+  // "direct": KLU (AMD ordering) on I - gamma J. "gmres": SPGMR with a left preconditioner,
+  // refreshed only at linear-solver setups. "auto": direct while AMD's estimate of the factors
+  // stays small (integrator.cpp, choose_linear_solver), gmres with the diffusion
+  // preconditioner otherwise.
+  std::string linear_solver = "auto";
+  // gmres only. "jacobian": KLU factors of I - gamma J (the assembled Jacobian). "diffusion":
+  // the system's own cheap preconditioner (OdeSystem::preconditioner_setup/solve); with
+  // jtimes = "dq" no Jacobian is ever assembled. "auto": diffusion when the system has one.
+  std::string preconditioner = "auto";
   // gmres only. "dq": ARKODE's difference quotient of f_I (one f_I per product, current y).
   // "assembled": J v with the CSR Jacobian of the last Jacobian evaluation.
   std::string jtimes = "dq";
@@ -67,7 +73,10 @@ struct IntegratorStats {
   // nnz of the matrix KLU's current symbolic analysis was made for; equals jacobian_nnz unless
   // a pattern change failed to trigger a new analysis (0 before the first factorisation).
   long analysed_nnz = 0;
-  double factor_seconds = 0;  // KLU analysis + numeric factorisation, direct or preconditioner
+  // KLU analysis + numeric factorisation (direct, or the Jacobian preconditioner), or the whole
+  // setup of the system's own preconditioner (assembly and factorisation).
+  double factor_seconds = 0;
+  double prec_solve_seconds = 0;  // gmres: time applying the preconditioner
 };
 
 class Integrator {

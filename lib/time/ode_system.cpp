@@ -16,4 +16,12 @@ void OdeSystem::jacobian_implicit(Real, const Real*, CsrMatrix&) {
   throw Error("OdeSystem::jacobian_implicit called on a system without an implicit part");
 }
 
+void OdeSystem::preconditioner_setup(Real, const Real*, Real) {
+  throw Error("OdeSystem::preconditioner_setup called on a system without a preconditioner");
+}
+
+void OdeSystem::preconditioner_solve(const Real*, Real*) {
+  throw Error("OdeSystem::preconditioner_solve called on a system without a preconditioner");
+}
+
 }  // namespace mlsale

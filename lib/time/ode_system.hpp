@@ -42,6 +42,14 @@ class OdeSystem {
   // Writes d f_I / d y at (t, y) into J, whose pattern equals jacobian_pattern().
   virtual void jacobian_implicit(Real t, const Real* y, CsrMatrix& J);
 
+  // Optional preconditioner for Krylov solves of (I - gamma d f_I/d y) z = r that the system
+  // builds and factors itself from something much cheaper than the Jacobian (the diffusion
+  // preconditioner of the flow operator). setup is called when the integrator refreshes the
+  // preconditioner (rarely: gamma may have moved since); solve applies P^{-1}.
+  virtual bool has_preconditioner() const { return false; }
+  virtual void preconditioner_setup(Real t, const Real* y, Real gamma);
+  virtual void preconditioner_solve(const Real* r, Real* z);
+
   // Largest stable step of the explicitly treated part (advective/acoustic CFL, plus the viscous
   // limit when the diffusive part is integrated explicitly). +inf means no limit.
   virtual Real explicit_stable_dt(Real t, const Real* y) const {

@@ -1,0 +1,114 @@
+// Linear algebra of the implicit (viscous) part, per cloud size (issue 4, docs/performance.md):
+// nonzeros per row, KLU (AMD) fill, analysis, factorisation and solve times of
+//   - the exact two-ring 4x4-block Jacobian, I - gamma J          (linear_solver = direct), and
+//   - the scalar one-ring diffusion preconditioner S = D - gamma K  (preconditioner = diffusion),
+// with the cost of one f_E and one f_I evaluation as the unit the linear algebra competes with.
+// Periodic 2D lattice with a Taylor-Green state, Re = 1 on the unit box, Mach 0.1, gamma =
+// 0.4359 dt_adv (ARK324's diagonal coefficient times the advective step). One thread.
+// Usage: bench_implicit [max_particles=100000] [max_direct=10000]
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "core/timer.hpp"
+#include "linalg/sparse_lu.hpp"
+#include "particles/generators.hpp"
+#include "semidiscrete/operator.hpp"
+
+using namespace mlsale;
+
+namespace {
+
+template <class F>
+double seconds_per_call(F&& f, double min_seconds = 0.5) {
+  f();  // warm up
+  int reps = 0;
+  Timer t;
+  do {
+    f();
+    ++reps;
+  } while (t.seconds() < min_seconds);
+  return t.seconds() / reps;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Index max_n = argc > 1 ? std::atol(argv[1]) : 100000;
+  const Index max_direct = argc > 2 ? std::atol(argv[2]) : 10000;
+  omp_set_num_threads(1);
+  using Model = Euler<2>;
+  IdealGas gas;
+  const Real mach = 0.1, re = 1.0;
+  std::printf("%9s %8s %6s %9s %8s %7s %10s %10s %10s %10s\n", "particles", "matrix", "nnz/row",
+              "nnz", "fill", "assem_s", "analyse_s", "factor_s", "solve_s", "f_I_s");
+  for (Index n = 1000; n <= max_n; n *= 10) {
+    const Index side = static_cast<Index>(std::llround(std::sqrt(static_cast<double>(n))));
+    LatticeSpec<2> spec;
+    spec.box.periodic = {true, true};
+    spec.n = {side, side};
+    spec.h_over_dx = 1.3;
+    auto p = make_lattice(spec);
+    const Real c = 1.0 / mach, pres = c * c / gas.gamma;
+    for (Index i = 0; i < p.size(); ++i) {
+      const Real x = 2 * M_PI * p.x(0, i), y = 2 * M_PI * p.x(1, i);
+      p.U.col(i) = Model::to_conserved(
+          Model::primitive(1.0, Vec<2>(std::sin(x) * std::cos(y), -std::cos(x) * std::sin(y)),
+                           pres),
+          gas);
+    }
+    FlowPhysics<2> phys{gas};
+    phys.mu = 1.0 / re;
+    SchemeSettings s;
+    SemiDiscreteOperator<2> op(p, spec.box, Boundary<2>{}, s, phys);
+    auto y = op.initial_state();
+    std::vector<Real> f(y.size()), z(y.size());
+    const Real gamma = 0.4359 * op.advective_stable_dt(y.data());
+    const double t_fe = seconds_per_call([&] { op.rhs_explicit(0, y.data(), f.data()); });
+    const double t_fi = seconds_per_call([&] { op.rhs_implicit(0, y.data(), f.data()); });
+    const Index np = p.size();
+    std::printf("%9ld %8s %38s f_E %.3e s, f_I %.3e s, gamma %.3e\n", static_cast<long>(np),
+                "(units)", "", t_fe, t_fi, gamma);
+
+    // Diffusion preconditioner: a setup assembles S and refactors it (the first one analyses);
+    // a separate factorisation of the same S times the KLU part alone.
+    const double t_setup = seconds_per_call([&] { op.preconditioner_setup(0, y.data(), gamma); });
+    const SparseLu& lu = *op.preconditioner_factor();
+    SparseLu probe;
+    const CsrMatrix& S = op.preconditioner_matrix();
+    probe.factor(S);
+    const double t_factor = seconds_per_call([&] { probe.factor(S); });
+    const double t_solve = seconds_per_call([&] { op.preconditioner_solve(f.data(), z.data()); });
+    std::printf("%9ld %8s %6.1f %9ld %8.2f %7.3f %10.3e %10.3e %10.3e %10.3e\n",
+                static_cast<long>(np), "diffprec", static_cast<double>(S.nnz()) / np,
+                static_cast<long>(S.nnz()), static_cast<double>(lu.lu_nnz()) / S.nnz(),
+                t_setup - t_factor, probe.analyse_seconds(), t_factor, t_solve, t_fi);
+
+    if (np > max_direct) continue;
+    CsrMatrix J = op.jacobian_pattern();
+    Timer tj;
+    op.jacobian_implicit(0, y.data(), J);
+    const double t_jac = tj.seconds();
+    CsrMatrix M = J;
+    for (Index i = 0; i < M.rows; ++i)
+      for (Index k = M.row_ptr[i]; k < M.row_ptr[i + 1]; ++k)
+        M.val[k] = (M.col[k] == i ? 1.0 : 0.0) - gamma * J.val[k];
+    SparseLu dlu;
+    Timer tf;
+    dlu.factor(M);
+    const double t_first = tf.seconds();
+    const double t_dfactor = t_first - dlu.analyse_seconds();
+    const double t_dsolve = seconds_per_call([&] {
+      z = f;
+      dlu.solve(z.data(), 1);
+    });
+    std::printf("%9ld %8s %6.1f %9ld %8.2f %7.3f %10.3e %10.3e %10.3e %10.3e\n",
+                static_cast<long>(np), "jacobian", static_cast<double>(M.nnz()) / M.rows,
+                static_cast<long>(M.nnz()), static_cast<double>(dlu.lu_nnz()) / M.nnz(), t_jac,
+                dlu.analyse_seconds(), t_dfactor, t_dsolve, t_fi);
+    std::fflush(stdout);
+  }
+  return 0;
+}

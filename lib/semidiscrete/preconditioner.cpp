@@ -1,0 +1,141 @@
+// Diffusion preconditioner for GMRES solves of (I - gamma J) z = r, J = d f_I / d y (issue 4:
+// precondition with a much cheaper matrix than the exact two-ring 4x4-block Jacobian).
+//
+// In the compact viscous flux (docs/viscous.md) the stiffest part is the two-point difference
+// along each pair: for every velocity component b, sum_j mu (u_b,j - u_b,i)/r_ij (e_ij . A_ij),
+// plus the wall penalty mu (2/dx_q)(u_wall - u(x_q)) at the no-slip quadrature points. With
+// u_j = (V rho u)_j / (V rho)_j this is K D^{-1} acting on the momentum part of y, where
+//   K_ij = mu_ij (e_ij . A_ij) / r_ij (j != i),  K_ii = -sum_j K_ij,
+//   K_jk -= w_q N_j(x_q) mu (2/dx_q) N_k(x_q)  at each no-slip point q,
+// and D = diag(V_i rho_i). Then I - gamma K D^{-1} = (D - gamma K) D^{-1}, so
+//   z = D S^{-1} r,  S = D - gamma K:
+// one scalar one-ring matrix, factored once per setup and applied to every momentum component.
+// The energy rows use the same S: their true diffusivity is gamma/Pr (thermal) instead of 1
+// (transverse momentum) and the longitudinal momentum one 4/3 + mu_v/mu, so the preconditioned
+// spectrum stays within a factor of about 2 of 1, which GMRES absorbs in a few iterations; the
+// off-diagonal blocks (energy on momentum through u . tau and T(u)) are left to GMRES too.
+// Mass rows have no diffusive flux: the identity.
+#include <algorithm>
+#include <cmath>
+
+#include "core/errors.hpp"
+#include "semidiscrete/operator.hpp"
+#include "semidiscrete/viscous_law.hpp"
+
+namespace mlsale {
+
+template <int Dim>
+void SemiDiscreteOperator<Dim>::build_preconditioner_pattern() {
+  const auto& nl = geom_.neighbors();
+  const Boundary<Dim>& b = geom_.boundary();
+  std::vector<std::vector<Index>> cols(static_cast<std::size_t>(n_));
+  for (Index i = 0; i < n_; ++i) {
+    cols[i].push_back(i);
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) cols[i].push_back(nl.neighbor(k));
+  }
+  for (Index q = 0; q < b.size(); ++q) {
+    if (b.conditions[b.condition[q]].type != BoundaryType::no_slip_wall) continue;
+    for (Index a = geom_.bq_begin(q); a < geom_.bq_end(q); ++a)
+      for (Index a2 = geom_.bq_begin(q); a2 < geom_.bq_end(q); ++a2)
+        cols[geom_.bq_particle(a)].push_back(geom_.bq_particle(a2));
+  }
+  prec_.rows = prec_.cols = n_;
+  prec_.row_ptr.assign(static_cast<std::size_t>(n_ + 1), 0);
+  prec_.col.clear();
+  prec_diag_.assign(static_cast<std::size_t>(n_), 0);
+  for (Index i = 0; i < n_; ++i) {
+    auto& c = cols[i];
+    std::sort(c.begin(), c.end());
+    c.erase(std::unique(c.begin(), c.end()), c.end());
+    prec_diag_[i] =
+        prec_.row_ptr[i] + static_cast<Index>(std::lower_bound(c.begin(), c.end(), i) - c.begin());
+    prec_.col.insert(prec_.col.end(), c.begin(), c.end());
+    prec_.row_ptr[i + 1] = static_cast<Index>(prec_.col.size());
+  }
+  prec_.val.assign(prec_.col.size(), 0.0);
+  if (!prec_lu_) prec_lu_ = std::make_unique<SparseLu>();
+  prec_lu_->reset_pattern();
+  prec_neighbor_builds_ = geom_.neighbor_builds();
+}
+
+template <int Dim>
+void SemiDiscreteOperator<Dim>::preconditioner_setup(Real, const Real* y, Real gamma) {
+  if (!viscous_) throw Error("preconditioner_setup: the operator has no implicit part (mu = 0)");
+  if (moving_) sync_geometry(y);
+  if (prec_neighbor_builds_ != geom_.neighbor_builds()) build_preconditioner_pattern();
+  const auto& nl = geom_.neighbors();
+  const Box<Dim>& box = geom_.box();
+  const Boundary<Dim>& b = geom_.boundary();
+  const auto c = detail::coefficients<Dim>(phys_);
+  const Real cv = phys_.gas.cv();
+  // Temperatures only for a temperature-dependent viscosity.
+  auto temperature = [&](Index i) {
+    const Real r = y[i * nvar];
+    Real ke = 0;
+    for (int d = 0; d < Dim; ++d) ke += 0.5 * std::pow(y[i * nvar + 1 + d] / r, 2);
+    return (y[i * nvar + nvar - 1] / r - ke) / cv;
+  };
+  auto mu_at = [&](Real T) { return c.sutherland ? detail::viscosity<Real, Dim>(T, c) : c.mu; };
+  prec_mass_.resize(static_cast<std::size_t>(n_));
+  std::vector<Real>& val = prec_.val;
+  std::fill(val.begin(), val.end(), 0.0);
+#pragma omp parallel for schedule(dynamic, 64)
+  for (Index i = 0; i < n_; ++i) {
+    const Real Ti = c.sutherland ? temperature(i) : 0;
+    const Index row0 = prec_.row_ptr[i], row1 = prec_.row_ptr[i + 1];
+    Real diag = 0;
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      const Index j = nl.neighbor(k);
+      if (j == i) continue;
+      // Same pair direction as the compact flux (add_diffusive_fluxes).
+      const Vec<Dim> dx = box.displacement(p_.x.col(i), p_.x.col(j));
+      const Real r = dx.norm();
+      const Real mu = c.sutherland ? mu_at(0.5 * (Ti + temperature(j))) : c.mu;
+      const Real K = mu * dx.dot(geom_.area(k)) / (r * r);
+      const auto it = std::lower_bound(prec_.col.begin() + row0, prec_.col.begin() + row1, j);
+      val[it - prec_.col.begin()] -= gamma * K;
+      diag += gamma * K;
+    }
+    prec_mass_[i] = y[i * nvar];
+    val[prec_diag_[i]] += prec_mass_[i] + diag;
+  }
+  const Real pen_scale = 2 * scheme_.effective_h_over_dx();
+  for (Index q = 0; q < b.size(); ++q) {
+    if (b.conditions[b.condition[q]].type != BoundaryType::no_slip_wall) continue;
+    const Real pen = pen_scale / b.h[q];  // 2 / dx_q, as in the wall flux
+    for (Index a = geom_.bq_begin(q); a < geom_.bq_end(q); ++a) {
+      const Index j = geom_.bq_particle(a);
+      const Real wmu = b.weight[q] * geom_.bq_value(a) * mu_at(c.sutherland ? temperature(j) : 0);
+      const Index row0 = prec_.row_ptr[j], row1 = prec_.row_ptr[j + 1];
+      for (Index a2 = geom_.bq_begin(q); a2 < geom_.bq_end(q); ++a2) {
+        const Index k = geom_.bq_particle(a2);
+        const auto it = std::lower_bound(prec_.col.begin() + row0, prec_.col.begin() + row1, k);
+        val[it - prec_.col.begin()] += gamma * wmu * pen * geom_.bq_value(a2);
+      }
+    }
+  }
+  prec_lu_->factor(prec_);
+}
+
+template <int Dim>
+void SemiDiscreteOperator<Dim>::preconditioner_solve(const Real* r, Real* z) {
+  if (!prec_lu_ || !prec_lu_->factored())
+    throw Error("preconditioner_solve called before preconditioner_setup");
+  constexpr int nrhs = nvar - 1;
+  prec_rhs_.resize(static_cast<std::size_t>(n_) * nrhs);
+  for (Index i = 0; i < n_; ++i)
+    for (int v = 1; v < nvar; ++v) prec_rhs_[(v - 1) * n_ + i] = r[i * nvar + v];
+  prec_lu_->solve(prec_rhs_.data(), nrhs);
+  for (Index i = 0; i < n_; ++i) {
+    z[i * nvar] = r[i * nvar];
+    for (int v = 1; v < nvar; ++v) z[i * nvar + v] = prec_mass_[i] * prec_rhs_[(v - 1) * n_ + i];
+  }
+  // Positions and volumes of a moving cloud have no implicit part.
+  for (Index k = n_ * nvar; k < size_; ++k) z[k] = r[k];
+}
+
+template void SemiDiscreteOperator<2>::build_preconditioner_pattern();
+template void SemiDiscreteOperator<2>::preconditioner_setup(Real, const Real*, Real);
+template void SemiDiscreteOperator<2>::preconditioner_solve(const Real*, Real*);
+
+}  // namespace mlsale

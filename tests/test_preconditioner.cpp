@@ -1,0 +1,259 @@
+// The sparse LU wrapper and the diffusion preconditioner of the viscous operator: KLU solves
+// against a dense solve, refactorisation and singular matrices; the preconditioner matrix is a
+// consistent Laplacian, its solve is the inverse it claims, it stays close to I - gamma J on
+// walled clouds, and GMRES with it integrates Taylor-Green without assembling any Jacobian.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+
+#include "core/errors.hpp"
+#include "linalg/sparse_lu.hpp"
+#include "semidiscrete/operator.hpp"
+#include "support/clouds.hpp"
+#include "time/integrator.hpp"
+
+using namespace mlsale;
+using Model = Euler<2>;
+
+namespace {
+
+CsrMatrix from_dense(const Eigen::MatrixXd& M) {
+  CsrMatrix A;
+  A.rows = M.rows();
+  A.cols = M.cols();
+  A.row_ptr.push_back(0);
+  for (Index i = 0; i < A.rows; ++i) {
+    for (Index j = 0; j < A.cols; ++j)
+      if (M(i, j) != 0 || i == j) {
+        A.col.push_back(j);
+        A.val.push_back(M(i, j));
+      }
+    A.row_ptr.push_back(static_cast<Index>(A.col.size()));
+  }
+  return A;
+}
+
+Eigen::MatrixXd to_dense(const CsrMatrix& A) {
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(A.rows, A.cols);
+  for (Index i = 0; i < A.rows; ++i)
+    for (Index k = A.row_ptr[i]; k < A.row_ptr[i + 1]; ++k) M(i, A.col[k]) = A.val[k];
+  return M;
+}
+
+// Taylor-Green-like state with uniform density and pressure (Mach 0.1 for unit velocity).
+void set_state(ParticleSet<2>& p, const IdealGas& gas, bool shear_only) {
+  const Real pres = 100.0 / gas.gamma;
+  for (Index i = 0; i < p.size(); ++i) {
+    const Real x = 2 * M_PI * p.x(0, i), y = 2 * M_PI * p.x(1, i);
+    const Vec<2> u = shear_only ? Vec<2>(0.0, std::sin(x))
+                                : Vec<2>(std::sin(x) * std::cos(y), -std::cos(x) * std::sin(y));
+    p.U.col(i) = Model::to_conserved(Model::primitive(1.0, u, pres), gas);
+  }
+}
+
+FlowPhysics<2> physics(Real mu) {
+  FlowPhysics<2> ph;
+  ph.mu = mu;
+  return ph;
+}
+
+}  // namespace
+
+TEST_CASE("SparseLu: solves, refactors, several right-hand sides, singular matrices", "[linalg]") {
+  std::mt19937_64 gen(3);
+  std::uniform_real_distribution<Real> U(-1, 1);
+  const Index n = 30;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
+  for (Index i = 0; i < n; ++i) {
+    M(i, i) = 4 + U(gen);
+    M(i, (i + 1) % n) = U(gen);
+    M(i, (i + 7) % n) = U(gen);
+    M((i + 3) % n, i) = U(gen);
+  }
+  CsrMatrix A = from_dense(M);
+  SparseLu lu;
+  lu.factor(A);
+  REQUIRE(lu.factored());
+  CHECK(lu.lu_nnz() >= A.nnz() / 2);
+  Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, 3);
+  Eigen::MatrixXd X = B;
+  lu.solve(X.data(), 3);
+  CHECK((M * X - B).norm() < 1e-12 * B.norm());
+
+  // Same pattern, new values: refactor, and the solve follows the new matrix.
+  Eigen::MatrixXd M2 = M;
+  for (Index k = 0; k < A.nnz(); ++k) A.val[k] *= 1 + 0.3 * U(gen);
+  M2 = to_dense(A);
+  lu.factor(A);
+  Eigen::VectorXd b = Eigen::VectorXd::Random(n), x = b;
+  lu.solve(x.data());
+  CHECK((M2 * x - b).norm() < 1e-12 * b.norm());
+
+  // A zero row cannot be factored: a NumericalError that says so.
+  Eigen::MatrixXd S = M;
+  S.row(5).setZero();
+  CsrMatrix As = from_dense(S);
+  SparseLu lus;
+  CHECK_THROWS_AS(lus.factor(As), NumericalError);
+  CHECK_FALSE(lus.factored());
+  CHECK_THROWS_AS(lus.solve(x.data()), Error);
+}
+
+TEST_CASE("diffusion preconditioner: a consistent Laplacian, and its solve is D S^-1",
+          "[viscous][preconditioner]") {
+  const Index n = 24;
+  auto p = testing::unit_cloud<2>(n, 0.0, true, 1.3);
+  IdealGas gas;
+  set_state(p, gas, true);
+  const Real mu = 0.01;
+  SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, SchemeSettings{},
+                             physics(mu));
+  REQUIRE(op.has_preconditioner());
+  auto y = op.initial_state();
+  const Real gamma = 1e-3;
+  op.preconditioner_setup(0, y.data(), gamma);
+  const CsrMatrix& S = op.preconditioner_matrix();
+  REQUIRE(S.rows == p.size());
+  CHECK(S.nnz() < 30 * S.rows);              // one ring, scalar: far below the 207 per row of J
+  CHECK(op.counters().pattern_builds == 0);  // the Jacobian pattern was never built
+
+  // (D - S)/gamma = K acting on u = m / (V rho) is V mu laplacian(u); for the shear wave
+  // u_y = sin(2 pi x) that is -V mu (2 pi)^2 sin(2 pi x).
+  const Index np = p.size();
+  const Eigen::MatrixXd Sd = to_dense(S);
+  Eigen::VectorXd u(np), mass(np), exact(np), f(np);
+  for (Index i = 0; i < np; ++i) {
+    mass[i] = y[i * 4];
+    u[i] = y[i * 4 + 2] / mass[i];
+    exact[i] = -p.volume[i] * mu * 4 * M_PI * M_PI * std::sin(2 * M_PI * p.x(0, i));
+  }
+  const Eigen::VectorXd Ku = (Eigen::MatrixXd(mass.asDiagonal()) - Sd) * u / gamma;
+  const Real consistency = (Ku - exact).norm() / exact.norm();
+  INFO("relative L2 error of K u against V mu laplacian(u): " << consistency);
+  CHECK(consistency < 0.02);  // measured 4.5e-3 at 24^2 (second order)
+  // and it is the stiff part of the real operator: rhs_implicit's momentum agrees as closely.
+  std::vector<Real> fi(y.size());
+  op.rhs_implicit(0, y.data(), fi.data());
+  for (Index i = 0; i < np; ++i) f[i] = fi[i * 4 + 2];
+  CHECK((Ku - f).norm() / f.norm() < 0.02);
+
+  // z = P^{-1} r: mass rows pass through, the others are D S^{-1} r per variable.
+  std::mt19937_64 gen(5);
+  std::uniform_real_distribution<Real> U(-1, 1);
+  std::vector<Real> r(y.size()), z(y.size());
+  for (auto& v : r) v = U(gen);
+  op.preconditioner_solve(r.data(), z.data());
+  for (int v = 0; v < 4; ++v) {
+    Eigen::VectorXd rv(np), zv(np);
+    for (Index i = 0; i < np; ++i) {
+      rv[i] = r[i * 4 + v];
+      zv[i] = z[i * 4 + v];
+    }
+    if (v == 0) {
+      CHECK(zv == rv);
+    } else {
+      const Eigen::VectorXd w = zv.cwiseQuotient(mass);
+      CHECK((Sd * w - rv).norm() < 1e-11 * rv.norm());
+    }
+  }
+}
+
+TEST_CASE("diffusion preconditioner stays close to I - gamma J with no-slip walls",
+          "[viscous][preconditioner]") {
+  // For momentum vectors v, ||P^{-1}(I - gamma J) v - v|| / ||v|| measures how far the
+  // preconditioned operator is from the identity at a step where gamma mu / dx^2 = 10 (the
+  // regime IMEX exists for). Measured: 0.69 (35.6 unpreconditioned); 4.3 with the wall penalty
+  // left out of P, so the bound below fails without it.
+  const Index n = 16;
+  auto p = testing::unit_cloud<2>(n, 0.0, false, 1.3);
+  IdealGas gas;
+  set_state(p, gas, false);
+  std::array<BoundaryCondition<2>, 4> sides{};
+  const Real T0 = 100.0 / gas.gamma / (gas.gamma - 1) / gas.cv();  // e / c_v of the state
+  for (auto& b : sides) {
+    b.type = BoundaryType::no_slip_wall;
+    b.temperature = T0;  // isothermal
+  }
+  const Box<2> box = testing::unit_box<2>(false);
+  const auto b = make_box_boundary(box, 1.0 / n, p.h[0], sides);
+  const Real mu = 0.01;
+  SemiDiscreteOperator<2> op(p, box, b, SchemeSettings{}, physics(mu));
+  auto y = op.initial_state();
+  const Real dx = 1.0 / n;
+  const Real gamma = 10 * dx * dx / mu * y[0] / p.volume[0];
+  CsrMatrix J = op.jacobian_pattern();
+  op.jacobian_implicit(0, y.data(), J);
+  const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(J.rows, J.cols) - gamma * to_dense(J);
+  op.preconditioner_setup(0, y.data(), gamma);
+  std::mt19937_64 gen(9);
+  std::uniform_real_distribution<Real> U(-1, 1);
+  Real worst = 0, worst_unpreconditioned = 0;
+  for (int trial = 0; trial < 5; ++trial) {
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(J.rows);
+    const Real kx = 1 + trial, ky = 2 + trial % 2, ph = 3 * U(gen);
+    for (Index i = 0; i < p.size(); ++i) {
+      const Real x = p.x(0, i), yy = p.x(1, i);
+      v[i * 4 + 1] = std::sin(M_PI * kx * x + ph) * std::sin(M_PI * ky * yy);
+      v[i * 4 + 2] = std::cos(M_PI * ky * x) * std::sin(M_PI * kx * yy + ph);
+    }
+    v *= y[0];  // momentum scale
+    const Eigen::VectorXd Av = A * v;
+    Eigen::VectorXd w(J.rows);
+    op.preconditioner_solve(Av.data(), w.data());
+    worst = std::max(worst, (w - v).norm() / v.norm());
+    worst_unpreconditioned = std::max(worst_unpreconditioned, (Av - v).norm() / v.norm());
+  }
+  INFO("||P^-1 A v - v|| / ||v||: " << worst << "; unpreconditioned ||A v - v|| / ||v||: "
+                                    << worst_unpreconditioned);
+  CHECK(worst_unpreconditioned > 5);
+  CHECK(worst < 1.0);
+}
+
+TEST_CASE("GMRES with the diffusion preconditioner: no Jacobian, few iterations, same answer",
+          "[viscous][preconditioner][integrator]") {
+  const Index n = 16;
+  IdealGas gas;
+  const Real mu = 1.0;  // Re = 1: the viscous limit is 18x below the acoustic one here
+  auto run = [&](const std::string& method, const std::string& solver, IntegratorStats& st,
+                 OperatorCounters& oc) {
+    auto p = testing::unit_cloud<2>(n, 0.0, true, 1.3);
+    set_state(p, gas, false);
+    SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, SchemeSettings{},
+                               physics(mu));
+    op.set_diffusion_treatment(method == "imex" ? DiffusionTreatment::implicit
+                                                : DiffusionTreatment::explicit_);
+    IntegratorSettings s;
+    s.method = method;
+    s.order = 3;
+    s.linear_solver = solver;
+    Integrator integ(op, 0.0, op.initial_state(), s);
+    integ.advance_to(0.05);
+    st = integ.stats();
+    oc = op.counters();
+    return op.particles_of(integ.state().data());
+  };
+  IntegratorStats se, sg;
+  OperatorCounters ce, cg;
+  const auto pe = run("explicit", "auto", se, ce);
+  const auto pg = run("imex", "gmres", sg, cg);
+  INFO("gmres: steps " << sg.steps << " newton " << sg.newton_iters << " linear " << sg.linear_iters
+                       << " setups " << sg.linear_setups << "; explicit steps " << se.steps);
+  CHECK(cg.jacobian_evals == 0);
+  CHECK(cg.pattern_builds == 0);
+  CHECK(sg.jacobian_nnz == 0);
+  CHECK(sg.linear_setups > 0);
+  CHECK(sg.linear_iters <= 4 * sg.newton_iters);  // measured 2.3 per Newton iteration
+  // At rtol 1e-6 the IMEX step is set by accuracy, not by the viscous limit (measured 63
+  // against 106 explicit steps).
+  CHECK(sg.steps < se.steps);
+  // Both integrate the same semi-discretisation to the tolerance: their velocities agree far
+  // below the spatial error of this cloud (5e-3).
+  Real diff = 0, norm = 0;
+  for (Index i = 0; i < pe.size(); ++i) {
+    for (int d = 1; d <= 2; ++d) {
+      diff += std::pow(pe.U(d, i) - pg.U(d, i), 2);
+      norm += std::pow(pe.U(d, i), 2);
+    }
+  }
+  CHECK(std::sqrt(diff / norm) < 1e-4);
+}
