@@ -5,7 +5,7 @@
 // with the cost of one f_E and one f_I evaluation as the unit the linear algebra competes with.
 // Periodic 2D lattice with a Taylor-Green state, Re = 1 on the unit box, Mach 0.1, gamma =
 // 0.4359 dt_adv (ARK324's diagonal coefficient times the advective step). One thread.
-// Usage: bench_implicit [max_particles=100000] [max_direct=10000]
+// Usage: bench_implicit [max_particles=100000] [max_direct=10000] [max_klu_preconditioner=20000]
 #include <omp.h>
 
 #include <cmath>
@@ -13,6 +13,7 @@
 #include <cstdlib>
 
 #include "core/timer.hpp"
+#include "linalg/sparse_cholesky.hpp"
 #include "linalg/sparse_lu.hpp"
 #include "particles/generators.hpp"
 #include "semidiscrete/operator.hpp"
@@ -38,6 +39,7 @@ double seconds_per_call(F&& f, double min_seconds = 0.5) {
 int main(int argc, char** argv) {
   const Index max_n = argc > 1 ? std::atol(argv[1]) : 100000;
   const Index max_direct = argc > 2 ? std::atol(argv[2]) : 10000;
+  const Index max_klu_prec = argc > 3 ? std::atol(argv[3]) : 20000;
   omp_set_num_threads(1);
   using Model = Euler<2>;
   IdealGas gas;
@@ -72,19 +74,40 @@ int main(int argc, char** argv) {
     std::printf("%9ld %8s %38s f_E %.3e s, f_I %.3e s, gamma %.3e\n", static_cast<long>(np),
                 "(units)", "", t_fe, t_fi, gamma);
 
-    // Diffusion preconditioner: a setup assembles S and refactors it (the first one analyses);
-    // a separate factorisation of the same S times the KLU part alone.
-    const double t_setup = seconds_per_call([&] { op.preconditioner_setup(0, y.data(), gamma); });
-    const SparseLu& lu = *op.preconditioner_factor();
-    SparseLu probe;
+    // Diffusion preconditioner: a setup assembles S and factors it; separate factorisations
+    // of the same S time KLU and CHOLMOD alone.
+    op.preconditioner_setup(0, y.data(), gamma);
     const CsrMatrix& S = op.preconditioner_matrix();
-    probe.factor(S);
-    const double t_factor = seconds_per_call([&] { probe.factor(S); });
-    const double t_solve = seconds_per_call([&] { op.preconditioner_solve(f.data(), z.data()); });
-    std::printf("%9ld %8s %6.1f %9ld %8.2f %7.3f %10.3e %10.3e %10.3e %10.3e\n",
-                static_cast<long>(np), "diffprec", static_cast<double>(S.nnz()) / np,
-                static_cast<long>(S.nnz()), static_cast<double>(lu.lu_nnz()) / S.nnz(),
-                t_setup - t_factor, probe.analyse_seconds(), t_factor, t_solve, t_fi);
+    if (np <= max_klu_prec) {
+      SparseLu probe;
+      probe.factor(S);
+      const double t_factor = seconds_per_call([&] { probe.factor(S); });
+      std::vector<Real> rhs(3 * np);
+      for (Index i = 0; i < 3 * np; ++i) rhs[i] = f[i % f.size()];
+      const double t_solve = seconds_per_call([&] {
+        std::vector<Real> b = rhs;
+        probe.solve(b.data(), 3);
+      });
+      std::printf("%9ld %8s %6.1f %9ld %8.2f %7s %10.3e %10.3e %10.3e %10.3e\n",
+                  static_cast<long>(np), "diff-klu", static_cast<double>(S.nnz()) / np,
+                  static_cast<long>(S.nnz()), static_cast<double>(probe.lu_nnz()) / S.nnz(), "-",
+                  probe.analyse_seconds(), t_factor, t_solve, t_fi);
+    }
+    // The same S by CHOLMOD (S is symmetric positive definite by construction).
+    SparseCholesky chol;
+    chol.factor(S);
+    const double t_cfactor = seconds_per_call([&] { chol.factor(S); });
+    std::vector<Real> rhs(3 * np);
+    for (Index i = 0; i < 3 * np; ++i) rhs[i] = f[i % f.size()];
+    const double t_csolve = seconds_per_call([&] {
+      std::vector<Real> b = rhs;
+      chol.solve(b.data(), 3);
+    });
+    std::printf("%9ld %8s %6.1f %9ld %8.2f %7s %10.3e %10.3e %10.3e %10.3e\n",
+                static_cast<long>(np), "diff-chol", static_cast<double>(S.nnz()) / np,
+                static_cast<long>(S.nnz()), static_cast<double>(chol.factor_nnz()) / S.nnz(), "-",
+                chol.analyse_seconds(), t_cfactor, t_csolve, t_fi);
+    std::fflush(stdout);
 
     if (np > max_direct) continue;
     CsrMatrix J = op.jacobian_pattern();

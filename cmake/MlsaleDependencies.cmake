@@ -16,10 +16,13 @@ find_library(AMD_LIBRARY amd REQUIRED)
 find_library(COLAMD_LIBRARY colamd REQUIRED)
 find_library(BTF_LIBRARY btf REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+# CHOLMOD (supernodal Cholesky, METIS nested dissection) factors the symmetric diffusion
+# preconditioner of large clouds (lib/linalg/sparse_cholesky.cpp).
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 add_library(mlsale_sundials INTERFACE)
 target_include_directories(mlsale_sundials SYSTEM INTERFACE ${SUNDIALS_INCLUDE_DIR} ${KLU_INCLUDE_DIR})
 target_link_libraries(mlsale_sundials INTERFACE ${SUNDIALS_LIBRARIES} ${KLU_LIBRARY} ${AMD_LIBRARY}
-  ${COLAMD_LIBRARY} ${BTF_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+  ${COLAMD_LIBRARY} ${BTF_LIBRARY} ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 
 add_library(mlsale_hdf5 INTERFACE)
 target_include_directories(mlsale_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})

@@ -48,14 +48,16 @@ SnapshotData snapshot_of(const ParticleSet<Dim>& p, const IdealGas& gas) {
 // the advective/acoustic one. Both limits come from the operator on the initial state: the
 // viscous one is C dx^2 / nu_eff with C measured from the MLS stencil (operator.hpp), so the
 // rule compares the actual explicit limits, not textbook 5-point values.
-// The implicit side also pays a Newton iteration per stage and KLU factorisations of the two-ring
-// Jacobian, which a short run never amortises: measured (docs/viscous.md, docs/benchmarks.md),
-// Taylor-Green at Re = 1 over one decay time (~150 explicit steps) is 5-8x slower with IMEX, the
-// shear wave at Re = 0.01 (~200 steps) 10x, while Couette at Re = 1 from 1800 explicit steps on
-// and Couette/Poiseuille at Re = 0.0125 (36000) are 2.4x and 74-118x faster with IMEX. So IMEX
-// needs both a viscous limit well below the advective one and a run long in explicit steps.
-constexpr Real imex_pays_below = 0.5;           // dt_visc < 0.5 dt_adv
-constexpr Real imex_min_explicit_steps = 1000;  // t_span / (cfl dt_visc) above this
+// The implicit side also pays Newton and GMRES iterations (one f_I each) and the setups of its
+// linear solver, which a short run never amortises, and its step is still bounded by accuracy.
+// Measured with the diffusion-preconditioned GMRES or KLU that linear_solver = auto picks
+// (docs/viscous.md, 15 Dec 2026): Couette at Re = 0.0125, 8 across, is faster explicit at ~140
+// estimated explicit steps (0.14 s against 0.18 s) and faster with IMEX from ~350 (0.19 against
+// 0.24 s; 2.3x at 700); the shear wave at Re = 1 is 2.5x faster with IMEX at ~320 (24^2), 3.6x at
+// ~570 (32^2) and 6.4x at ~1280 (48^2). So IMEX needs both a viscous limit well below the
+// advective one and a run of a few hundred explicit steps.
+constexpr Real imex_pays_below = 0.5;          // dt_visc < 0.5 dt_adv
+constexpr Real imex_min_explicit_steps = 300;  // t_span / (cfl dt_visc) above this
 
 IntegratorSettings integrator_settings(const Params& p, const std::string& method) {
   IntegratorSettings s;
@@ -258,14 +260,13 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
           << ", explicit steps ~" << std::llround(explicit_steps) << " (imex when dt_visc < "
           << imex_pays_below << " dt_adv and over " << imex_min_explicit_steps
           << " explicit steps)";
-      if (method == "imex")  // the pattern is built on first use: explicit runs never build it
-        out << "; jacobian nnz " << op.jacobian_pattern().nnz() << " ("
-            << double(op.jacobian_pattern().nnz()) / double(op.size()) << " per row)";
+      // No Jacobian size here: building the two-ring pattern just to print it would cost what the
+      // diffusion preconditioner avoids (the integrator line reports jacobian_nnz when one is
+      // used).
       out << "\n";
       choice.set("dt_advective", dt_adv);
       choice.set("dt_viscous", dt_visc);
       choice.set("explicit_steps_estimate", explicit_steps);
-      if (method == "imex") choice.set("jacobian_nnz", op.jacobian_pattern().nnz());
     }
     choice.set("asked", asked);
     choice.set("method", method);
@@ -453,9 +454,10 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   stats.set("factor_seconds", st.factor_seconds);
   stats.set("prec_solve_seconds", st.prec_solve_seconds);
   stats.set("jacobian_nnz", st.jacobian_nnz);
-  if (const SparseLu* lu = op.preconditioner_factor(); lu && lu->factored()) {
+  if (const long fnnz = op.preconditioner_factor_nnz(); fnnz > 0) {
     stats.set("preconditioner_nnz", op.preconditioner_matrix().nnz());
-    stats.set("preconditioner_lu_nnz", lu->lu_nnz());
+    stats.set("preconditioner_factor_nnz", fnnz);
+    stats.set("preconditioner_factorisation", op.preconditioner_factorisation());
   }
   stats.set("last_dt", st.last_dt);
   stats.set("integrator_wall_seconds", st.wall_seconds);

@@ -14,6 +14,7 @@
 #include <memory>
 #include <string>
 
+#include "linalg/sparse_cholesky.hpp"
 #include "linalg/sparse_lu.hpp"
 #include "particles/particle_set.hpp"
 #include "physics/euler.hpp"
@@ -91,14 +92,18 @@ class SemiDiscreteOperator : public OdeSystem {
 
   // Diffusion preconditioner (preconditioner.cpp, docs/viscous.md): I - gamma J approximated by
   // one scalar one-ring matrix S = diag(V rho) - gamma K (the two-point part of the compact
-  // viscous flux plus the wall penalty, with mu), factored by KLU once per setup and applied to
+  // viscous flux plus the wall penalty, with mu), factored (CHOLMOD Cholesky, or KLU when S is
+  // not positive definite) once per setup and applied to
   // every momentum component and to the energy; mass rows are the identity.
   bool has_preconditioner() const override { return viscous_; }
   void preconditioner_setup(Real t, const Real* y, Real gamma) override;
   void preconditioner_solve(const Real* r, Real* z) override;
-  // Scalar matrix of the last setup and its factorisation (statistics, tests).
+  // Scalar matrix of the last setup, and its factor: nonzeros (0 before any setup) and kind.
   const CsrMatrix& preconditioner_matrix() const { return prec_; }
-  const SparseLu* preconditioner_factor() const { return prec_lu_.get(); }
+  long preconditioner_factor_nnz() const;
+  const char* preconditioner_factorisation() const {
+    return prec_use_lu_ ? "LU (KLU)" : "Cholesky (CHOLMOD)";
+  }
 
   void set_diffusion_treatment(DiffusionTreatment t) { treatment_ = t; }
   DiffusionTreatment diffusion_treatment() const { return treatment_; }
@@ -162,7 +167,9 @@ class SemiDiscreteOperator : public OdeSystem {
   std::vector<Index> prec_diag_;        // position of each row's diagonal in prec_
   std::vector<Real> prec_mass_;         // V_i rho_i of the last setup
   mutable std::vector<Real> prec_rhs_;  // nvar - 1 right-hand sides, column-major
-  std::unique_ptr<SparseLu> prec_lu_;
+  std::unique_ptr<SparseCholesky> prec_chol_;
+  std::unique_ptr<SparseLu> prec_lu_;  // when S is not positive definite
+  bool prec_use_lu_ = false;
   long prec_neighbor_builds_ = -1;  // neighbour build the pattern of prec_ belongs to
   void build_preconditioner_pattern();
   mutable CsrMatrix pattern_;

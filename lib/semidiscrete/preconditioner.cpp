@@ -9,7 +9,8 @@
 //   K_jk -= w_q N_j(x_q) mu (2/dx_q) N_k(x_q)  at each no-slip point q,
 // and D = diag(V_i rho_i). Then I - gamma K D^{-1} = (D - gamma K) D^{-1}, so
 //   z = D S^{-1} r,  S = D - gamma K:
-// one scalar one-ring matrix, factored once per setup and applied to every momentum component.
+// one scalar one-ring matrix, factored once per setup (Cholesky: S is symmetric) and applied to
+// every momentum component.
 // The energy rows use the same S: their true diffusivity is gamma/Pr (thermal) instead of 1
 // (transverse momentum) and the longitudinal momentum one 4/3 + mu_v/mu, so the preconditioned
 // spectrum stays within a factor of about 2 of 1, which GMRES absorbs in a few iterations; the
@@ -53,8 +54,8 @@ void SemiDiscreteOperator<Dim>::build_preconditioner_pattern() {
     prec_.row_ptr[i + 1] = static_cast<Index>(prec_.col.size());
   }
   prec_.val.assign(prec_.col.size(), 0.0);
-  if (!prec_lu_) prec_lu_ = std::make_unique<SparseLu>();
-  prec_lu_->reset_pattern();
+  if (prec_chol_) prec_chol_->reset_pattern();
+  if (prec_lu_) prec_lu_->reset_pattern();
   prec_neighbor_builds_ = geom_.neighbor_builds();
 }
 
@@ -102,30 +103,60 @@ void SemiDiscreteOperator<Dim>::preconditioner_setup(Real, const Real* y, Real g
   const Real pen_scale = 2 * scheme_.effective_h_over_dx();
   for (Index q = 0; q < b.size(); ++q) {
     if (b.conditions[b.condition[q]].type != BoundaryType::no_slip_wall) continue;
-    const Real pen = pen_scale / b.h[q];  // 2 / dx_q, as in the wall flux
+    // One viscosity per point (at the interpolated temperature) keeps S symmetric.
+    Real Tq = 0;
+    if (c.sutherland)
+      for (Index a = geom_.bq_begin(q); a < geom_.bq_end(q); ++a)
+        Tq += geom_.bq_value(a) * temperature(geom_.bq_particle(a));
+    const Real coef = gamma * b.weight[q] * mu_at(Tq) * pen_scale / b.h[q];  // pen = 2 / dx_q
     for (Index a = geom_.bq_begin(q); a < geom_.bq_end(q); ++a) {
       const Index j = geom_.bq_particle(a);
-      const Real wmu = b.weight[q] * geom_.bq_value(a) * mu_at(c.sutherland ? temperature(j) : 0);
       const Index row0 = prec_.row_ptr[j], row1 = prec_.row_ptr[j + 1];
       for (Index a2 = geom_.bq_begin(q); a2 < geom_.bq_end(q); ++a2) {
         const Index k = geom_.bq_particle(a2);
         const auto it = std::lower_bound(prec_.col.begin() + row0, prec_.col.begin() + row1, k);
-        val[it - prec_.col.begin()] += gamma * wmu * pen * geom_.bq_value(a2);
+        val[it - prec_.col.begin()] += coef * (geom_.bq_value(a) * geom_.bq_value(a2));
       }
     }
   }
+  // S is symmetric (K_ij = K_ji: antisymmetric areas and pair directions; symmetric wall
+  // terms) and positive definite for regular clouds: supernodal Cholesky is the cheaper
+  // factorisation (bench/bench_implicit.cpp). Strong disorder can make some e_ij . A_ij
+  // negative and S indefinite; then KLU's LU takes over for the rest of the run.
+  if (!prec_use_lu_) {
+    if (!prec_chol_) prec_chol_ = std::make_unique<SparseCholesky>();
+    try {
+      prec_chol_->factor(prec_);
+      return;
+    } catch (const NumericalError&) {
+      prec_use_lu_ = true;
+      prec_chol_.reset();
+    }
+  }
+  if (!prec_lu_) prec_lu_ = std::make_unique<SparseLu>();
   prec_lu_->factor(prec_);
 }
 
 template <int Dim>
+long SemiDiscreteOperator<Dim>::preconditioner_factor_nnz() const {
+  if (prec_chol_ && prec_chol_->factored()) return prec_chol_->factor_nnz();
+  if (prec_lu_ && prec_lu_->factored()) return prec_lu_->lu_nnz();
+  return 0;
+}
+
+template <int Dim>
 void SemiDiscreteOperator<Dim>::preconditioner_solve(const Real* r, Real* z) {
-  if (!prec_lu_ || !prec_lu_->factored())
+  const bool chol = prec_chol_ && prec_chol_->factored();
+  if (!chol && !(prec_lu_ && prec_lu_->factored()))
     throw Error("preconditioner_solve called before preconditioner_setup");
   constexpr int nrhs = nvar - 1;
   prec_rhs_.resize(static_cast<std::size_t>(n_) * nrhs);
   for (Index i = 0; i < n_; ++i)
     for (int v = 1; v < nvar; ++v) prec_rhs_[(v - 1) * n_ + i] = r[i * nvar + v];
-  prec_lu_->solve(prec_rhs_.data(), nrhs);
+  if (chol)
+    prec_chol_->solve(prec_rhs_.data(), nrhs);
+  else
+    prec_lu_->solve(prec_rhs_.data(), nrhs);
   for (Index i = 0; i < n_; ++i) {
     z[i * nvar] = r[i * nvar];
     for (int v = 1; v < nvar; ++v) z[i * nvar + v] = prec_mass_[i] * prec_rhs_[(v - 1) * n_ + i];
@@ -137,5 +168,6 @@ void SemiDiscreteOperator<Dim>::preconditioner_solve(const Real* r, Real* z) {
 template void SemiDiscreteOperator<2>::build_preconditioner_pattern();
 template void SemiDiscreteOperator<2>::preconditioner_setup(Real, const Real*, Real);
 template void SemiDiscreteOperator<2>::preconditioner_solve(const Real*, Real*);
+template long SemiDiscreteOperator<2>::preconditioner_factor_nnz() const;
 
 }  // namespace mlsale
