@@ -22,7 +22,7 @@ mlsale_driver_test(driver_couette couette ci)
 mlsale_driver_test(driver_poiseuille poiseuille ci)  # measured 1.86e-2; ci.toml sets check.velocity_rel = 4e-2
 mlsale_driver_test(driver_taylor_green_jittered taylor_green ci --set jitter=0.25
   --set check.velocity_rel=2e-2)  # measured 1.45e-2: the jittered-cloud defect, docs/verification.md
-mlsale_driver_test(driver_cavity cavity ci)  # measured 3.40e-2 at 16^2; ci.toml: check 4e-2
+mlsale_driver_test(driver_cavity cavity ci)  # measured 1.66e-2 at 16^2; ci.toml: check 2.5e-2
 mlsale_driver_test(driver_ns_manufactured ns_manufactured ci)  # measured 3.48e-2; check 4e-2
 # Observed order on a lattice over 24 -> 32 (measured: density 1.93, velocity 2.74, pressure 1.92
 # in L2): every error measure at least 1.8, the issue's target for MLS degree 1.

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "core/errors.hpp"
+#include "linalg/sparse_cholesky.hpp"
 #include "linalg/sparse_lu.hpp"
 #include "semidiscrete/operator.hpp"
 #include "support/clouds.hpp"
@@ -97,6 +98,33 @@ TEST_CASE("SparseLu: solves, refactors, several right-hand sides, singular matri
   CHECK_THROWS_AS(lus.factor(As), NumericalError);
   CHECK_FALSE(lus.factored());
   CHECK_THROWS_AS(lus.solve(x.data()), Error);
+}
+
+TEST_CASE("SparseCholesky: solves SPD systems, refactors, refuses indefinite ones", "[linalg]") {
+  const Index n = 40;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
+  for (Index i = 0; i < n; ++i) {  // periodic 1D Laplacian + mass: SPD
+    M(i, i) = 2.5;
+    M(i, (i + 1) % n) = M((i + 1) % n, i) = -1;
+    M(i, (i + 5) % n) = M((i + 5) % n, i) = -0.2;
+  }
+  CsrMatrix A = from_dense(M);
+  SparseCholesky ch;
+  ch.factor(A);
+  REQUIRE(ch.factored());
+  Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, 3), X = B;
+  ch.solve(X.data(), 3);
+  CHECK((M * X - B).norm() < 1e-12 * B.norm());
+  for (Index i = 0; i < n; ++i) M(i, i) += 0.5;  // same pattern, new values
+  CsrMatrix A2 = from_dense(M);
+  ch.factor(A2);
+  X = B;
+  ch.solve(X.data(), 3);
+  CHECK((M * X - B).norm() < 1e-12 * B.norm());
+  M(7, 7) = -3;  // indefinite
+  CsrMatrix A3 = from_dense(M);
+  CHECK_THROWS_AS(ch.factor(A3), NumericalError);
+  CHECK_FALSE(ch.factored());
 }
 
 TEST_CASE("diffusion preconditioner: a consistent Laplacian, and its solve is D S^-1",
@@ -256,4 +284,38 @@ TEST_CASE("GMRES with the diffusion preconditioner: no Jacobian, few iterations,
     }
   }
   CHECK(std::sqrt(diff / norm) < 1e-4);
+}
+
+TEST_CASE("linear_solver = auto: GMRES on a 2D periodic cloud, KLU on a walled strip",
+          "[viscous][preconditioner][integrator]") {
+  IdealGas gas;
+  IntegratorSettings s;
+  s.method = "imex";
+  {
+    auto p = testing::unit_cloud<2>(16, 0.0, true, 1.3);
+    set_state(p, gas, false);
+    SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, SchemeSettings{},
+                               physics(1.0));
+    Integrator integ(op, 0.0, op.initial_state(), s);
+    INFO(integ.describe());
+    CHECK_THAT(integ.describe(), Catch::Contains("linear_solver=gmres"));
+    CHECK_THAT(integ.describe(), Catch::Contains("prec=diffusion"));
+  }
+  {
+    // 24 x 4 strip between no-slip walls (a Couette channel): small factors, direct.
+    LatticeSpec<2> spec;
+    spec.box.hi = {6.0, 1.0};
+    spec.box.periodic = {true, false};
+    spec.n = {24, 4};
+    spec.h_over_dx = 1.3;
+    auto p = make_lattice(spec);
+    set_state(p, gas, true);
+    std::array<BoundaryCondition<2>, 4> sides{};
+    for (auto& b : sides) b.type = BoundaryType::no_slip_wall;
+    const auto b = make_box_boundary(spec.box, 0.25, p.h[0], sides);
+    SemiDiscreteOperator<2> op(p, spec.box, b, SchemeSettings{}, physics(1.0));
+    Integrator integ(op, 0.0, op.initial_state(), s);
+    INFO(integ.describe());
+    CHECK_THAT(integ.describe(), Catch::Contains("linear_solver=direct"));
+  }
 }

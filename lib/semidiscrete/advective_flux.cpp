@@ -6,6 +6,7 @@
 // with plain G_ij then holds to round-off because G(UL, UR, n) = -G(UR, UL, -n).
 #include <cmath>
 
+#include "riemann/low_mach.hpp"
 #include "semidiscrete/operator.hpp"
 
 namespace mlsale {
@@ -67,21 +68,8 @@ void SemiDiscreteOperator<Dim>::add_advective_fluxes(Real* ydot) const {
         qL = prim_.col(i);
         qR = prim_.col(j);
       }
-      if (low_mach) {
-        // Thornber et al. (2008, J. Comput. Phys. 227): scale the velocity jump seen by the
-        // Riemann solver by z = min(1, max(M_L, M_R)) (Mach numbers relative to the interface),
-        // so upwind dissipation of velocity scales with M and not with the sound speed. Mean
-        // velocity, density and pressure are untouched; z = 1 at and above M = 1 (shocks).
-        const Vec<Dim> wm = 0.5 * (wi + w_.col(j));
-        const Vec<Dim> uL = qL.template segment<Dim>(1), uR = qR.template segment<Dim>(1);
-        const Real mL = (uL - wm).norm() / gas.sound_speed(qL[0], qL[nvar - 1]);
-        const Real mR = (uR - wm).norm() / gas.sound_speed(qR[0], qR[nvar - 1]);
-        const Real z = std::min(1.0, std::max(mL, mR));
-        const Vec<Dim> mean = 0.5 * (uL + uR), jump = 0.5 * z * (uL - uR);
-        qL.template segment<Dim>(1) = mean + jump;
-        qR.template segment<Dim>(1) = mean - jump;
-      }
       const Vec<Dim> wij = 0.5 * (wi + w_.col(j));
+      if (low_mach) thornber_correct<Dim>(qL, qR, wij, gas);  // riemann/low_mach.hpp
       const State G = numerical_flux<Dim>(riemann_, Model::to_conserved(qL, gas),
                                           Model::to_conserved(qR, gas), n, wij, gas);
       rhs -= Anorm * G;

@@ -5,6 +5,7 @@
 // G_b is the Riemann flux between the MLS-interpolated interior state at x_q and an exterior
 // state set by the boundary condition (mirror state for walls, prescribed values for inflow,
 // outflow and far field), so characteristics decide what the boundary imposes.
+#include "riemann/low_mach.hpp"
 #include "semidiscrete/operator.hpp"
 
 namespace mlsale {
@@ -15,6 +16,7 @@ void SemiDiscreteOperator<Dim>::add_boundary_fluxes(Real* ydot) const {
   if (b.empty()) return;
   const IdealGas& gas = phys_.gas;
   const bool minus_fi = scheme_.flux == FluxForm::g_minus_fi;
+  const bool low_mach_walls = scheme_.low_mach == LowMachFix::thornber;
   using Prim = Eigen::Matrix<Real, nvar, 1>;
   for (Index q = 0; q < b.size(); ++q) {
     Prim qb = Prim::Zero();
@@ -55,6 +57,12 @@ void SemiDiscreteOperator<Dim>::add_boundary_fluxes(Real* ydot) const {
         ghost[nvar - 1] = bc.pressure;
         break;
     }
+    // Walls: the mirror state's velocity jump is what the Riemann solver's acoustic
+    // dissipation acts on; without the low-Mach scaling it adds rho c (u - u_wall) . n to the
+    // wall pressure, a term that grows as 1/M against the dynamic pressure (docs/riemann.md).
+    // The far field and the inflow/outflow conditions keep their characteristic fluxes.
+    const bool wall = bc.type == BoundaryType::slip_wall || bc.type == BoundaryType::no_slip_wall;
+    if (low_mach_walls && wall) thornber_correct<Dim>(qb, ghost, Vec<Dim>::Zero(), gas);
     const State Gb = numerical_flux<Dim>(riemann_, Model::to_conserved(qb, gas),
                                          Model::to_conserved(ghost, gas), n, Vec<Dim>::Zero(), gas);
     for (Index a = geom_.bq_begin(q); a < geom_.bq_end(q); ++a) {

@@ -1026,7 +1026,7 @@ std::string Integrator::describe() const {
                                        : kDefaultDeltaGammaMax;
     if (d.gmres)
       o << " linear_solver=gmres(SPGMR krylov_dim=" << s.krylov_dim << " jtimes=" << s.jtimes
-        << (d.own_prec ? " prec=diffusion(system's own, KLU AMD)" : " prec=KLU(AMD) of I-gamma*J")
+        << (d.own_prec ? " prec=diffusion(the system's own)" : " prec=KLU(AMD) of I-gamma*J")
         << ")";
     else
       o << " linear_solver=direct(KLU AMD)";
