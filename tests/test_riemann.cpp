@@ -5,6 +5,7 @@
 
 #include "physics/euler.hpp"
 #include "random_states.hpp"
+#include "riemann/low_mach.hpp"
 #include "riemann/riemann.hpp"
 
 using namespace mlsale;
@@ -302,4 +303,51 @@ TEST_CASE("Roe entropy fix acts only at transonic rarefactions", "[riemann]") {
   const Vec<1> wl(-5.0);
   CHECK((Roe::flux<1>(UL, UR, n, wl, gas, true) - Roe::flux<1>(UL, UR, n, wl, gas, false)).norm() <
         1e-14);
+}
+
+TEST_CASE("Thornber low-Mach correction: scales the velocity jump, keeps the mean, fixes walls",
+          "[riemann][low_mach]") {
+  using Model = Euler<2>;
+  using Prim = Eigen::Matrix<Real, 4, 1>;
+  const IdealGas gas;
+  // Pair states: mean velocity, density and pressure untouched; jump scaled by min(1, M).
+  Prim qL(1.0, 0.3, -0.1, 1.0), qR(1.1, 0.1, 0.05, 0.9);
+  const Prim L0 = qL, R0 = qR;
+  thornber_correct<2>(qL, qR, Vec<2>::Zero(), gas);
+  const Real mL = Vec<2>(0.3, -0.1).norm() / gas.sound_speed(1.0, 1.0);
+  const Real mR = Vec<2>(0.1, 0.05).norm() / gas.sound_speed(1.1, 0.9);
+  const Real z = std::max(mL, mR);
+  CHECK(qL[0] == L0[0]);
+  CHECK(qR[3] == R0[3]);
+  CHECK((qL.segment<2>(1) + qR.segment<2>(1) - L0.segment<2>(1) - R0.segment<2>(1)).norm() < 1e-15);
+  CHECK((qL.segment<2>(1) - qR.segment<2>(1) - z * (L0.segment<2>(1) - R0.segment<2>(1))).norm() <
+        1e-15);
+  // Supersonic: nothing changes.
+  Prim sL(1.0, 3.0, 0.0, 1.0), sR(1.0, 2.0, 0.0, 1.0);
+  const Prim s0 = sL;
+  thornber_correct<2>(sL, sR, Vec<2>::Zero(), gas);
+  CHECK(sL == s0);
+
+  // A wall (mirror state) seen by HLLC: the interior state has a small normal velocity u_n
+  // through the wall, as a weakly imposed no-slip condition leaves it. The wall pressure p*
+  // exceeds p by about rho c u_n without the correction: against the dynamic pressure rho U^2
+  // that is (u_n / U) / M, growing as M falls. With it, (p* - p) / (rho U^2) stays O(u_n / U).
+  const Vec<2> n(1.0, 0.0);
+  auto excess = [&](Real mach, bool corrected) {
+    const Real U = 1.0, c = U / mach, rho = 1.0, p = rho * c * c / gas.gamma;
+    const Prim in(rho, 0.01 * U, U, p);  // u_n = 0.01 U toward the wall, tangential U
+    Prim ghost = in;
+    ghost.segment<2>(1) = -in.segment<2>(1);  // no-slip wall at rest
+    Prim a = in, b = ghost;
+    if (corrected) thornber_correct<2>(a, b, Vec<2>::Zero(), gas);
+    const auto F = numerical_flux<2>(RiemannSolver::hllc, Model::to_conserved(a, gas),
+                                     Model::to_conserved(b, gas), n, Vec<2>::Zero(), gas);
+    return (F[1] - p) / (rho * U * U);  // normal momentum flux minus p, in dynamic pressures
+  };
+  INFO("uncorrected at Mach 0.1, 0.01: " << excess(0.1, false) << ", " << excess(0.01, false)
+                                         << "; corrected: " << excess(0.1, true) << ", "
+                                         << excess(0.01, true));
+  CHECK(excess(0.01, false) > 5 * excess(0.1, false));  // the 1/M growth the fix removes
+  CHECK(std::abs(excess(0.01, true)) < 0.05);
+  CHECK(std::abs(excess(0.1, true)) < 0.05);
 }

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Cavity validation against Ghia, Ghia & Shin (1982): every number in docs/cases/cavity.md.
-#   bench/validation/cavity.sh [RUN...]      runs: re<Re>-<resolution>[-regularized]
+#   bench/validation/cavity.sh [RUN...]      runs: re<Re>-<resolution>[-regularized][-m<lid Mach>]
 #                                            (default: re100-32 re100-64 re400-64 re1000-64
 #                                            re100-32-regularized re100-128)
 # A 128^2 run starts from the 64^2 run's steady state when that output exists (grid sequencing,
@@ -17,10 +17,16 @@ runs=("$@")
 [[ ${#runs[@]} -gt 0 ]] || runs=(re100-32 re100-64 re400-64 re1000-64 re100-32-regularized re100-128)
 mkdir -p bench/validation/results out/validation
 for run in "${runs[@]}"; do
-  IFS=- read -r re n lid <<<"$run"
+  IFS=- read -r re n opts <<<"$run"
   args=(--case cases/cavity/default.toml --set "re=${re#re}" --set "resolution=$n"
         --set output.interval=10 --out "out/validation/cavity-$run" --force --summary-json)
-  [[ -z "$lid" ]] || args+=(--set "lid=$lid")
+  for o in ${opts//-/ }; do
+    case "$o" in
+      regularized | uniform) args+=(--set "lid=$o") ;;
+      m*) args+=(--set "mach=${o#m}") ;;
+      *) echo "unknown run option '$o' in '$run'" >&2; exit 2 ;;
+    esac
+  done
   coarse="out/validation/cavity-$re-$((n / 2))/cavity.h5"
   [[ $n -lt 128 || ! -f "$coarse" ]] || args+=(--set "initial_from=$coarse")
   echo "== cavity $run: build/bin/cavity ${args[*]}"

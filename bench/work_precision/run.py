@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Work-precision sweep: error against CPU time for Taylor-Green (Re = 1, 10, 100) and Couette
-start-up (Re = 1, 0.01), explicit against IMEX, over resolution, MLS degree, reconstruction,
+"""Work-precision sweep: error against CPU time for Taylor-Green (Re = 1, 10, 100), the
+manufactured Navier-Stokes solution (Re = 1) and Couette start-up (Re = 1, 0.01), explicit
+against IMEX, over resolution, MLS degree, reconstruction,
 preset, ARK order and tolerance (a chosen subset, not the Cartesian product: docs/benchmarks.md).
 
     /usr/bin/python3 bench/work_precision/run.py            # full sweep (about 18 CPU minutes)
@@ -23,12 +24,18 @@ import common  # noqa: E402
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 EXPLICIT = {"integrator.method": "explicit"}
-IMEX_DIRECT = {"integrator.method": "imex"}
-# KLU-preconditioned GMRES with rare refactorisations (docs/time-integration.md): one KLU
-# factorisation per run unless Newton fails.
+# KLU on the exact two-ring Jacobian, ARKODE's default setup policy.
+IMEX_DIRECT = {"integrator.method": "imex", "integrator.linear_solver": "direct"}
+# GMRES preconditioned by KLU factors of I - gamma J (the exact Jacobian) with rare
+# refactorisations: one factorisation per run unless Newton fails.
 IMEX_GMRES = {"integrator.method": "imex", "integrator.linear_solver": "gmres",
+              "integrator.preconditioner": "jacobian",
               "integrator.lsetup_frequency": 1000, "integrator.delta_gamma_max": 100,
               "integrator.max_steps_between_jac": 1000}
+# GMRES preconditioned by the scalar one-ring diffusion matrix (docs/viscous.md), default
+# setup policy; no Jacobian is assembled. This is what linear_solver = auto picks on 2D clouds.
+IMEX_DIFFUSION = {"integrator.method": "imex", "integrator.linear_solver": "gmres",
+                  "integrator.preconditioner": "diffusion"}
 
 SCHEMES = [  # (label, settings) on top of the default mls-sph-ale, degree 1, linear
     ("degree 2, linear", {"scheme.degree": 2}),
@@ -44,7 +51,8 @@ SCHEMES = [  # (label, settings) on top of the default mls-sph-ale, degree 1, li
 
 
 def integ(family, order=3, rtol=1e-6, cfl=None):
-    base = {"explicit": EXPLICIT, "imex-direct": IMEX_DIRECT, "imex-gmres": IMEX_GMRES}[family]
+    base = {"explicit": EXPLICIT, "imex-direct": IMEX_DIRECT, "imex-gmres": IMEX_GMRES,
+            "imex-diffusion": IMEX_DIFFUSION}[family]
     s = dict(base)
     s["integrator.order"] = order
     s["integrator.rtol"] = rtol
@@ -63,7 +71,8 @@ def plan(quick):
         case = "tg_re%d" % re
         base = {"re": re, "t_end": tg_t[re]}
         res_all = (16, 24, 32) if quick else (16, 24, 32, 48, 64)
-        res_imex = res_all if (quick or re == 1) else (16, 24, 32, 48)
+        # Re = 1 is the stiff case IMEX is for: also 96^2 and 128^2 (explicit 128^2: ~200 s).
+        res_fine = res_all if (quick or re != 1) else res_all + (96, 128)
 
         def add(fam_label_set, res, group="integrator", extra=None):
             fam, label, s = fam_label_set
@@ -72,23 +81,35 @@ def plan(quick):
                 st.update(extra or {})
                 runs.append((case, "taylor_green", fam, label, group, st))
 
-        add(integ("explicit", cfl=1.0), res_all)
-        add(integ("imex-gmres"), res_imex)
+        add(integ("explicit", cfl=1.0), res_fine)
+        add(integ("imex-diffusion", cfl=1.0), res_fine)
+        add(integ("imex-diffusion"), res_fine)  # default cfl 0.5
         add(integ("imex-direct"), (16,) if quick else ((16, 24, 32) if re == 1 else (16, 24)))
         if quick:
             continue
+        add(integ("imex-gmres"), (16, 24, 32))
         add(integ("explicit"), res_all)  # default cfl 0.5
-        add(integ("imex-gmres", rtol=1e-4), (16, 24, 32, 48) if re == 1 else (16, 24, 32))
+        add(integ("imex-diffusion", rtol=1e-4, cfl=1.0), res_fine)
         for o in (4, 5):
-            add(integ("imex-gmres", order=o), (32,))
+            add(integ("imex-diffusion", order=o, cfl=1.0), (32, 64))
         for o in (2, 4, 5):
             add(integ("explicit", order=o, cfl=1.0), (32,))
         for tol in (1e-4, 1e-8):
             add(integ("explicit", rtol=tol, cfl=1.0), (32,))
-        add(integ("imex-gmres", rtol=1e-8), (32,))
+        add(integ("imex-diffusion", rtol=1e-8, cfl=1.0), (32,))
         for slabel, ss in SCHEMES:
             fam, label, s = integ("explicit", cfl=1.0)
             add((fam, slabel + ", " + label, s), (24, 48), group="scheme", extra=ss)
+
+    # Manufactured Navier-Stokes solution (docs/viscous.md) on its default jittered cloud, at
+    # Re = 1 so that viscosity is stiff: walls of no kind, a source, variable density.
+    for n_list, fams in ((((16, 24, 32) if quick else (16, 24, 32, 48, 64)),
+                          [integ("explicit", cfl=1.0), integ("imex-diffusion", cfl=1.0)]
+                          + ([] if quick else [integ("imex-diffusion"), integ("explicit")])),):
+        for fam, label, s in fams:
+            for n in n_list:
+                runs.append(("nsm_re1", "ns_manufactured", fam, label, "integrator",
+                             dict({"re": 1, "t_end": 0.2, "resolution": n}, **s)))
 
     for re, td in ((1, 0.1), (0.01, 0.2)):
         case = "couette_re%g" % re
@@ -97,7 +118,8 @@ def plan(quick):
         for fls in ([integ("explicit", cfl=1.0), integ("imex-direct")] if quick else
                     [integ("explicit", cfl=1.0), integ("explicit"), integ("imex-direct"),
                      integ("imex-direct", order=4), integ("imex-direct", order=5),
-                     integ("imex-gmres"), integ("imex-direct", rtol=1e-4)]):
+                     integ("imex-gmres"), integ("imex-diffusion"),
+                     integ("imex-direct", rtol=1e-4)]):
             fam, label, s = fls
             for n in (res if fam != "explicit" or "cfl" in label else res[:3]):
                 runs.append((case, "couette", fam, label, "integrator", dict(base, resolution=n,
@@ -131,7 +153,9 @@ def row_of(case, driver, fam, label, group, st, summary, rc, cpu, wall, err):
                   scheme_field("reconstruction"), "preset": scheme_field("preset"),
                   "order": st.get("integrator.order"), "rtol": st.get("integrator.rtol"),
                   "cfl": st.get("integrator.cfl", 0.5),
-                  "linear_solver": st.get("integrator.linear_solver", "direct")
+                  "linear_solver": (st.get("integrator.linear_solver", "auto") +
+                                    ("+" + st["integrator.preconditioner"]
+                                     if "integrator.preconditioner" in st else ""))
                   if fam != "explicit" else "",
                   "particles": summary.get("particles"), "unknowns": summary.get("unknowns"),
                   "velocity_rel_l2": summary.get("velocity_rel_l2")})
@@ -210,7 +234,7 @@ def plot(rows, case, path):
     rs = [r for r in rows if r["case"] == case and ok(r)]
     fig, ax = plt.subplots(figsize=(7.5, 5.2))
     style = {"explicit": ("tab:blue", "o"), "imex-direct": ("tab:red", "s"),
-             "imex-gmres": ("tab:orange", "D")}
+             "imex-gmres": ("tab:orange", "D"), "imex-diffusion": ("tab:purple", "^")}
     for fam, (col, mk) in style.items():
         pts = [r for r in rs if r["family"] == fam and r["group"] == "integrator"]
         if pts:
@@ -258,7 +282,7 @@ def main():
     a = ap.parse_args()
     mode = "quick" if a.quick else "full"
     csv_path = os.path.join(HERE, "results", mode + ".csv")
-    common.need_build(["taylor_green", "couette"])
+    common.need_build(["taylor_green", "couette", "ns_manufactured"])
     if a.plot_only:
         import csv
         with open(csv_path) as f:
