@@ -125,6 +125,8 @@ def step_vs_re(quick, md):
                 st = {"resolution": res, "re": re, "integrator.method": method,
                       "integrator.fixed_dt": "%.6e" % dt, "t_end": "%.6e" % (nsteps * dt),
                       "output.progress_seconds": 0}
+                if method == "imex":  # the table's KLU rows (auto picks gmres at 16^2 since
+                    st["integrator.linear_solver"] = "direct"  # 15 Dec 2026)
                 r = go("step", "taylor_green", st, timeout=300)
                 good = r["outcome"] == "ok" and r.get("velocity_l2") is not None and \
                     r["velocity_l2"] < math.sqrt(0.5)

@@ -4,8 +4,8 @@ manufactured Navier-Stokes solution (Re = 1) and Couette start-up (Re = 1, 0.01)
 against IMEX, over resolution, MLS degree, reconstruction,
 preset, ARK order and tolerance (a chosen subset, not the Cartesian product: docs/benchmarks.md).
 
-    /usr/bin/python3 bench/work_precision/run.py            # full sweep (about 18 CPU minutes)
-    /usr/bin/python3 bench/work_precision/run.py --quick    # under 10 minutes (about 75 CPU seconds)
+    /usr/bin/python3 bench/work_precision/run.py            # full sweep (about 38 CPU minutes)
+    /usr/bin/python3 bench/work_precision/run.py --quick    # under 10 minutes (about 80 CPU seconds)
 
 Needs the drivers built (`./mlsale build`); builds nothing. Runs one driver at a time with
 OMP_NUM_THREADS=1 and measures each run's CPU time with getrusage(RUSAGE_CHILDREN).
