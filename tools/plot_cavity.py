@@ -95,7 +95,7 @@ def main():
     runs = defaultdict(list)  # (re, lid) -> [(n, run, summary)]
     for js in sorted(glob.glob(os.path.join(results, "cavity-*.json"))):
         run = os.path.basename(js)[len("cavity-"):-len(".json")]
-        m = re.match(r"re(\d+)-(\d+)(?:-(\w+))?$", run)
+        m = re.match(r"re(\d+)-(\d+)((?:-[\w.]+)*)$", run)
         h5 = os.path.join(outputs, "cavity-" + run, "cavity.h5")
         if not m or not os.path.exists(h5):
             continue
@@ -103,7 +103,12 @@ def main():
         if not text:  # still running, or failed before its summary
             continue
         summary = json.loads(text)
-        runs[(int(m.group(1)), m.group(3) or "uniform")].append((int(m.group(2)), run, summary, h5))
+        opts = [o for o in m.group(3).split("-") if o]
+        lid = next((o for o in opts if not o.startswith("m")), "uniform")
+        mach = next((o[1:] for o in opts if o.startswith("m")), None)
+        if mach:  # a lid-Mach variant: its own group, so it gets its own plot
+            lid += "-mach" + mach
+        runs[(int(m.group(1)), lid)].append((int(m.group(2)), run, summary, h5))
     fig_r, ax_r = plt.subplots(figsize=(5.5, 3.6))
     for (re_, lid), lst in sorted(runs.items()):
         lst.sort()

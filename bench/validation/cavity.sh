@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Cavity validation against Ghia, Ghia & Shin (1982): every number in docs/cases/cavity.md.
 #   bench/validation/cavity.sh [RUN...]      runs: re<Re>-<resolution>[-regularized][-m<lid Mach>]
-#                                            (default: re100-32 re100-64 re400-64 re1000-64
+#                                            (default: re100-32 re100-32-m0.05 re100-64 re400-64 re1000-64
 #                                            re100-32-regularized re100-128)
 # A 128^2 run starts from the 64^2 run's steady state when that output exists (grid sequencing,
 # key initial_from): the steady state is the same, the transient is skipped.
@@ -14,7 +14,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 export OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}" OMP_WAIT_POLICY=PASSIVE
 runs=("$@")
-[[ ${#runs[@]} -gt 0 ]] || runs=(re100-32 re100-64 re400-64 re1000-64 re100-32-regularized re100-128)
+[[ ${#runs[@]} -gt 0 ]] || runs=(re100-32 re100-32-m0.05 re100-64 re400-64 re1000-64 re100-32-regularized re100-128)
 mkdir -p bench/validation/results out/validation
 for run in "${runs[@]}"; do
   IFS=- read -r re n opts <<<"$run"
