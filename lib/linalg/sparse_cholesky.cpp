@@ -15,6 +15,11 @@ namespace mlsale {
 struct SparseCholesky::Impl {
   cholmod_common common{};
   cholmod_factor* L = nullptr;
+  // Simplicial copy of the supernodal factor, used by solve(): the supernodal solve goes through
+  // dense BLAS triangular kernels per supernode, which are slower here than the plain sparse
+  // sweeps of a simplicial factor (measured 1.5-2x for the 2D diffusion matrix at 4096-40000
+  // rows); factoring stays supernodal because that part is faster above a few thousand rows.
+  cholmod_factor* L_solve = nullptr;
   cholmod_sparse A{};
   Index n = 0, nnz = 0;
   std::vector<int> ptr, idx;
@@ -34,6 +39,7 @@ struct SparseCholesky::Impl {
   }
   void release() {
     if (L) cholmod_free_factor(&L, &common);
+    if (L_solve) cholmod_free_factor(&L_solve, &common);
     n = nnz = 0;
     ok = false;
   }
@@ -88,9 +94,18 @@ void SparseCholesky::factor(const CsrMatrix& M) {
   }
   Timer timer;
   const int r = cholmod_factorize(&d.A, d.L, &d.common);
-  d.t_factor += timer.seconds();
   d.ok = r && d.common.status == CHOLMOD_OK;
   if (!d.ok) d.fail("factorisation");
+  if (d.L_solve) cholmod_free_factor(&d.L_solve, &d.common);
+  if (d.L->is_super) {
+    d.L_solve = cholmod_copy_factor(d.L, &d.common);
+    // to LL' simplicial, packed, monotonic: the same numbers, stored column by column
+    if (!d.L_solve || !cholmod_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, d.L_solve, &d.common)) {
+      d.ok = false;
+      d.fail("conversion to a simplicial factor");
+    }
+  }
+  d.t_factor += timer.seconds();
 }
 
 void SparseCholesky::solve(Real* b, int nrhs) const {
@@ -105,7 +120,7 @@ void SparseCholesky::solve(Real* b, int nrhs) const {
   B.x = b;
   B.xtype = CHOLMOD_REAL;
   B.dtype = CHOLMOD_DOUBLE;
-  cholmod_dense* X = cholmod_solve(CHOLMOD_A, d.L, &B, &common);
+  cholmod_dense* X = cholmod_solve(CHOLMOD_A, d.L_solve ? d.L_solve : d.L, &B, &common);
   if (!X) d.fail("solve");
   std::copy_n(static_cast<const double*>(X->x), B.nzmax, b);
   cholmod_free_dense(&X, &common);

@@ -1,9 +1,12 @@
 // Advective pair fluxes: - sum_j [G_ij - F_i] . A_ij (Eq. 15) or - sum_j G_ij . A_ij, and the
 // volume evolution dV_i/dt = sum_j (w_ij - w_i) . A_ij (Eq. 20).
 //
-// Each row i is gathered independently (the pair flux is evaluated once from each side), so the
-// loop has no write conflicts and gives the same bits on any number of threads. Conservation
-// with plain G_ij then holds to round-off because G(UL, UR, n) = -G(UR, UL, -n).
+// With antisymmetric areas (Eq. 81, A_ji = -A_ij exactly) the Riemann flux of a pair is evaluated
+// once, by the row of the smaller index, stored, and read with the opposite sign by the other
+// row: G(UR, UL, -n) = -G(UL, UR, n) holds exactly that way, and each Riemann solve is done once.
+// Rows are then gathered independently, so neither pass has write conflicts and the result has
+// the same bits on any number of threads. Collocation areas are not antisymmetric: there each
+// row solves its own pairs.
 #include <cmath>
 
 #include "riemann/low_mach.hpp"
@@ -48,6 +51,37 @@ void SemiDiscreteOperator<Dim>::add_advective_fluxes(Real* ydot) const {
     return Prim(q + phi_.col(a).cwiseProduct(dq));
   };
 
+  // |A_ij| G_ij for the pair stored at k = (i, j): the flux through the pair's face.
+  auto pair_flux = [&](Index i, Index k, const Vec<Dim>& A, Real Anorm) {
+    const Index j = nl.neighbor(k);
+    const Vec<Dim> n = A / Anorm;
+    const Vec<Dim> half = 0.5 * box.displacement(p_.x.col(i), p_.x.col(j));
+    Prim qL = extrapolate(i, half), qR = extrapolate(j, Vec<Dim>(-half));
+    if (!admissible<Dim>(qL) || !admissible<Dim>(qR)) {  // positivity fallback: first order
+      qL = prim_.col(i);
+      qR = prim_.col(j);
+    }
+    const Vec<Dim> wij = 0.5 * (w_.col(i) + w_.col(j));
+    if (low_mach) thornber_correct<Dim>(qL, qR, wij, gas);  // riemann/low_mach.hpp
+    return State(Anorm * numerical_flux<Dim>(riemann_, Model::to_conserved(qL, gas),
+                                             Model::to_conserved(qR, gas), n, wij, gas));
+  };
+  const bool halve = scheme_.area == AreaForm::antisymmetric;
+  if (halve) {
+    if (pair_aflux_.cols() != nl.pairs()) pair_aflux_.resize(nvar, nl.pairs());
+#pragma omp parallel for schedule(dynamic, 64)
+    for (Index i = 0; i < n_; ++i)
+      for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+        if (nl.neighbor(k) <= i) continue;
+        const Vec<Dim> A = geom_.area(k);
+        const Real Anorm = A.norm();
+        if (Anorm > 0)
+          pair_aflux_.col(k) = pair_flux(i, k, A, Anorm);
+        else
+          pair_aflux_.col(k).setZero();
+      }
+  }
+
 #pragma omp parallel for schedule(dynamic, 64)
   for (Index i = 0; i < n_; ++i) {
     State rhs = State::Zero();
@@ -61,20 +95,14 @@ void SemiDiscreteOperator<Dim>::add_advective_fluxes(Real* ydot) const {
       const Vec<Dim> A = geom_.area(k);
       const Real Anorm = A.norm();
       if (!(Anorm > 0)) continue;
-      const Vec<Dim> n = A / Anorm;
-      const Vec<Dim> half = 0.5 * box.displacement(p_.x.col(i), p_.x.col(j));
-      Prim qL = extrapolate(i, half), qR = extrapolate(j, Vec<Dim>(-half));
-      if (!admissible<Dim>(qL) || !admissible<Dim>(qR)) {  // positivity fallback: first order
-        qL = prim_.col(i);
-        qR = prim_.col(j);
-      }
-      const Vec<Dim> wij = 0.5 * (wi + w_.col(j));
-      if (low_mach) thornber_correct<Dim>(qL, qR, wij, gas);  // riemann/low_mach.hpp
-      const State G = numerical_flux<Dim>(riemann_, Model::to_conserved(qL, gas),
-                                          Model::to_conserved(qR, gas), n, wij, gas);
-      rhs -= Anorm * G;
+      if (!halve)
+        rhs -= pair_flux(i, k, A, Anorm);
+      else if (j > i)
+        rhs -= pair_aflux_.col(k);
+      else
+        rhs += pair_aflux_.col(nl.reverse(k));
       A_sum += A;
-      if (moving_) dV += (wij - wi).dot(A);
+      if (moving_) dV += (0.5 * (wi + w_.col(j)) - wi).dot(A);
     }
     if (minus_fi) {
       // + sum_j F_w(U_i) . A_ij = F_w(U_i) . (sum_j A_ij): F_w is linear in the area vector.

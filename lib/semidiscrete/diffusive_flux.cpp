@@ -169,22 +169,55 @@ void SemiDiscreteOperator<Dim>::add_diffusive_fluxes(Real* ydot) const {
   const auto c = coefficients<Dim>(phys_);
   const bool minus_fi = scheme_.flux == FluxForm::g_minus_fi;
   const bool compact = scheme_.viscous_flux == ViscousFlux::compact;
+  // Both interface values are symmetric in (i, j), D_ij = D_ji, bit for bit (the compact jump
+  // flips sign with e). With antisymmetric areas A_ji = -A_ij exactly (Eq. 81), so the pair
+  // term D_ij . A_ij is computed once, for j > i, and read with the opposite sign by (j, i):
+  // half the flux evaluations, the same sums in the same order as a loop over all pairs.
+  const bool halve = scheme_.area == AreaForm::antisymmetric;
   constexpr int nw = Dim + 1;
   using Flux = Eigen::Matrix<Real, nvar * Dim, 1>;
-  auto flux_at = [&](Index p) {
-    Flux D;
-    diffusive_flux<Dim, Real>(wv_.col(p).data(), wgrad_.col(p).data(), c, true, D.data());
-    return D;
-  };
-  auto dot = [](const Flux& D, const Vec<Dim>& A) {
+  auto dot = [](const auto& D, const Vec<Dim>& A) {
     State r = State::Zero();
     for (int v = 0; v < nvar; ++v)
       for (int a = 0; a < Dim; ++a) r[v] += D[v * Dim + a] * A[a];
     return r;
   };
+  if (dflux_.cols() != n_) dflux_.resize(nvar * Dim, n_);
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n_; ++i)
+    diffusive_flux<Dim, Real>(wv_.col(i).data(), wgrad_.col(i).data(), c, true,
+                              dflux_.col(i).data());
+  auto interface_flux = [&](Index i, Index j) {
+    Flux Dij;
+    if (!compact) {
+      Dij = 0.5 * (dflux_.col(i) + dflux_.col(j));
+      return Dij;
+    }
+    const Vec<Dim> dx = box.displacement(p_.x.col(i), p_.x.col(j));
+    const Real r = dx.norm();
+    const Vec<Dim> e = dx / r;
+    Eigen::Matrix<Real, nw, 1> wm = 0.5 * (wv_.col(i) + wv_.col(j));
+    Eigen::Matrix<Real, nw * Dim, 1> G = 0.5 * (wgrad_.col(i) + wgrad_.col(j));
+    for (int v = 0; v < nw; ++v) {
+      Real ge = 0;
+      for (int a = 0; a < Dim; ++a) ge += G[v * Dim + a] * e[a];
+      const Real jump = (wv_(v, j) - wv_(v, i)) / r - ge;
+      for (int a = 0; a < Dim; ++a) G[v * Dim + a] += jump * e[a];
+    }
+    diffusive_flux<Dim, Real>(wm.data(), G.data(), c, true, Dij.data());
+    return Dij;
+  };
+  if (halve) {
+    if (pair_dflux_.cols() != nl.pairs()) pair_dflux_.resize(nvar, nl.pairs());
+#pragma omp parallel for schedule(dynamic, 64)
+    for (Index i = 0; i < n_; ++i)
+      for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+        const Index j = nl.neighbor(k);
+        if (j > i) pair_dflux_.col(k) = dot(interface_flux(i, j), geom_.area(k));
+      }
+  }
 #pragma omp parallel for schedule(dynamic, 64)
   for (Index i = 0; i < n_; ++i) {
-    const Flux Di = flux_at(i);
     State rhs = State::Zero();
     Vec<Dim> A_sum = Vec<Dim>::Zero();
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
@@ -192,26 +225,14 @@ void SemiDiscreteOperator<Dim>::add_diffusive_fluxes(Real* ydot) const {
       if (j == i) continue;
       const Vec<Dim> A = geom_.area(k);
       A_sum += A;
-      Flux Dij;
-      if (compact) {
-        const Vec<Dim> dx = box.displacement(p_.x.col(i), p_.x.col(j));
-        const Real r = dx.norm();
-        const Vec<Dim> e = dx / r;
-        Eigen::Matrix<Real, nw, 1> wm = 0.5 * (wv_.col(i) + wv_.col(j));
-        Eigen::Matrix<Real, nw * Dim, 1> G = 0.5 * (wgrad_.col(i) + wgrad_.col(j));
-        for (int v = 0; v < nw; ++v) {
-          Real ge = 0;
-          for (int a = 0; a < Dim; ++a) ge += G[v * Dim + a] * e[a];
-          const Real jump = (wv_(v, j) - wv_(v, i)) / r - ge;
-          for (int a = 0; a < Dim; ++a) G[v * Dim + a] += jump * e[a];
-        }
-        diffusive_flux<Dim, Real>(wm.data(), G.data(), c, true, Dij.data());
-      } else {
-        Dij = 0.5 * (Di + flux_at(j));
-      }
-      rhs += dot(Dij, A);
+      if (!halve)
+        rhs += dot(interface_flux(i, j), A);
+      else if (j > i)
+        rhs += pair_dflux_.col(k);
+      else
+        rhs -= pair_dflux_.col(nl.reverse(k));
     }
-    if (minus_fi) rhs -= dot(Di, A_sum);
+    if (minus_fi) rhs -= dot(dflux_.col(i), A_sum);
     for (int v = 0; v < nvar; ++v) ydot[i * nvar + v] += rhs[v];
   }
 }

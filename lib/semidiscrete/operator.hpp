@@ -178,6 +178,11 @@ class SemiDiscreteOperator : public OdeSystem {
   Eigen::Matrix<Real, Dim, Eigen::Dynamic> self_coef_;  // -sum_{j != i} g_ij: weight of phi_i
   Eigen::Matrix<Real, Dim + 1, Eigen::Dynamic> wv_;     // (u, T) per particle
   Eigen::Matrix<Real, (Dim + 1) * Dim, Eigen::Dynamic> wgrad_;  // d w_v / d x_a at (v Dim + a)
+  // add_diffusive_fluxes work arrays: D(w_i, grad w_i) per particle, and D_ij . A_ij per pair
+  // (filled for j > i only; the pair (j, i) reads it with the opposite sign)
+  mutable Eigen::Matrix<Real, nvar * Dim, Eigen::Dynamic> dflux_;
+  mutable Eigen::Matrix<Real, nvar, Eigen::Dynamic> pair_dflux_;
+  mutable Eigen::Matrix<Real, nvar, Eigen::Dynamic> pair_aflux_;  // |A_ij| G_ij, j > i
 
   // work arrays, sized once
   Eigen::Matrix<Real, nvar, Eigen::Dynamic> prim_;
