@@ -123,6 +123,37 @@ void wall_values(const Geometry<Dim>& geom, const Eigen::Matrix<Real, Dim + 1, E
   }
 }
 
+// Compact interface value (docs/viscous.md): w_ij = 1/2 (w_i + w_j) and the averaged gradient
+// with its component along e = (x_j - x_i)/r replaced by the two-point difference. Symmetric in
+// (i, j) bit for bit: e and the jump both flip sign.
+template <int Dim>
+struct CompactInterface {
+  Eigen::Matrix<Real, Dim + 1, 1> w;
+  Eigen::Matrix<Real, (Dim + 1) * Dim, 1> G;
+  Vec<Dim> e;
+  Real r;
+};
+template <int Dim>
+CompactInterface<Dim> compact_interface(
+    const Box<Dim>& box, const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x,
+    const Eigen::Matrix<Real, Dim + 1, Eigen::Dynamic>& wv,
+    const Eigen::Matrix<Real, (Dim + 1) * Dim, Eigen::Dynamic>& wg, Index i, Index j) {
+  constexpr int nw = Dim + 1;
+  CompactInterface<Dim> f;
+  const Vec<Dim> dx = box.displacement(x.col(i), x.col(j));
+  f.r = dx.norm();
+  f.e = dx / f.r;
+  f.w = 0.5 * (wv.col(i) + wv.col(j));
+  f.G = 0.5 * (wg.col(i) + wg.col(j));
+  for (int v = 0; v < nw; ++v) {
+    Real ge = 0;
+    for (int a = 0; a < Dim; ++a) ge += f.G[v * Dim + a] * f.e[a];
+    const Real jump = (wv(v, j) - wv(v, i)) / f.r - ge;
+    for (int a = 0; a < Dim; ++a) f.G[v * Dim + a] += jump * f.e[a];
+  }
+  return f;
+}
+
 }  // namespace
 
 template <int Dim>
@@ -174,7 +205,6 @@ void SemiDiscreteOperator<Dim>::add_diffusive_fluxes(Real* ydot) const {
   // term D_ij . A_ij is computed once, for j > i, and read with the opposite sign by (j, i):
   // half the flux evaluations, the same sums in the same order as a loop over all pairs.
   const bool halve = scheme_.area == AreaForm::antisymmetric;
-  constexpr int nw = Dim + 1;
   using Flux = Eigen::Matrix<Real, nvar * Dim, 1>;
   auto dot = [](const auto& D, const Vec<Dim>& A) {
     State r = State::Zero();
@@ -193,18 +223,8 @@ void SemiDiscreteOperator<Dim>::add_diffusive_fluxes(Real* ydot) const {
       Dij = 0.5 * (dflux_.col(i) + dflux_.col(j));
       return Dij;
     }
-    const Vec<Dim> dx = box.displacement(p_.x.col(i), p_.x.col(j));
-    const Real r = dx.norm();
-    const Vec<Dim> e = dx / r;
-    Eigen::Matrix<Real, nw, 1> wm = 0.5 * (wv_.col(i) + wv_.col(j));
-    Eigen::Matrix<Real, nw * Dim, 1> G = 0.5 * (wgrad_.col(i) + wgrad_.col(j));
-    for (int v = 0; v < nw; ++v) {
-      Real ge = 0;
-      for (int a = 0; a < Dim; ++a) ge += G[v * Dim + a] * e[a];
-      const Real jump = (wv_(v, j) - wv_(v, i)) / r - ge;
-      for (int a = 0; a < Dim; ++a) G[v * Dim + a] += jump * e[a];
-    }
-    diffusive_flux<Dim, Real>(wm.data(), G.data(), c, true, Dij.data());
+    const auto f = compact_interface<Dim>(box, p_.x, wv_, wgrad_, i, j);
+    diffusive_flux<Dim, Real>(f.w.data(), f.G.data(), c, true, Dij.data());
     return Dij;
   };
   if (halve) {
@@ -469,18 +489,10 @@ void SemiDiscreteOperator<Dim>::jacobian_implicit(Real, const Real* y, CsrMatrix
           chain(j, F);
           continue;
         }
-        const Vec<Dim> dx = box.displacement(p_.x.col(i), p_.x.col(j));
-        const Real r = dx.norm();
-        const Vec<Dim> e = dx / r;
-        Eigen::Matrix<Real, nw, 1> wm = 0.5 * (wv_.col(i) + wv_.col(j));
-        Eigen::Matrix<Real, nw * Dim, 1> G = 0.5 * (wgrad_.col(i) + wgrad_.col(j));
-        for (int v = 0; v < nw; ++v) {
-          Real ge = 0;
-          for (int a = 0; a < Dim; ++a) ge += G[v * Dim + a] * e[a];
-          const Real jump = (wv_(v, j) - wv_(v, i)) / r - ge;
-          for (int a = 0; a < Dim; ++a) G[v * Dim + a] += jump * e[a];
-        }
-        contract(flux_jac(wm.data(), G.data(), true), A, E, F);
+        const auto f = compact_interface<Dim>(box, p_.x, wv_, wgrad_, i, j);
+        const Vec<Dim> e = f.e;
+        const Real r = f.r;
+        contract(flux_jac(f.w.data(), f.G.data(), true), A, E, F);
         // d grad w_ij / d w_j = +e/r (x) e, / d w_i = -e/r; d / d grad w_p = 1/2 (I - e e^T).
         Ew Fe = Ew::Zero();
         for (int u = 0; u < nw; ++u)
