@@ -319,3 +319,44 @@ TEST_CASE("linear_solver = auto: GMRES on a 2D periodic cloud, KLU on a walled s
     CHECK_THAT(integ.describe(), Catch::Contains("linear_solver=direct"));
   }
 }
+
+TEST_CASE("estimated KLU fill of the Jacobian from the scalar two-ring graph",
+          "[viscous][linalg]") {
+  // linear_solver = auto decides on AMD's nnz(L + U) of the Jacobian; the operator estimates it
+  // from the scalar graph (nvar^2 times smaller). It must agree with the analysis of the full
+  // block pattern, on periodic squares and on walled strips. Measured: within 0.6 % on the
+  // squares, 0.8 % on the 40-across strip, 9 % on the 10-across one (60 particles, where AMD's
+  // tie-breaking differs). The decision needs about 10 %: the cases of docs/viscous.md sit
+  // at least that far from the threshold of 250 per row, except the 16^2 cavity (276), where
+  // both solvers take the same time.
+  IdealGas gas;
+  auto compare = [&](SemiDiscreteOperator<2>& op, const char* what) {
+    const double fast = op.estimated_direct_lu_nnz();  // before the pattern exists
+    SparseLu full;
+    full.analyse(op.jacobian_pattern());
+    const double exact = full.estimated_lu_nnz();
+    INFO(what << ": scalar-graph estimate " << fast << ", full analysis " << exact);
+    CHECK(std::abs(fast / exact - 1) < 0.1);
+  };
+  for (Index n : {8, 16, 24}) {
+    auto p = testing::unit_cloud<2>(n, 0.0, true, 1.3);
+    set_state(p, gas, false);
+    SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, SchemeSettings{},
+                               physics(1.0));
+    compare(op, "periodic square");
+  }
+  for (Index n : {10, 40}) {
+    LatticeSpec<2> spec;
+    spec.box.hi = {6.0 / n, 1.0};
+    spec.box.periodic = {true, false};
+    spec.n = {6, n};
+    spec.h_over_dx = 1.3;
+    auto p = make_lattice(spec);
+    set_state(p, gas, true);
+    std::array<BoundaryCondition<2>, 4> sides{};
+    for (auto& b : sides) b.type = BoundaryType::no_slip_wall;
+    const auto b = make_box_boundary(spec.box, 1.0 / n, p.h[0], sides);
+    SemiDiscreteOperator<2> op(p, spec.box, b, SchemeSettings{}, physics(1.0));
+    compare(op, "walled strip");
+  }
+}

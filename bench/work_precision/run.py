@@ -89,13 +89,15 @@ def plan(quick):
             continue
         add(integ("imex-gmres"), (16, 24, 32))
         add(integ("explicit"), res_all)  # default cfl 0.5
+        # the same looser tolerance for both families: explicit at cfl 1 is limited by the
+        # stability bound, but rtol 1e-4 still saves steps where the error estimate binds
         add(integ("imex-diffusion", rtol=1e-4, cfl=1.0), res_fine)
+        add(integ("explicit", rtol=1e-4, cfl=1.0), res_fine)
         for o in (4, 5):
             add(integ("imex-diffusion", order=o, cfl=1.0), (32, 64))
         for o in (2, 4, 5):
             add(integ("explicit", order=o, cfl=1.0), (32,))
-        for tol in (1e-4, 1e-8):
-            add(integ("explicit", rtol=tol, cfl=1.0), (32,))
+        add(integ("explicit", rtol=1e-8, cfl=1.0), (32,))
         add(integ("imex-diffusion", rtol=1e-8, cfl=1.0), (32,))
         for slabel, ss in SCHEMES:
             fam, label, s = integ("explicit", cfl=1.0)

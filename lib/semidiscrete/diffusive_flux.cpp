@@ -311,11 +311,10 @@ void SemiDiscreteOperator<Dim>::rhs_implicit(Real, const Real* y, Real* ydot) {
 }
 
 template <int Dim>
-void SemiDiscreteOperator<Dim>::build_jacobian_pattern() const {
-  if (pattern_ready_) return;
+void SemiDiscreteOperator<Dim>::build_ring() const {
+  if (ring_ready_) return;
   // Two-ring of the neighbour graph (rhs_i reads grad w_j, j in N(i), which reads N(j)), plus
-  // every pair of particles sharing a wall quadrature point. Mass rows have no diffusive flux:
-  // only their diagonal is stored (written as an explicit zero).
+  // every pair of particles sharing a wall quadrature point.
   const auto& nl = geom_.neighbors();
   std::vector<std::vector<Index>> ring(static_cast<std::size_t>(n_));
   std::vector<char> mark(static_cast<std::size_t>(n_), 0);
@@ -350,6 +349,38 @@ void SemiDiscreteOperator<Dim>::build_jacobian_pattern() const {
     ring_.insert(ring_.end(), r.begin(), r.end());
     ring_offsets_[i + 1] = static_cast<Index>(ring_.size());
   }
+  ring_ready_ = true;
+}
+
+template <int Dim>
+double SemiDiscreteOperator<Dim>::estimated_direct_lu_nnz() const {
+  if (!viscous_) throw Error("estimated_direct_lu_nnz: the operator has no implicit part");
+  if (pattern_ready_) return OdeSystem::estimated_direct_lu_nnz();
+  // The Jacobian is the two-ring graph with a dense (nvar-1) x nvar block per edge, plus the
+  // mass rows' diagonal. KLU's block triangular form splits the mass unknowns off (their rows
+  // hold only the diagonal), leaving their columns as off-diagonal entries, and AMD on a graph
+  // of dense b x b blocks fills b^2 times the scalar graph's factors. So the analysis runs on
+  // the scalar graph, nvar^2 times smaller. Against the full analysis, on the cases of
+  // docs/viscous.md: within 2 % (tests/test_preconditioner.cpp).
+  build_ring();
+  CsrMatrix G;
+  G.rows = G.cols = n_;
+  G.row_ptr.assign(ring_offsets_.begin(), ring_offsets_.end());
+  G.col = ring_;
+  G.val.assign(ring_.size(), 0.0);
+  SparseLu probe;
+  probe.analyse(G);
+  constexpr double b = nvar - 1;
+  return b * b * probe.estimated_lu_nnz() + b * static_cast<double>(ring_.size()) +
+         static_cast<double>(n_);
+}
+
+template <int Dim>
+void SemiDiscreteOperator<Dim>::build_jacobian_pattern() const {
+  if (pattern_ready_) return;
+  // Mass rows have no diffusive flux: only their diagonal is stored (written as an explicit
+  // zero).
+  build_ring();
   CsrMatrix& P = pattern_;
   P.rows = P.cols = n_ * nvar;
   P.row_ptr.assign(static_cast<std::size_t>(P.rows + 1), 0);
@@ -642,6 +673,8 @@ template void SemiDiscreteOperator<2>::add_diffusive_fluxes(Real*) const;
 template void SemiDiscreteOperator<2>::add_boundary_diffusive_fluxes(Real*) const;
 template void SemiDiscreteOperator<2>::rhs_implicit(Real, const Real*, Real*);
 template void SemiDiscreteOperator<2>::build_jacobian_pattern() const;
+template void SemiDiscreteOperator<2>::build_ring() const;
+template double SemiDiscreteOperator<2>::estimated_direct_lu_nnz() const;
 template const CsrMatrix& SemiDiscreteOperator<2>::jacobian_pattern() const;
 template void SemiDiscreteOperator<2>::jacobian_implicit(Real, const Real*, CsrMatrix&);
 template Real SemiDiscreteOperator<2>::viscous_stable_dt(const Real*) const;

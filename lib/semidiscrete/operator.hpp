@@ -87,6 +87,7 @@ class SemiDiscreteOperator : public OdeSystem {
   bool has_implicit() const override { return viscous_; }
   void rhs_implicit(Real t, const Real* y, Real* ydot) override;
   const CsrMatrix& jacobian_pattern() const override;
+  double estimated_direct_lu_nnz() const override;
   std::uint64_t pattern_version() const override { return 0; }
   void jacobian_implicit(Real t, const Real* y, CsrMatrix& J) override;
 
@@ -150,6 +151,7 @@ class SemiDiscreteOperator : public OdeSystem {
   void add_boundary_diffusive_fluxes(Real* ydot) const;
   // Built on first use (jacobian_pattern, jacobian_implicit): an explicit run never pays for it.
   void build_jacobian_pattern() const;
+  void build_ring() const;
   [[noreturn]] void fail_state(Real t, Index i, const std::string& what) const;
 
   Index n_ = 0;
@@ -174,6 +176,7 @@ class SemiDiscreteOperator : public OdeSystem {
   void build_preconditioner_pattern();
   mutable CsrMatrix pattern_;
   mutable bool pattern_ready_ = false;
+  mutable bool ring_ready_ = false;
   mutable std::vector<Index> ring_offsets_, ring_;  // two-ring (plus wall couplings) per particle
   Eigen::Matrix<Real, Dim, Eigen::Dynamic> self_coef_;  // -sum_{j != i} g_ij: weight of phi_i
   Eigen::Matrix<Real, Dim + 1, Eigen::Dynamic> wv_;     // (u, T) per particle

@@ -364,9 +364,7 @@ struct Integrator::Impl {
       set.linear_solver = "gmres";
       return;
     }
-    SparseLu probe;
-    probe.analyse(sys.jacobian_pattern());
-    auto_lu_per_row = probe.estimated_lu_nnz() / static_cast<double>(n);
+    auto_lu_per_row = sys.estimated_direct_lu_nnz() / static_cast<double>(n);
     set.linear_solver = auto_lu_per_row > kAutoMaxLuPerRow ? "gmres" : "direct";
   }
 

@@ -1,6 +1,7 @@
 #include "time/ode_system.hpp"
 
 #include "core/errors.hpp"
+#include "linalg/sparse_lu.hpp"
 
 namespace mlsale {
 
@@ -14,6 +15,12 @@ const CsrMatrix& OdeSystem::jacobian_pattern() const {
 
 void OdeSystem::jacobian_implicit(Real, const Real*, CsrMatrix&) {
   throw Error("OdeSystem::jacobian_implicit called on a system without an implicit part");
+}
+
+double OdeSystem::estimated_direct_lu_nnz() const {
+  SparseLu probe;
+  probe.analyse(jacobian_pattern());
+  return probe.estimated_lu_nnz();
 }
 
 void OdeSystem::preconditioner_setup(Real, const Real*, Real) {

@@ -41,6 +41,9 @@ class OdeSystem {
   virtual std::uint64_t pattern_version() const { return 0; }
   // Writes d f_I / d y at (t, y) into J, whose pattern equals jacobian_pattern().
   virtual void jacobian_implicit(Real t, const Real* y, CsrMatrix& J);
+  // AMD's estimate of nnz(L + U) for KLU factors of I - gamma d f_I/d y (linear_solver = auto).
+  // The default analyses jacobian_pattern(); a system may estimate it more cheaply.
+  virtual double estimated_direct_lu_nnz() const;
 
   // Optional preconditioner for Krylov solves of (I - gamma d f_I/d y) z = r that the system
   // builds and factors itself from something much cheaper than the Jacobian (the diffusion
