@@ -25,7 +25,6 @@
 
 #include "core/errors.hpp"
 #include "core/timer.hpp"
-#include "linalg/sparse_lu.hpp"
 
 namespace mlsale {
 namespace {
