@@ -322,3 +322,51 @@ TEST_CASE("per-point wall velocity: uniform profile is the condition, a profile 
   CHECK(r.worst_rel < 1e-6);
   CHECK(r.outside == 0);
 }
+
+TEST_CASE("viscous force on the steady Poiseuille parabola: exact inside, measured at the walls",
+          "[viscous]") {
+  // u = 4 y (1 - y) between no-slip walls at y = 0 and 1, mu = 1: the viscous force balances the
+  // body force 8 V_i exactly. Away from the walls (beyond the two-particle layer whose MLS
+  // supports reach the wall) degree-1 MLS with the compact flux reproduces that to round-off on
+  // a lattice. The first two layers do not: the row-averaged ratio is measured as 1.163 and
+  // 0.592 (resolution-independent, 40 and 80 across), which is the source of the Poiseuille
+  // start-up error of docs/viscous.md (a profile offset set up between rows 1 and 2).
+  for (Index n : {40, 80}) {
+    LatticeSpec<2> spec;
+    spec.box.hi = {6.0 / n, 1.0};
+    spec.box.periodic = {true, false};
+    spec.n = {6, n};
+    spec.h_over_dx = 1.3;
+    auto p = make_lattice(spec);
+    IdealGas gas;
+    const Real pres = 100.0 / gas.gamma;
+    for (Index i = 0; i < p.size(); ++i) {
+      const Real y = p.x(1, i);
+      p.U.col(i) =
+          Model::to_conserved(Model::primitive(1.0, Vec<2>(4 * y * (1 - y), 0.0), pres), gas);
+    }
+    std::array<BoundaryCondition<2>, 4> sides{};
+    for (auto& b : sides) b.type = BoundaryType::no_slip_wall;
+    const auto b = make_box_boundary(spec.box, 1.0 / n, p.h[0], sides);
+    FlowPhysics<2> ph;
+    ph.mu = 1.0;
+    SemiDiscreteOperator<2> op(p, spec.box, b, SchemeSettings{}, ph);
+    auto y = op.initial_state();
+    std::vector<Real> f(y.size());
+    op.rhs_implicit(0, y.data(), f.data());
+    std::vector<Real> ratio(static_cast<std::size_t>(n), 0.0);
+    for (Index i = 0; i < p.size(); ++i) {
+      const auto row = static_cast<std::size_t>(std::floor(p.x(1, i) * n));
+      ratio[row] += -f[i * 4 + 1] / (8.0 * p.volume[i]) / 6.0;
+    }
+    Real interior = 0;
+    for (Index r = 3; r < n - 3; ++r)
+      interior = std::max(interior, std::abs(ratio[static_cast<std::size_t>(r)] - 1));
+    INFO(n << " across: rows 1, 2, 3: " << ratio[0] << ", " << ratio[1] << ", " << ratio[2]
+           << "; largest interior deviation " << interior);
+    CHECK(interior < 1e-4);
+    CHECK(std::abs(ratio[0] - ratio[static_cast<std::size_t>(n - 1)]) < 1e-9);  // symmetric
+    CHECK(std::abs(ratio[0] - 1.163) < 0.01);
+    CHECK(std::abs(ratio[1] - 0.592) < 0.01);
+  }
+}
