@@ -205,11 +205,22 @@ int main(int argc, char** argv) {
       char line[200];
       ctx.report() << "\ncavity at Re " << re << ", " << (regularized ? "regularized" : "uniform")
                    << " lid, " << ps.size() << " particles\n";
-      std::snprintf(line, sizeof line,
-                    "primary vortex: psi_min %.6f at (%.4f, %.4f)  [Ghia Re 100: -0.103423 at "
-                    "(0.6172, 0.7344)]\n",
-                    vc.value, vc.x, vc.y);
+      std::snprintf(line, sizeof line, "primary vortex: psi_min %.6f at (%.4f, %.4f)", vc.value,
+                    vc.x, vc.y);
       ctx.report() << line;
+      // Ghia et al.'s primary vortex (their Table V) at the Reynolds numbers they tabulate.
+      struct GhiaVortex {
+        Real re, psi, x, y;
+      };
+      for (const GhiaVortex& g :
+           {GhiaVortex{100, -0.103423, 0.6172, 0.7344}, GhiaVortex{400, -0.113909, 0.5547, 0.6055},
+            GhiaVortex{1000, -0.117929, 0.5313, 0.5625}})
+        if (std::abs(re - g.re) < 1e-9 * g.re) {
+          std::snprintf(line, sizeof line, "  [Ghia Re %g: %.6f at (%.4f, %.4f)]", g.re, g.psi, g.x,
+                        g.y);
+          ctx.report() << line;
+        }
+      ctx.report() << "\n";
       JsonValue centre = JsonValue::array();
       centre.push(vc.x);
       centre.push(vc.y);

@@ -104,7 +104,8 @@ def main():
             continue
         summary = json.loads(text)
         opts = [o for o in m.group(3).split("-") if o]
-        lid = next((o for o in opts if not o.startswith("m")), "uniform")
+        # options: the lid, m<Mach> (its own group), t<end>/s<tolerance> (run controls only)
+        lid = next((o for o in opts if o in ("uniform", "regularized")), "uniform")
         mach = next((o[1:] for o in opts if o.startswith("m")), None)
         if mach:  # a lid-Mach variant: its own group, so it gets its own plot
             lid += "-mach" + mach

@@ -2,8 +2,10 @@
 # Cavity validation against Ghia, Ghia & Shin (1982): every number in docs/cases/cavity.md.
 #   bench/validation/cavity.sh [RUN...]      runs: re<Re>-<resolution>[-regularized][-m<lid Mach>]
 #                                                 [-t<end time, if not steady before>]
-#                                            (default: re100-32 re100-32-m0.05 re100-64 re400-64
-#                                            re1000-64-t100 re100-32-regularized re100-128)
+#                                                 [-s<steady-state tolerance, default 1e-4>]
+#                                            (default: re100-32 re100-32-m0.05 re100-64
+#                                            re400-64-s0.0002 re1000-64-s0.0002 re100-32-regularized
+#                                            re100-128)
 # A 128^2 run starts from the 64^2 run's steady state when that output exists (grid sequencing,
 # key initial_from): the steady state is the same, the transient is skipped.
 # Needs ./mlsale build first. Each run writes out/validation/cavity-<run>/cavity.h5 and its
@@ -15,7 +17,9 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 export OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}" OMP_WAIT_POLICY=PASSIVE
 runs=("$@")
-[[ ${#runs[@]} -gt 0 ]] || runs=(re100-32 re100-32-m0.05 re100-64 re400-64 re1000-64-t100 re100-32-regularized re100-128)
+[[ ${#runs[@]} -gt 0 ]] || runs=(re100-32 re100-32-m0.05 re100-64 re400-64-s0.0002 re1000-64-s0.0002
+                                    re100-32-regularized
+                                    re100-128)
 mkdir -p bench/validation/results out/validation
 for run in "${runs[@]}"; do
   IFS=- read -r re n opts <<<"$run"
@@ -26,6 +30,7 @@ for run in "${runs[@]}"; do
       regularized | uniform) args+=(--set "lid=$o") ;;
       m*) args+=(--set "mach=${o#m}") ;;
       t*) args+=(--set "t_end=${o#t}") ;;
+      s*) args+=(--set "steady.tolerance=${o#s}") ;;
       *) echo "unknown run option '$o' in '$run'" >&2; exit 2 ;;
     esac
   done
