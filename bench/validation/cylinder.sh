@@ -3,7 +3,7 @@
 #   bench/validation/cylinder.sh [RUN...]   runs: re<Re>-<resolution>[-ff<far-field radius in D>]
 #                                                 [-m<free-stream Mach>]
 #                                           (default: re20-20 re40-20 re20-20-ff40 re100-20
-#                                            re20-30-ff40 re40-30-ff40)
+#                                            re20-30-ff40 re40-30-ff40 re100-30-ff40)
 # Needs ./mlsale build first. Steady runs (Re <= 40) stop at the steady-state criterion; Re 100
 # runs to t = 150 with a small initial perturbation to start the shedding. Each run writes
 # out/validation/cylinder-<run>/cylinder.h5 and its summary line to
@@ -13,7 +13,8 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 export OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}" OMP_WAIT_POLICY=PASSIVE
 runs=("$@")
-[[ ${#runs[@]} -gt 0 ]] || runs=(re20-20 re40-20 re20-20-ff40 re100-20 re20-30-ff40 re40-30-ff40)
+[[ ${#runs[@]} -gt 0 ]] || runs=(re20-20 re40-20 re20-20-ff40 re100-20 re20-30-ff40 re40-30-ff40
+                                  re100-30-ff40)
 mkdir -p bench/validation/results out/validation docs/img
 for run in "${runs[@]}"; do
   IFS=- read -r re n opts <<<"$run"
