@@ -256,3 +256,57 @@ TEST_CASE("far-field, inflow and outflow boundaries preserve a matching uniform 
     }
   }
 }
+
+TEST_CASE("low_mach = thornber_pairs: the pair fluxes of thornber, the wall fluxes of none",
+          "[operator][low_mach]") {
+  // A 12 x 12 cloud in a box of slip and no-slip walls with a smooth low-Mach state: the three
+  // settings give three right-hand sides; thornber_pairs must equal thornber away from the
+  // walls' quadrature supports and differ from it next to the walls (the wall flux of none).
+  const Index n = 12;
+  LatticeSpec<2> spec;
+  spec.n = {n, n};
+  spec.h_over_dx = 1.3;
+  auto p = make_lattice(spec);
+  IdealGas gas;
+  for (Index i = 0; i < p.size(); ++i) {
+    const Real x = p.x(0, i), y = p.x(1, i);
+    p.U.col(i) = Model::to_conserved(
+        Model::primitive(1.0, Vec<2>(std::sin(M_PI * x) * 0.3, 0.2 * std::cos(M_PI * y)),
+                         100.0 / gas.gamma),
+        gas);
+  }
+  std::array<BoundaryCondition<2>, 4> sides{};
+  sides[0].type = sides[1].type = BoundaryType::no_slip_wall;
+  sides[2].type = sides[3].type = BoundaryType::slip_wall;
+  const auto b = make_box_boundary(spec.box, 1.0 / n, p.h[0], sides);
+  auto rhs = [&](LowMachFix fix) {
+    SchemeSettings s;
+    s.low_mach = fix;
+    SemiDiscreteOperator<2> op(p, spec.box, b, s, FlowPhysics<2>{});
+    const auto y = op.initial_state();
+    std::vector<Real> f(y.size());
+    op.rhs_explicit(0, y.data(), f.data());
+    std::vector<char> near(static_cast<std::size_t>(p.size()), 0);
+    const auto& g = op.geometry();
+    for (Index q = 0; q < b.size(); ++q)
+      for (Index a = g.bq_begin(q); a < g.bq_end(q); ++a) near[g.bq_particle(a)] = 1;
+    return std::make_pair(f, near);
+  };
+  const auto [fp, near] = rhs(LowMachFix::thornber_pairs);
+  const auto ft = rhs(LowMachFix::thornber).first, fn = rhs(LowMachFix::none).first;
+  Real away = 0, at_walls = 0, pairs_differ = 0;
+  for (Index i = 0; i < p.size(); ++i)
+    for (int v = 0; v < 4; ++v) {
+      const std::size_t k = static_cast<std::size_t>(i * 4 + v);
+      if (near[i])
+        at_walls = std::max(at_walls, std::abs(fp[k] - ft[k]));
+      else
+        away = std::max(away, std::abs(fp[k] - ft[k]));
+      pairs_differ = std::max(pairs_differ, std::abs(fp[k] - fn[k]));
+    }
+  INFO("max |thornber_pairs - thornber| away from walls " << away << ", at walls " << at_walls
+                                                          << "; vs none " << pairs_differ);
+  CHECK(away == 0);
+  CHECK(at_walls > 1e-3);
+  CHECK(pairs_differ > 1e-3);
+}

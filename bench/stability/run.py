@@ -271,8 +271,9 @@ def long_runs(quick, md):
                  "command": cmd, "outcome": "ok" if rc == 0 else "rc %s" % rc})
     if rc not in (0, 4, 5):
         BUGS.append({"command": cmd, "message": err[-400:]})
-    md.append("\nCavity for 100 L/U after steady state: not run (the cavity driver is being "
-              "written elsewhere).\n")
+    md.append("\nCavity for 100 L/U after steady state: not run here; it restarts from the "
+              "steady state of `bench/validation/cavity.sh re100-32` (the command is in "
+              "docs/stability.md).\n")
 
 
 def mach(quick, md):

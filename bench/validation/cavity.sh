@@ -4,7 +4,7 @@
 #                                                 [-t<end time, if not steady before>]
 #                                                 [-s<steady-state tolerance, default 1e-4>]
 #                                            (default: re100-32 re100-32-m0.05 re100-64
-#                                            re400-64-s0.0002 re1000-64-s0.0002 re100-32-regularized
+#                                            re400-64-s0.0002 re1000-64-t66 re100-32-regularized
 #                                            re100-128)
 # A 128^2 run starts from the 64^2 run's steady state when that output exists (grid sequencing,
 # key initial_from): the steady state is the same, the transient is skipped.
@@ -17,7 +17,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 export OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}" OMP_WAIT_POLICY=PASSIVE
 runs=("$@")
-[[ ${#runs[@]} -gt 0 ]] || runs=(re100-32 re100-32-m0.05 re100-64 re400-64-s0.0002 re1000-64-s0.0002
+[[ ${#runs[@]} -gt 0 ]] || runs=(re100-32 re100-32-m0.05 re100-64 re400-64-s0.0002 re1000-64-t66
                                     re100-32-regularized
                                     re100-128)
 mkdir -p bench/validation/results out/validation

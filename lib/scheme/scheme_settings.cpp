@@ -45,8 +45,9 @@ const Names<Limiter> limiter_names{{{Limiter::none, "none"},
                                     {Limiter::venkatakrishnan, "venkatakrishnan"}}};
 const Names<ViscousFlux> viscous_names{
     {{ViscousFlux::average, "average"}, {ViscousFlux::compact, "compact"}}};
-const Names<LowMachFix> low_mach_names{
-    {{LowMachFix::none, "none"}, {LowMachFix::thornber, "thornber"}}};
+const Names<LowMachFix> low_mach_names{{{LowMachFix::none, "none"},
+                                        {LowMachFix::thornber, "thornber"},
+                                        {LowMachFix::thornber_pairs, "thornber_pairs"}}};
 const std::vector<std::string> gradient_names = {"mls", "shepard", "kernel", "renormalized_kernel"};
 const std::vector<std::string> kernel_names = {"wendland_c2", "wendland_c4", "quintic_spline",
                                                "gaussian"};

@@ -26,8 +26,10 @@ enum class Transport { eulerian, lagrangian, ale };
 // compact form with a two-point jump correction along x_j - x_i.
 enum class ViscousFlux { average, compact };
 // Low-Mach correction of the advective flux: none, or Thornber et al. (2008) scaling of the
-// reconstructed velocity jump by the local Mach number.
-enum class LowMachFix { none, thornber };
+// reconstructed velocity jump by the local Mach number, in the pair fluxes and the wall fluxes
+// (thornber) or in the pair fluxes only (thornber_pairs: the walls keep the full acoustic
+// dissipation, which also enforces impermeability; docs/riemann.md).
+enum class LowMachFix { none, thornber, thornber_pairs };
 
 struct SchemeSettings {
   std::string preset = "mls-sph-ale";

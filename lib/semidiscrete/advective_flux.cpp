@@ -31,7 +31,7 @@ void SemiDiscreteOperator<Dim>::add_advective_fluxes(Real* ydot) const {
   const bool recon = scheme_.reconstruction != Reconstruction::first_order;
   const bool quad = scheme_.reconstruction == Reconstruction::quadratic;
   const bool minus_fi = scheme_.flux == FluxForm::g_minus_fi;
-  const bool low_mach = scheme_.low_mach == LowMachFix::thornber;
+  const bool low_mach = scheme_.low_mach != LowMachFix::none;
   using Prim = Eigen::Matrix<Real, nvar, 1>;
 
   // Extrapolates q from particle a by the offset s (midpoint minus x_a), Eq. of the
