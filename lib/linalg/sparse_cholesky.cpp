@@ -16,9 +16,10 @@ struct SparseCholesky::Impl {
   cholmod_common common{};
   cholmod_factor* L = nullptr;
   // Simplicial copy of the supernodal factor, used by solve(): the supernodal solve goes through
-  // dense BLAS triangular kernels per supernode, which are slower here than the plain sparse
-  // sweeps of a simplicial factor (measured 1.5-2x for the 2D diffusion matrix at 4096-40000
-  // rows); factoring stays supernodal because that part is faster above a few thousand rows.
+  // dense triangular kernels per supernode, which with the reference BLAS are slower than the
+  // plain sparse sweeps of a simplicial factor (2x at 10^4 rows, 2.4x at 10^5, bench_implicit).
+  // Factoring stays supernodal, which is the faster way to factor above a few thousand rows.
+  // The copy doubles the factor's memory.
   cholmod_factor* L_solve = nullptr;
   cholmod_sparse A{};
   Index n = 0, nnz = 0;
