@@ -109,6 +109,9 @@ def main():
         mach = next((o[1:] for o in opts if o.startswith("m")), None)
         if mach:  # a lid-Mach variant: its own group, so it gets its own plot
             lid += "-mach" + mach
+        low_mach = next((o[1:] for o in opts if o.startswith("l")), None)
+        if low_mach:  # a scheme.low_mach variant: its own group too
+            lid += "-" + low_mach
         runs[(int(m.group(1)), lid)].append((int(m.group(2)), run, summary, h5))
     fig_r, ax_r = plt.subplots(figsize=(5.5, 3.6))
     for (re_, lid), lst in sorted(runs.items()):

@@ -3,6 +3,7 @@
 #   bench/validation/cavity.sh [RUN...]      runs: re<Re>-<resolution>[-regularized][-m<lid Mach>]
 #                                                 [-t<end time, if not steady before>]
 #                                                 [-s<steady-state tolerance, default 1e-4>]
+#                                                 [-l<scheme.low_mach>]
 #                                            (default: re100-32 re100-32-m0.05 re100-64
 #                                            re400-64-s0.0002 re1000-64-t66 re100-32-regularized
 #                                            re100-128)
@@ -18,7 +19,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 export OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}" OMP_WAIT_POLICY=PASSIVE
 runs=("$@")
 [[ ${#runs[@]} -gt 0 ]] || runs=(re100-32 re100-32-m0.05 re100-64 re400-64-s0.0002 re1000-64-t66
-                                    re100-32-regularized
+                                    re1000-64-s0.0002-lthornber_pairs re100-32-regularized
                                     re100-128)
 mkdir -p bench/validation/results out/validation
 for run in "${runs[@]}"; do
@@ -31,6 +32,7 @@ for run in "${runs[@]}"; do
       m*) args+=(--set "mach=${o#m}") ;;
       t*) args+=(--set "t_end=${o#t}") ;;
       s*) args+=(--set "steady.tolerance=${o#s}") ;;
+      l*) args+=(--set "scheme.low_mach=${o#l}") ;;
       *) echo "unknown run option '$o' in '$run'" >&2; exit 2 ;;
     esac
   done
