@@ -346,17 +346,9 @@ TEST_CASE("estimated KLU fill of the Jacobian from the scalar two-ring graph",
     compare(op, "periodic square");
   }
   for (Index n : {10, 40}) {
-    LatticeSpec<2> spec;
-    spec.box.hi = {6.0 / n, 1.0};
-    spec.box.periodic = {true, false};
-    spec.n = {6, n};
-    spec.h_over_dx = 1.3;
-    auto p = make_lattice(spec);
-    set_state(p, gas, true);
-    std::array<BoundaryCondition<2>, 4> sides{};
-    for (auto& b : sides) b.type = BoundaryType::no_slip_wall;
-    const auto b = make_box_boundary(spec.box, 1.0 / n, p.h[0], sides);
-    SemiDiscreteOperator<2> op(p, spec.box, b, SchemeSettings{}, physics(1.0));
+    auto c = testing::channel_strip(n);
+    set_state(c.particles, gas, true);
+    SemiDiscreteOperator<2> op(c.particles, c.spec.box, c.walls, SchemeSettings{}, physics(1.0));
     compare(op, "walled strip");
   }
 }

@@ -332,12 +332,8 @@ TEST_CASE("viscous force on the steady Poiseuille parabola: exact inside, measur
   // 0.592 (resolution-independent, 40 and 80 across), which is the source of the Poiseuille
   // start-up error of docs/viscous.md (a profile offset set up between rows 1 and 2).
   for (Index n : {40, 80}) {
-    LatticeSpec<2> spec;
-    spec.box.hi = {6.0 / n, 1.0};
-    spec.box.periodic = {true, false};
-    spec.n = {6, n};
-    spec.h_over_dx = 1.3;
-    auto p = make_lattice(spec);
+    auto c = testing::channel_strip(n);
+    auto& p = c.particles;
     IdealGas gas;
     const Real pres = 100.0 / gas.gamma;
     for (Index i = 0; i < p.size(); ++i) {
@@ -345,12 +341,9 @@ TEST_CASE("viscous force on the steady Poiseuille parabola: exact inside, measur
       p.U.col(i) =
           Model::to_conserved(Model::primitive(1.0, Vec<2>(4 * y * (1 - y), 0.0), pres), gas);
     }
-    std::array<BoundaryCondition<2>, 4> sides{};
-    for (auto& b : sides) b.type = BoundaryType::no_slip_wall;
-    const auto b = make_box_boundary(spec.box, 1.0 / n, p.h[0], sides);
     FlowPhysics<2> ph;
     ph.mu = 1.0;
-    SemiDiscreteOperator<2> op(p, spec.box, b, SchemeSettings{}, ph);
+    SemiDiscreteOperator<2> op(p, c.spec.box, c.walls, SchemeSettings{}, ph);
     auto y = op.initial_state();
     std::vector<Real> f(y.size());
     op.rhs_implicit(0, y.data(), f.data());
