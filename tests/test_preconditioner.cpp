@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "core/errors.hpp"
 #include "linalg/sparse_cholesky.hpp"
@@ -142,7 +143,9 @@ TEST_CASE("diffusion preconditioner: a consistent Laplacian, and its solve is D 
   op.preconditioner_setup(0, y.data(), gamma);
   const CsrMatrix& S = op.preconditioner_matrix();
   REQUIRE(S.rows == p.size());
-  CHECK(S.nnz() < 30 * S.rows);              // one ring, scalar: far below the 207 per row of J
+  // Pruned to the pairs within 1.8 spacings: on a lattice the 8 nearest neighbours of the ~20
+  // in the MLS support (preconditioner.cpp), far below the 207 per row of J.
+  CHECK(S.nnz() == 9 * S.rows);
   CHECK(op.counters().pattern_builds == 0);  // the Jacobian pattern was never built
 
   // (D - S)/gamma = K acting on u = m / (V rho) is V mu laplacian(u); for the shear wave
@@ -158,7 +161,7 @@ TEST_CASE("diffusion preconditioner: a consistent Laplacian, and its solve is D 
   const Eigen::VectorXd Ku = (Eigen::MatrixXd(mass.asDiagonal()) - Sd) * u / gamma;
   const Real consistency = (Ku - exact).norm() / exact.norm();
   INFO("relative L2 error of K u against V mu laplacian(u): " << consistency);
-  CHECK(consistency < 0.02);  // measured 4.5e-3 at 24^2 (second order)
+  CHECK(consistency < 0.02);  // measured 5.7e-3 at 24^2 (6.3e-3 with the unpruned support)
   // and it is the stiff part of the real operator: rhs_implicit's momentum agrees as closely.
   std::vector<Real> fi(y.size());
   op.rhs_implicit(0, y.data(), fi.data());
@@ -190,8 +193,8 @@ TEST_CASE("diffusion preconditioner stays close to I - gamma J with no-slip wall
           "[viscous][preconditioner]") {
   // For momentum vectors v, ||P^{-1}(I - gamma J) v - v|| / ||v|| measures how far the
   // preconditioned operator is from the identity at a step where gamma mu / dx^2 = 10 (the
-  // regime IMEX exists for). Measured: 0.69 (35.6 unpreconditioned); 4.3 with the wall penalty
-  // left out of P, so the bound below fails without it.
+  // regime IMEX exists for). Measured: 0.69, pruned or not (35.6 unpreconditioned); 4.3 with the
+  // wall penalty left out of P, so the bound below fails without it.
   const Index n = 16;
   auto p = testing::unit_cloud<2>(n, 0.0, false, 1.3);
   IdealGas gas;
@@ -233,6 +236,54 @@ TEST_CASE("diffusion preconditioner stays close to I - gamma J with no-slip wall
   }
   INFO("||P^-1 A v - v|| / ||v||: " << worst << "; unpreconditioned ||A v - v|| / ||v||: "
                                     << worst_unpreconditioned);
+  CHECK(worst_unpreconditioned > 5);
+  CHECK(worst < 1.0);
+}
+
+TEST_CASE("pruned diffusion preconditioner on a jittered cloud: SPD, sparse, close to I - gamma J",
+          "[viscous][preconditioner]") {
+  // Jitter 0.3 moves pairs across the pruning radius, so rows keep different numbers of pairs
+  // and different scalings; S must stay symmetric positive definite (Cholesky) and P^-1 A near
+  // the identity. Measured: 9.7 nnz per row, ||P^-1 A v - v|| / ||v|| = 0.57 (38.8 without P).
+  const Index n = 16;
+  auto p = testing::unit_cloud<2>(n, 0.3, true, 1.3);
+  IdealGas gas;
+  set_state(p, gas, false);
+  const Real mu = 0.01;
+  SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, SchemeSettings{},
+                             physics(mu));
+  auto y = op.initial_state();
+  const Real dx = 1.0 / n;
+  const Real gamma = 10 * dx * dx / mu * y[0] / p.volume[0];
+  op.preconditioner_setup(0, y.data(), gamma);
+  CHECK(std::string(op.preconditioner_factorisation()) == "Cholesky (CHOLMOD)");
+  const CsrMatrix& S = op.preconditioner_matrix();
+  const Eigen::MatrixXd Sd = to_dense(S);
+  CHECK((Sd - Sd.transpose()).norm() <= 1e-13 * Sd.norm());
+  INFO("nnz per row " << double(S.nnz()) / S.rows);
+  CHECK(S.nnz() < 14 * S.rows);
+  CsrMatrix J = op.jacobian_pattern();
+  op.jacobian_implicit(0, y.data(), J);
+  const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(J.rows, J.cols) - gamma * to_dense(J);
+  std::mt19937_64 gen(3);
+  std::uniform_real_distribution<Real> U(-1, 1);
+  Real worst = 0, worst_unpreconditioned = 0;
+  for (int trial = 0; trial < 5; ++trial) {
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(J.rows);
+    const Real kx = 1 + trial, ky = 2 + trial % 2, ph = 3 * U(gen);
+    for (Index i = 0; i < p.size(); ++i) {
+      const Real x = p.x(0, i), yy = p.x(1, i);
+      v[i * 4 + 1] = std::sin(2 * M_PI * kx * x + ph) * std::cos(2 * M_PI * ky * yy);
+      v[i * 4 + 2] = std::cos(2 * M_PI * ky * x) * std::sin(2 * M_PI * kx * yy + ph);
+    }
+    v *= y[0];
+    const Eigen::VectorXd Av = A * v;
+    Eigen::VectorXd w(J.rows);
+    op.preconditioner_solve(Av.data(), w.data());
+    worst = std::max(worst, (w - v).norm() / v.norm());
+    worst_unpreconditioned = std::max(worst_unpreconditioned, (Av - v).norm() / v.norm());
+  }
+  INFO("||P^-1 A v - v|| / ||v||: " << worst << "; unpreconditioned " << worst_unpreconditioned);
   CHECK(worst_unpreconditioned > 5);
   CHECK(worst < 1.0);
 }

@@ -16,6 +16,17 @@
 // spectrum stays within a factor of about 2 of 1, which GMRES absorbs in a few iterations; the
 // off-diagonal blocks (energy on momentum through u . tau and T(u)) are left to GMRES too.
 // Mass rows have no diffusive flux: the identity.
+//
+// S keeps only the pairs closer than kPruneRadius local spacings (dx = h / h_over_dx): on a
+// lattice the 8 nearest of the ~20 neighbours in the MLS support. Each row's dropped pairs are
+// made up for by scaling its kept K_ij so that sum_j K_ij r_ij^2 (the diffusion strength, the
+// trace of the second moment) is that of the full row; K_ij is scaled by sqrt(s_i s_j), which
+// keeps S symmetric. On lattices the kept set is symmetric, so K stays a consistent Laplacian.
+// Measured on Taylor-Green, Re 1, 64^2, IMEX rtol 1e-4 (GMRES iterations, setup and solve CPU s):
+//   full support (21 nnz/row, Cholesky factor 694k): 85, 0.32, 0.17
+//   radius 1.8 dx (9 nnz/row, factor 158k):           85, 0.11, 0.055
+// and with jitter 0.3: full 206, 0.47, 0.30; radius 1.8: 204, 0.22, 0.13; radius 1.5: 237;
+// radius 1.1 (nearest only): 615. The GMRES iterations are what the long pairs were worth.
 #include <algorithm>
 #include <cmath>
 
@@ -25,14 +36,28 @@
 
 namespace mlsale {
 
+namespace {
+constexpr Real kPruneRadius = 1.8;  // in local particle spacings
+}  // namespace
+
+template <int Dim>
+bool SemiDiscreteOperator<Dim>::preconditioner_keeps(Index i, Index j, Real r) const {
+  return r <= kPruneRadius * 0.5 * (p_.h[i] + p_.h[j]) / scheme_.effective_h_over_dx();
+}
+
 template <int Dim>
 void SemiDiscreteOperator<Dim>::build_preconditioner_pattern() {
   const auto& nl = geom_.neighbors();
   const Boundary<Dim>& b = geom_.boundary();
   std::vector<std::vector<Index>> cols(static_cast<std::size_t>(n_));
+  const Box<Dim>& box = geom_.box();
   for (Index i = 0; i < n_; ++i) {
     cols[i].push_back(i);
-    for (Index k = nl.begin(i); k < nl.end(i); ++k) cols[i].push_back(nl.neighbor(k));
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      const Index j = nl.neighbor(k);
+      if (preconditioner_keeps(i, j, box.displacement(p_.x.col(i), p_.x.col(j)).norm()))
+        cols[i].push_back(j);
+    }
   }
   for (Index q = 0; q < b.size(); ++q) {
     if (b.conditions[b.condition[q]].type != BoundaryType::no_slip_wall) continue;
@@ -80,6 +105,23 @@ void SemiDiscreteOperator<Dim>::preconditioner_setup(Real, const Real* y, Real g
   prec_mass_.resize(static_cast<std::size_t>(n_));
   std::vector<Real>& val = prec_.val;
   std::fill(val.begin(), val.end(), 0.0);
+  prec_scale_.resize(static_cast<std::size_t>(n_));
+  std::vector<Real>& scale = prec_scale_;
+#pragma omp parallel for schedule(dynamic, 64)
+  for (Index i = 0; i < n_; ++i) {
+    const Real Ti = c.sutherland ? temperature(i) : 0;
+    Real all = 0, kept = 0;  // sum_j K_ij r_ij^2 over all and over the kept pairs
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      const Index j = nl.neighbor(k);
+      if (j == i) continue;
+      const Vec<Dim> dx = box.displacement(p_.x.col(i), p_.x.col(j));
+      const Real mu = c.sutherland ? mu_at(0.5 * (Ti + temperature(j))) : c.mu;
+      const Real Kr2 = mu * dx.dot(geom_.area(k));
+      all += Kr2;
+      if (preconditioner_keeps(i, j, dx.norm())) kept += Kr2;
+    }
+    scale[i] = kept > 0 && all > 0 ? all / kept : 1.0;
+  }
 #pragma omp parallel for schedule(dynamic, 64)
   for (Index i = 0; i < n_; ++i) {
     const Real Ti = c.sutherland ? temperature(i) : 0;
@@ -91,8 +133,9 @@ void SemiDiscreteOperator<Dim>::preconditioner_setup(Real, const Real* y, Real g
       // Same pair direction as the compact flux (add_diffusive_fluxes).
       const Vec<Dim> dx = box.displacement(p_.x.col(i), p_.x.col(j));
       const Real r = dx.norm();
+      if (!preconditioner_keeps(i, j, r)) continue;
       const Real mu = c.sutherland ? mu_at(0.5 * (Ti + temperature(j))) : c.mu;
-      const Real K = mu * dx.dot(geom_.area(k)) / (r * r);
+      const Real K = std::sqrt(scale[i] * scale[j]) * mu * dx.dot(geom_.area(k)) / (r * r);
       const auto it = std::lower_bound(prec_.col.begin() + row0, prec_.col.begin() + row1, j);
       val[it - prec_.col.begin()] -= gamma * K;
       diag += gamma * K;
