@@ -93,6 +93,11 @@ def plan(quick):
         # stability bound, but rtol 1e-4 still saves steps where the error estimate binds
         add(integ("imex-diffusion", rtol=1e-4, cfl=1.0), res_fine)
         add(integ("explicit", rtol=1e-4, cfl=1.0), res_fine)
+        # and past the estimated stable step, for both: the viscous estimate of the explicit
+        # step is conservative (at 64^2, Re 1, explicit at cfl 1.5-3 still runs, error-limited,
+        # in 2/3 of the steps), and IMEX's acoustic cap may be too
+        add(integ("imex-diffusion", rtol=1e-4, cfl=2.0), res_fine)
+        add(integ("explicit", rtol=1e-4, cfl=2.0), res_fine)
         for o in (4, 5):
             add(integ("imex-diffusion", order=o, cfl=1.0), (32, 64))
         for o in (2, 4, 5):

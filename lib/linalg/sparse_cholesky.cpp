@@ -14,13 +14,14 @@ namespace mlsale {
 // itself, so the CSR arrays are handed to CHOLMOD as CSC with stype = 1 (upper triangle used).
 struct SparseCholesky::Impl {
   cholmod_common common{};
+  // Simplicial LL' factor. With the reference BLAS the supernodal factorisation pays only for
+  // dense fronts, and the pruned preconditioner (9 nonzeros a row on lattices) has none worth
+  // it: measured in bench_implicit, simplicial against supernodal, factor and solve seconds:
+  //   10^4 rows: 0.045 / 0.104-0.18 factor, 0.94e-3 / 1.39e-3 solve;
+  //   10^5 rows: 0.69 / 1.74 factor, 1.59e-2 / 2.78e-2 solve.
+  // (The supernodal solve was the slower part of the two before, so the code used to copy the
+  // supernodal factor to a simplicial one for solves; factoring simplicial removes the copy.)
   cholmod_factor* L = nullptr;
-  // Simplicial copy of the supernodal factor, used by solve(): the supernodal solve goes through
-  // dense triangular kernels per supernode, which with the reference BLAS are slower than the
-  // plain sparse sweeps of a simplicial factor (2x at 10^4 rows, 2.4x at 10^5, bench_implicit).
-  // Factoring stays supernodal, which is the faster way to factor above a few thousand rows.
-  // The copy doubles the factor's memory.
-  cholmod_factor* L_solve = nullptr;
   cholmod_sparse A{};
   Index n = 0, nnz = 0;
   std::vector<int> ptr, idx;
@@ -32,7 +33,8 @@ struct SparseCholesky::Impl {
     cholmod_start(&common);
     common.print = 0;
     common.error_handler = nullptr;  // failures are read from common.status
-    common.supernodal = CHOLMOD_SUPERNODAL;
+    common.supernodal = CHOLMOD_SIMPLICIAL;
+    common.final_ll = 1;  // keep LL' (the solve is the same either way)
   }
   ~Impl() {
     release();
@@ -40,7 +42,6 @@ struct SparseCholesky::Impl {
   }
   void release() {
     if (L) cholmod_free_factor(&L, &common);
-    if (L_solve) cholmod_free_factor(&L_solve, &common);
     n = nnz = 0;
     ok = false;
   }
@@ -97,15 +98,6 @@ void SparseCholesky::factor(const CsrMatrix& M) {
   const int r = cholmod_factorize(&d.A, d.L, &d.common);
   d.ok = r && d.common.status == CHOLMOD_OK;
   if (!d.ok) d.fail("factorisation");
-  if (d.L_solve) cholmod_free_factor(&d.L_solve, &d.common);
-  if (d.L->is_super) {
-    d.L_solve = cholmod_copy_factor(d.L, &d.common);
-    // to LL' simplicial, packed, monotonic: the same numbers, stored column by column
-    if (!d.L_solve || !cholmod_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, d.L_solve, &d.common)) {
-      d.ok = false;
-      d.fail("conversion to a simplicial factor");
-    }
-  }
   d.t_factor += timer.seconds();
 }
 
@@ -121,7 +113,7 @@ void SparseCholesky::solve(Real* b, int nrhs) const {
   B.x = b;
   B.xtype = CHOLMOD_REAL;
   B.dtype = CHOLMOD_DOUBLE;
-  cholmod_dense* X = cholmod_solve(CHOLMOD_A, d.L_solve ? d.L_solve : d.L, &B, &common);
+  cholmod_dense* X = cholmod_solve(CHOLMOD_A, d.L, &B, &common);
   if (!X) d.fail("solve");
   std::copy_n(static_cast<const double*>(X->x), B.nzmax, b);
   cholmod_free_dense(&X, &common);

@@ -1,6 +1,6 @@
 #pragma once
 // Sparse Cholesky factorisation A = L L^T of a symmetric positive definite CsrMatrix with
-// CHOLMOD (SuiteSparse): supernodal, fill-reducing ordering chosen by CHOLMOD (AMD, and METIS
+// CHOLMOD (SuiteSparse): simplicial, fill-reducing ordering chosen by CHOLMOD (AMD, and METIS
 // nested dissection when AMD fills badly). Only the upper triangle of A is read. Behind a pimpl
 // like SparseLu; measured against it in bench/bench_implicit.cpp (docs/performance.md).
 #include <memory>
@@ -16,7 +16,7 @@ class SparseCholesky {
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;
 
-  // Numeric factorisation; the symbolic analysis (ordering, supernodes) is redone only when
+  // Numeric factorisation; the symbolic analysis (ordering, elimination tree) is redone only when
   // the pattern's size or nnz changed, or after reset_pattern(). Throws NumericalError when A
   // is not positive definite (the factor is then unusable).
   void factor(const CsrMatrix& A);
