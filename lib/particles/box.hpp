@@ -23,7 +23,8 @@ struct Box {
     for (int k = 0; k < Dim; ++k) {
       if (!periodic[k]) continue;
       const Real L = hi[k] - lo[k];
-      d[k] -= L * std::round(d[k] / L);
+      // Pairs inside the box need no image (the common case): std::round is a library call.
+      if (std::abs(d[k]) > 0.5 * L) d[k] -= L * std::round(d[k] / L);
     }
     return d;
   }
