@@ -65,6 +65,13 @@ mlsale_cli_test(cli_auto_imex_long_stiff 0 "method: imex \\(auto\\)" ""
 mlsale_cli_test(cli_auto_explicit_short 0 "method: explicit \\(auto\\)" ""
   ${PROJECT_BINARY_DIR}/bin/couette --set resolution=8 --set re=0.0125
   --set t_diffusion=0.05)
+# With GMRES and the diffusion preconditioner (periodic clouds) a few dozen explicit steps
+# already pay: Taylor-Green, Re 1, 24^2, one e-fold (~81 explicit steps) runs IMEX, a tenth of it
+# (~8) explicit.
+mlsale_cli_test(cli_auto_imex_gmres 0 "method: imex \\(auto\\).*with gmres" ""
+  ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=24 --set re=1 --set t_end=0.0127)
+mlsale_cli_test(cli_auto_explicit_gmres_short 0 "method: explicit \\(auto\\).*with gmres" ""
+  ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=24 --set re=1 --set t_end=0.00127)
 
 # Cylinder machinery (coarse, short): forces, zero lift, wake measures, series in the output.
 add_test(NAME cli_cylinder COMMAND bash ${MLSALE_CLI}/cylinder.sh ${PROJECT_BINARY_DIR}

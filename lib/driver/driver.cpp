@@ -176,9 +176,9 @@ void declare_common_parameters(Params& p, long resolution, double t_end) {
                    "(direct while the KLU factors of the Jacobian are estimated small)",
                    {"auto", "direct", "gmres"});
   p.declare_string("integrator.preconditioner", "auto",
-                   "gmres: jacobian (KLU of I - gamma J, the exact Jacobian), diffusion (KLU of "
-                   "one scalar one-ring diffusion matrix; no Jacobian assembled) or auto "
-                   "(diffusion)",
+                   "gmres: jacobian (KLU of I - gamma J, the exact Jacobian), diffusion (Cholesky "
+                   "of one scalar diffusion matrix on the nearest pairs; no Jacobian assembled) "
+                   "or auto (diffusion)",
                    {"auto", "jacobian", "diffusion"});
   p.declare_real("integrator.delta_gamma_max", 0.0,
                  "IMEX: relative change of gamma = h a_ii that forces a refactorisation (0: 0.2)",

@@ -50,14 +50,18 @@ SnapshotData snapshot_of(const ParticleSet<Dim>& p, const IdealGas& gas) {
 // rule compares the actual explicit limits, not textbook 5-point values.
 // The implicit side also pays Newton and GMRES iterations (one f_I each) and the setups of its
 // linear solver, which a short run never amortises, and its step is still bounded by accuracy.
-// Measured with the diffusion-preconditioned GMRES or KLU that linear_solver = auto picks
-// (docs/viscous.md, 15 Dec 2026): Couette at Re = 0.0125, 8 across, is faster explicit at ~140
-// estimated explicit steps (0.14 s against 0.18 s) and faster with IMEX from ~350 (0.19 against
-// 0.24 s; 2.3x at 700); the shear wave at Re = 1 is 2.5x faster with IMEX at ~320 (24^2), 3.6x at
-// ~570 (32^2) and 6.4x at ~1280 (48^2). So IMEX needs both a viscous limit well below the
-// advective one and a run of a few hundred explicit steps.
-constexpr Real imex_pays_below = 0.5;          // dt_visc < 0.5 dt_adv
-constexpr Real imex_min_explicit_steps = 300;  // t_span / (cfl dt_visc) above this
+// How short depends on the linear solver linear_solver = auto would use. Measured
+// (docs/viscous.md, bench/auto_choice, 15 Dec 2026, second session; estimated explicit steps,
+// explicit against IMEX CPU s):
+//   KLU on the exact Jacobian (walled strips): Couette, Re 0.0125, 8 across: 71 steps 0.085 /
+//   0.111, 142 steps 0.108 / 0.126, 356 steps 0.170 / 0.136; 20 across, 44 steps 0.100 / 0.167.
+//   The assembled Jacobian and its factorisations need a few hundred explicit steps.
+//   GMRES + diffusion preconditioner (periodic clouds): Taylor-Green, Re 1: 16^2, 36 steps
+//   0.099 / 0.114, 72 steps 0.159 / 0.166; 24^2, 20 steps 0.112 / 0.114, 41 steps 0.174 / 0.140;
+//   32^2, 36 steps 0.243 / 0.172, 144 steps 0.803 / 0.303. A few dozen suffice.
+constexpr Real imex_pays_below = 0.5;                 // dt_visc < 0.5 dt_adv
+constexpr Real imex_min_explicit_steps_direct = 300;  // t_span / (cfl dt_visc) above this
+constexpr Real imex_min_explicit_steps_gmres = 30;
 
 IntegratorSettings integrator_settings(const Params& p, const std::string& method) {
   IntegratorSettings s;
@@ -246,11 +250,17 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     const std::string asked = method;
     const Real t_span = P.get_real("t_end") - (restart ? restart->time : 0.0);
     const Real explicit_steps = t_span / (P.get_real("integrator.cfl") * std::min(dt_adv, dt_visc));
+    Real min_steps = imex_min_explicit_steps_direct;
+    std::string linear_solver;
     if (method == "auto") {
-      method = op.has_implicit() && dt_visc < imex_pays_below * dt_adv &&
-                       explicit_steps > imex_min_explicit_steps
-                   ? "imex"
-                   : "explicit";
+      method = "explicit";
+      if (op.has_implicit() && dt_visc < imex_pays_below * dt_adv) {
+        const IntegratorSettings probe = integrator_settings(P, "imex");
+        linear_solver =
+            probe.linear_solver == "auto" ? auto_linear_solver(op, probe) : probe.linear_solver;
+        if (linear_solver == "gmres") min_steps = imex_min_explicit_steps_gmres;
+        if (explicit_steps > min_steps) method = "imex";
+      }
     }
     if (op.has_implicit()) {
       op.set_diffusion_treatment(method == "imex" ? DiffusionTreatment::implicit
@@ -258,8 +268,8 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
       out << "method: " << method << (asked == "auto" ? " (auto)" : "")
           << ": explicit limits dt_adv " << dt_adv << ", dt_visc " << dt_visc
           << ", explicit steps ~" << std::llround(explicit_steps) << " (imex when dt_visc < "
-          << imex_pays_below << " dt_adv and over " << imex_min_explicit_steps
-          << " explicit steps)";
+          << imex_pays_below << " dt_adv and over " << min_steps << " explicit steps"
+          << (linear_solver.empty() ? "" : " with " + linear_solver) << ")";
       // No Jacobian size here: building the two-ring pattern just to print it would cost what the
       // diffusion preconditioner avoids (the integrator line reports jacobian_nnz when one is
       // used).

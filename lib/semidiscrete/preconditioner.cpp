@@ -163,8 +163,8 @@ void SemiDiscreteOperator<Dim>::preconditioner_setup(Real, const Real* y, Real g
     }
   }
   // S is symmetric (K_ij = K_ji: antisymmetric areas and pair directions; symmetric wall
-  // terms) and positive definite for regular clouds: supernodal Cholesky is the cheaper
-  // factorisation (bench/bench_implicit.cpp). Strong disorder can make some e_ij . A_ij
+  // terms) and positive definite for regular clouds: Cholesky is the cheaper factorisation
+  // (bench/bench_implicit.cpp, docs/performance.md). Strong disorder can make some e_ij . A_ij
   // negative and S indefinite; then KLU's LU takes over for the rest of the run.
   if (!prec_use_lu_) {
     if (!prec_chol_) prec_chol_ = std::make_unique<SparseCholesky>();

@@ -196,6 +196,23 @@ constexpr Real kOwnPrecDeltaGammaMax = 1.0;
 
 }  // namespace
 
+// linear_solver = auto (docs/viscous.md): KLU on the exact Jacobian while its factors stay
+// small, GMRES with the system's diffusion preconditioner otherwise. The measure is AMD's
+// estimate of nnz(L + U) per unknown from a symbolic analysis of the Jacobian's pattern;
+// above kAutoDirectMaxUnknowns the pattern is not even built.
+constexpr Index kAutoDirectMaxUnknowns = 20000;
+constexpr double kAutoMaxLuPerRow = 250;
+
+std::string auto_linear_solver(const OdeSystem& sys, const IntegratorSettings& set,
+                               double* lu_per_row) {
+  if (lu_per_row) *lu_per_row = 0;
+  if (!sys.has_preconditioner() || set.preconditioner == "jacobian") return "direct";
+  if (sys.size() > kAutoDirectMaxUnknowns) return "gmres";
+  const double per_row = sys.estimated_direct_lu_nnz() / static_cast<double>(sys.size());
+  if (lu_per_row) *lu_per_row = per_row;
+  return per_row > kAutoMaxLuPerRow ? "gmres" : "direct";
+}
+
 // ---- Implementation -----------------------------------------------------------------------
 
 struct Integrator::Impl {
@@ -347,24 +364,9 @@ struct Integrator::Impl {
     write_pattern(A.get());
   }
 
-  // linear_solver = auto (docs/viscous.md): KLU on the exact Jacobian while its factors stay
-  // small, GMRES with the system's diffusion preconditioner otherwise. The measure is AMD's
-  // estimate of nnz(L + U) per unknown from a symbolic analysis of the Jacobian's pattern;
-  // above kAutoDirectMaxUnknowns the pattern is not even built.
-  static constexpr Index kAutoDirectMaxUnknowns = 20000;
-  static constexpr double kAutoMaxLuPerRow = 250;
-  double auto_lu_per_row = 0;  // the estimate the choice was made on (0: not analysed)
+  double auto_lu_per_row = 0;  // the estimate the linear_solver = auto choice was made on
   void choose_linear_solver() {
-    if (!sys.has_preconditioner() || set.preconditioner == "jacobian") {
-      set.linear_solver = "direct";
-      return;
-    }
-    if (n > kAutoDirectMaxUnknowns) {
-      set.linear_solver = "gmres";
-      return;
-    }
-    auto_lu_per_row = sys.estimated_direct_lu_nnz() / static_cast<double>(n);
-    set.linear_solver = auto_lu_per_row > kAutoMaxLuPerRow ? "gmres" : "direct";
+    set.linear_solver = auto_linear_solver(sys, set, &auto_lu_per_row);
   }
 
   // Default policy for the system's own preconditioner: setups every
@@ -1034,7 +1036,7 @@ std::string Integrator::describe() const {
       o << " linear_solver=direct(KLU AMD)";
     if (d.auto_lu_per_row > 0)
       o << " (auto: estimated nnz(L+U)/row " << fmt(d.auto_lu_per_row) << ", threshold "
-        << fmt(Impl::kAutoMaxLuPerRow) << ")";
+        << fmt(kAutoMaxLuPerRow) << ")";
     if (d.own_prec && s.lsetup_frequency == 0)
       o << " lsetup_frequency=auto(" << d.lsetup_frequency << " now, setups ~"
         << fmt(kOwnPrecSetupShare) << " of the run)";

@@ -79,6 +79,12 @@ struct IntegratorStats {
   double prec_solve_seconds = 0;  // gmres: time applying the preconditioner
 };
 
+// What integrator.linear_solver = "auto" resolves to for an IMEX run of sys: "direct" (KLU on
+// the exact Jacobian) while AMD estimates its factors small, "gmres" otherwise. When the
+// estimate was computed, *lu_per_row receives it (nnz(L + U) per unknown), else 0.
+std::string auto_linear_solver(const OdeSystem& sys, const IntegratorSettings& settings,
+                               double* lu_per_row = nullptr);
+
 class Integrator {
  public:
   // Throws ConfigError on inconsistent settings (imex on a system without implicit part,
