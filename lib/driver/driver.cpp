@@ -183,6 +183,10 @@ void declare_common_parameters(Params& p, long resolution, double t_end) {
   p.declare_real("integrator.delta_gamma_max", 0.0,
                  "IMEX: relative change of gamma = h a_ii that forces a refactorisation (0: 0.2)",
                  0.0, 100.0);
+  p.declare_real("integrator.newton_conv_coef", 0.0,
+                 "IMEX: Newton tolerance as a fraction of the local error tolerance (0: ARKODE's "
+                 "0.1)",
+                 0.0, 1.0);
   p.declare_int("integrator.lsetup_frequency", 0, "IMEX: steps between linear setups (0: 20)", 0,
                 100000);
   p.declare_int("integrator.max_steps_between_jac", 0,

@@ -77,6 +77,7 @@ IntegratorSettings integrator_settings(const Params& p, const std::string& metho
   s.preconditioner = p.get_string("integrator.preconditioner");
   s.cfl_safety = p.get_real("integrator.cfl");
   s.delta_gamma_max = p.get_real("integrator.delta_gamma_max");
+  s.newton_conv_coef = p.get_real("integrator.newton_conv_coef");
   s.lsetup_frequency = static_cast<int>(p.get_int("integrator.lsetup_frequency"));
   s.max_steps_between_jac = static_cast<int>(p.get_int("integrator.max_steps_between_jac"));
   return s;
