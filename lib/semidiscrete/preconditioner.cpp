@@ -22,7 +22,8 @@
 // made up for by scaling its kept K_ij so that sum_j K_ij r_ij^2 (the diffusion strength, the
 // trace of the second moment) is that of the full row; K_ij is scaled by sqrt(s_i s_j), which
 // keeps S symmetric. On lattices the kept set is symmetric, so K stays a consistent Laplacian.
-// Measured on Taylor-Green, Re 1, 64^2, IMEX rtol 1e-4 (GMRES iterations, setup and solve CPU s):
+// Measured on Taylor-Green, Re 1, 64^2, IMEX rtol 1e-4 (GMRES iterations, setup and solve CPU s,
+// with the supernodal factor of the time; the simplicial one then cut the setup to 0.056 s):
 //   full support (21 nnz/row, Cholesky factor 694k): 85, 0.32, 0.17
 //   radius 1.8 dx (9 nnz/row, factor 158k):           85, 0.11, 0.055
 // and with jitter 0.3: full 206, 0.47, 0.30; radius 1.8: 204, 0.22, 0.13; radius 1.5: 237;
@@ -105,6 +106,14 @@ void SemiDiscreteOperator<Dim>::preconditioner_setup(Real, const Real* y, Real g
   prec_mass_.resize(static_cast<std::size_t>(n_));
   std::vector<Real>& val = prec_.val;
   std::fill(val.begin(), val.end(), 0.0);
+  // The pattern decides which pairs are kept: it was pruned at the last neighbour build, and a
+  // moving cloud may bring a pair inside the radius before the next one.
+  auto slot = [&](Index i, Index j) -> Index {
+    const auto b = prec_.col.begin() + prec_.row_ptr[i],
+               e = prec_.col.begin() + prec_.row_ptr[i + 1];
+    const auto it = std::lower_bound(b, e, j);
+    return it != e && *it == j ? static_cast<Index>(it - prec_.col.begin()) : -1;
+  };
   prec_scale_.resize(static_cast<std::size_t>(n_));
   std::vector<Real>& scale = prec_scale_;
 #pragma omp parallel for schedule(dynamic, 64)
@@ -118,26 +127,25 @@ void SemiDiscreteOperator<Dim>::preconditioner_setup(Real, const Real* y, Real g
       const Real mu = c.sutherland ? mu_at(0.5 * (Ti + temperature(j))) : c.mu;
       const Real Kr2 = mu * dx.dot(geom_.area(k));
       all += Kr2;
-      if (preconditioner_keeps(i, j, dx.norm())) kept += Kr2;
+      if (slot(i, j) >= 0) kept += Kr2;
     }
     scale[i] = kept > 0 && all > 0 ? all / kept : 1.0;
   }
 #pragma omp parallel for schedule(dynamic, 64)
   for (Index i = 0; i < n_; ++i) {
     const Real Ti = c.sutherland ? temperature(i) : 0;
-    const Index row0 = prec_.row_ptr[i], row1 = prec_.row_ptr[i + 1];
     Real diag = 0;
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       const Index j = nl.neighbor(k);
       if (j == i) continue;
       // Same pair direction as the compact flux (add_diffusive_fluxes).
       const Vec<Dim> dx = box.displacement(p_.x.col(i), p_.x.col(j));
+      const Index at = slot(i, j);
+      if (at < 0) continue;
       const Real r = dx.norm();
-      if (!preconditioner_keeps(i, j, r)) continue;
       const Real mu = c.sutherland ? mu_at(0.5 * (Ti + temperature(j))) : c.mu;
       const Real K = std::sqrt(scale[i] * scale[j]) * mu * dx.dot(geom_.area(k)) / (r * r);
-      const auto it = std::lower_bound(prec_.col.begin() + row0, prec_.col.begin() + row1, j);
-      val[it - prec_.col.begin()] -= gamma * K;
+      val[at] -= gamma * K;
       diag += gamma * K;
     }
     prec_mass_[i] = y[i * nvar];
