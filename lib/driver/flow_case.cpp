@@ -51,7 +51,7 @@ SnapshotData snapshot_of(const ParticleSet<Dim>& p, const IdealGas& gas) {
 // The implicit side also pays Newton and GMRES iterations (one f_I each) and the setups of its
 // linear solver, which a short run never amortises, and its step is still bounded by accuracy.
 // How short depends on the linear solver linear_solver = auto would use. Measured
-// (docs/viscous.md, bench/auto_choice, 15 Dec 2026, second session; estimated explicit steps,
+// (docs/viscous.md, bench/auto_choice, 15 Dec 2026, third session; estimated explicit steps,
 // explicit against IMEX CPU s):
 //   KLU on the exact Jacobian (walled strips): Couette, Re 0.0125, 8 across: 71 steps 0.085 /
 //   0.111, 142 steps 0.108 / 0.126, 356 steps 0.170 / 0.136; 20 across, 44 steps 0.100 / 0.167.
