@@ -362,6 +362,9 @@ double SemiDiscreteOperator<Dim>::estimated_direct_lu_nnz() const {
   // of dense b x b blocks fills b^2 times the scalar graph's factors. So the analysis runs on
   // the scalar graph, nvar^2 times smaller. Against the full analysis, on the cases of
   // docs/viscous.md: within 2 % (tests/test_preconditioner.cpp).
+  // Asked twice per auto run (the method choice, then the linear solver choice): the ring is
+  // built once for the operator's (fixed) cloud, and so is its estimate.
+  if (lu_estimate_ >= 0) return lu_estimate_;
   build_ring();
   CsrMatrix G;
   G.rows = G.cols = n_;
@@ -371,8 +374,9 @@ double SemiDiscreteOperator<Dim>::estimated_direct_lu_nnz() const {
   SparseLu probe;
   probe.analyse(G);
   constexpr double b = nvar - 1;
-  return b * b * probe.estimated_lu_nnz() + b * static_cast<double>(ring_.size()) +
-         static_cast<double>(n_);
+  lu_estimate_ = b * b * probe.estimated_lu_nnz() + b * static_cast<double>(ring_.size()) +
+                 static_cast<double>(n_);
+  return lu_estimate_;
 }
 
 template <int Dim>

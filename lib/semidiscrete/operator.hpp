@@ -180,6 +180,7 @@ class SemiDiscreteOperator : public OdeSystem {
   mutable bool pattern_ready_ = false;
   mutable bool ring_ready_ = false;
   mutable std::vector<Index> ring_offsets_, ring_;  // two-ring (plus wall couplings) per particle
+  mutable double lu_estimate_ = -1;  // estimated_direct_lu_nnz of the current ring (-1: none)
   Eigen::Matrix<Real, Dim, Eigen::Dynamic> self_coef_;  // -sum_{j != i} g_ij: weight of phi_i
   Eigen::Matrix<Real, Dim + 1, Eigen::Dynamic> wv_;     // (u, T) per particle
   Eigen::Matrix<Real, (Dim + 1) * Dim, Eigen::Dynamic> wgrad_;  // d w_v / d x_a at (v Dim + a)
