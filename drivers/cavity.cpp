@@ -17,12 +17,14 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include "analysis/probe.hpp"
 #include "core/errors.hpp"
 #include "driver/flow_case.hpp"
 #include "io/snapshot.hpp"
+#include "scheme/scheme_settings.hpp"
 
 using namespace mlsale;
 
@@ -113,6 +115,17 @@ int main(int argc, char** argv) {
     if (!have_ghia)
       ctx.report() << "cavity: Ghia et al. tabulate Re 100, 400, 1000 only; no comparison at Re "
                    << re << "\n";
+    // The low-Mach correction at the walls lowers their acoustic damping to about rho |u|; on
+    // coarse clouds at high Re that breaks the flow (docs/riemann.md): Re 1000 at 64^2 (cell
+    // Reynolds number Re/N = 15.6) never gets steady and deviates 0.0665 U from Ghia, at 32^2
+    // (31) the vortex sits at the wall; Re 400 at 64^2 (6.25) is fine. cases/cavity/re1000.toml
+    // uses thornber_pairs, which keeps the walls' full damping (0.0129 U at 64^2).
+    const Real cell_re = re / static_cast<Real>(p.get_int("resolution"));
+    if (scheme_from_parameters(p).low_mach == LowMachFix::thornber && cell_re > 10)
+      std::cerr << "cavity: warning: Re / resolution = " << cell_re
+                << " with scheme.low_mach = thornber: the wall low-Mach correction is known to "
+                   "break the cavity flow here (docs/riemann.md); use --set "
+                   "scheme.low_mach=thornber_pairs or --case cases/cavity/re1000.toml\n";
 
     FlowCase<2> fc;
     fc.box.hi = Vec<2>(L, L);

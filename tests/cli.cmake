@@ -73,6 +73,15 @@ mlsale_cli_test(cli_auto_imex_gmres 0 "method: imex \\(auto\\).*with gmres" ""
 mlsale_cli_test(cli_auto_explicit_gmres_short 0 "method: explicit \\(auto\\).*with gmres" ""
   ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=24 --set re=1 --set t_end=0.00127)
 
+# The cavity warns where the wall low-Mach correction is known to break the flow (Re / resolution
+# above 10 with scheme.low_mach = thornber; docs/riemann.md), and its Re 1000 case file does not
+# need the warning.
+mlsale_cli_test(cli_cavity_low_mach_warning 0 "warning: Re / resolution = 62.5.*thornber_pairs" ""
+  ${PROJECT_BINARY_DIR}/bin/cavity --set re=1000 --set resolution=16 --set t_end=0.02)
+mlsale_cli_test(cli_cavity_re1000_case 0 "low_mach = \"thornber_pairs\"" "warning"
+  ${PROJECT_BINARY_DIR}/bin/cavity --case ${PROJECT_SOURCE_DIR}/cases/cavity/re1000.toml
+  --set resolution=16 --set t_end=0.02)
+
 # Cylinder machinery (coarse, short): forces, zero lift, wake measures, series in the output.
 add_test(NAME cli_cylinder COMMAND bash ${MLSALE_CLI}/cylinder.sh ${PROJECT_BINARY_DIR}
   ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/cylinder)
