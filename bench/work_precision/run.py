@@ -98,6 +98,11 @@ def plan(quick):
         # in 2/3 of the steps), and IMEX's acoustic cap may be too
         add(integ("imex-diffusion", rtol=1e-4, cfl=2.0), res_fine)
         add(integ("explicit", rtol=1e-4, cfl=2.0), res_fine)
+        # the second-order IMEX pair (two implicit stages a step), and both families at rtol 1e-3
+        add(integ("imex-diffusion", order=2, rtol=1e-4, cfl=2.0), res_fine)
+        add(integ("imex-diffusion", order=2, rtol=1e-3, cfl=2.0), res_fine)
+        add(integ("imex-diffusion", rtol=1e-3, cfl=2.0), res_fine)
+        add(integ("explicit", rtol=1e-3, cfl=2.0), res_fine)
         for o in (4, 5):
             add(integ("imex-diffusion", order=o, cfl=1.0), (32, 64))
         for o in (2, 4, 5):

@@ -21,7 +21,9 @@
 #include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <memory>
 #include <sstream>
+#include <utility>
 
 #include "core/errors.hpp"
 #include "core/timer.hpp"
@@ -107,7 +109,10 @@ struct ImexPair {
   const char* erk;
   const char* dirk;
 };
+// GKC21 is built here (gkc21_tables); the others are ARKODE's own.
+constexpr const char* kGkc21Dirk = "GKC21_DIRK_3_1_2";
 const ImexPair kImexPairs[] = {
+    {"GKC21", "GKC21_ERK_3_1_2", kGkc21Dirk},
     {"ARKODE_ARK324L2SA", "ARKODE_ARK324L2SA_ERK_4_2_3", "ARKODE_ARK324L2SA_DIRK_4_2_3"},
     {"ARKODE_ARK436L2SA", "ARKODE_ARK436L2SA_ERK_6_3_4", "ARKODE_ARK436L2SA_DIRK_6_3_4"},
     {"ARKODE_ARK437L2SA", "ARKODE_ARK437L2SA_ERK_7_3_4", "ARKODE_ARK437L2SA_DIRK_7_3_4"},
@@ -151,16 +156,38 @@ ImexPair imex_tables(const IntegratorSettings& s) {
                       "' (known: " + known + ")");
   }
   switch (s.order) {
-    case 3:
+    case 2:
       return kImexPairs[0];
-    case 4:
+    case 3:
       return kImexPairs[1];
+    case 4:
+      return kImexPairs[2];
     case 5:
-      return kImexPairs[3];
+      return kImexPairs[4];
     default:
       throw ConfigError("integrator.order = " + std::to_string(s.order) +
-                        " is not available for method = imex (use 3, 4 or 5)");
+                        " is not available for method = imex (use 2, 3, 4 or 5)");
   }
+}
+
+// The second-order IMEX pair of Giraldo, Kelly & Constantinescu (2013, SIAM J. Sci. Comput. 35,
+// B1162), "ARK2": three stages, the first explicit, the DIRK half an L-stable ESDIRK, so two
+// implicit solves a step against ARK324's three; first-order embedding. SUNDIALS has it from
+// 6.6 on (ARKODE_ARK2_*, later GKC21); 6.4 does not, so the tables are built here. With
+// g = 1 - 1/sqrt2, d = 1/(2 sqrt2), a = (3 + 2 sqrt2)/6, e = (4 - sqrt2)/8, c = (0, 2g, 1):
+//   ERK:  A21 = 2g, A31 = 1 - a, A32 = a;      DIRK: A21 = A22 = g, A31 = A32 = d, A33 = g;
+//   both: b = (d, d, g), embedding (e, e, d).
+using TablePtr = std::unique_ptr<ARKodeButcherTableMem, decltype(&ARKodeButcherTable_Free)>;
+std::pair<TablePtr, TablePtr> gkc21_tables() {
+  const realtype r2 = std::sqrt(2.0), g = 1 - 1 / r2, d = 1 / (2 * r2), a = (3 + 2 * r2) / 6,
+                 e = (4 - r2) / 8;
+  realtype c[3] = {0, 2 * g, 1}, b[3] = {d, d, g}, emb[3] = {e, e, d};
+  realtype Ae[9] = {0, 0, 0, 2 * g, 0, 0, 1 - a, a, 0};
+  realtype Ai[9] = {0, 0, 0, g, g, 0, d, d, g};
+  TablePtr bi(ARKodeButcherTable_Create(3, 2, 1, c, Ai, b, emb), &ARKodeButcherTable_Free);
+  TablePtr be(ARKodeButcherTable_Create(3, 2, 1, c, Ae, b, emb), &ARKodeButcherTable_Free);
+  if (!bi || !be) throw NumericalError("ARKodeButcherTable_Create failed");
+  return {std::move(bi), std::move(be)};
 }
 
 std::string fmt(double x) {
@@ -735,7 +762,13 @@ void Integrator::Impl::create() {
     if (!mem.get()) throw NumericalError("ARKStepCreate failed");
     void* m = mem.get();
     configure_common(m);
-    check_flag(ARKStepSetTableName(m, dirk_name.c_str(), erk_name.c_str()), "ARKStepSetTableName");
+    if (dirk_name == kGkc21Dirk) {
+      auto [bi, be] = gkc21_tables();  // ARKODE copies them
+      check_flag(ARKStepSetTables(m, 2, 1, bi.get(), be.get()), "ARKStepSetTables");
+    } else {
+      check_flag(ARKStepSetTableName(m, dirk_name.c_str(), erk_name.c_str()),
+                 "ARKStepSetTableName");
+    }
     nls.reset(SUNNonlinSol_Newton(y_nv.get(), context.ctx));
     if (!nls) throw NumericalError("SUNNonlinSol_Newton failed");
     check_flag(ARKStepSetNonlinearSolver(m, nls.get()), "ARKStepSetNonlinearSolver");

@@ -16,7 +16,7 @@ struct IntegratorSettings {
   // "explicit": ERKStep on f_E + f_I. "imex": ARKStep, f_E explicit, f_I implicit.
   std::string method = "explicit";
   // explicit: 2 Heun-Euler, 3 Bogacki-Shampine, 4 Zonneveld, 5 Dormand-Prince.
-  // imex: 3 ARK324L2SA, 4 ARK436L2SA, 5 ARK548L2SA.
+  // imex: 2 GKC21 (Giraldo-Kelly-Constantinescu ARK2), 3 ARK324L2SA, 4 ARK436L2SA, 5 ARK548L2SA.
   int order = 4;
   // Optional ARKODE table name overriding order. explicit: one ERK name, e.g.
   // "ARKODE_BOGACKI_SHAMPINE_4_2_3". imex: "<ERK name>+<DIRK name>", or the family stem
