@@ -163,7 +163,8 @@ void declare_common_parameters(Params& p, long resolution, double t_end) {
   p.declare_string("integrator.method", "auto",
                    "explicit (ERK), imex (ARK), or auto (IMEX only where the viscous limit pays)",
                    {"auto", "explicit", "imex"});
-  p.declare_int("integrator.order", 0, "method order (0: 3 for imex, 3 for explicit)", 0, 5);
+  p.declare_int("integrator.order", 0,
+                "method order (0: 3 for imex, 3 for explicit; imex 2 is GKC21)", 0, 5);
   p.declare_string("integrator.table", "", "ARKODE Butcher table name (overrides order)");
   p.declare_real("integrator.rtol", 1e-6, "relative tolerance", 1e-14, 1.0);
   p.declare_real("integrator.atol", 1e-9, "absolute tolerance", 0.0, 1.0);
