@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <utility>
 
 #include "core/errors.hpp"
 #include "linalg/sparse_cholesky.hpp"
@@ -189,6 +190,37 @@ TEST_CASE("diffusion preconditioner: a consistent Laplacian, and its solve is D 
   }
 }
 
+// max over five momentum modes v of ||P^-1 (I - gamma J) v - v|| / ||v|| (preconditioned) and
+// ||(I - gamma J) v - v|| / ||v|| (not); mode(kx, ky, phase, x, y) gives the two components.
+template <class Mode>
+std::pair<Real, Real> identity_deviation(SemiDiscreteOperator<2>& op, const ParticleSet<2>& p,
+                                         const std::vector<Real>& y, Real gamma, std::uint64_t seed,
+                                         Mode mode) {
+  CsrMatrix J = op.jacobian_pattern();
+  op.jacobian_implicit(0, y.data(), J);
+  const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(J.rows, J.cols) - gamma * to_dense(J);
+  op.preconditioner_setup(0, y.data(), gamma);
+  std::mt19937_64 gen(seed);
+  std::uniform_real_distribution<Real> U(-1, 1);
+  Real worst = 0, worst_unpreconditioned = 0;
+  for (int trial = 0; trial < 5; ++trial) {
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(J.rows);
+    const Real kx = 1 + trial, ky = 2 + trial % 2, ph = 3 * U(gen);
+    for (Index i = 0; i < p.size(); ++i) {
+      const Vec<2> m = mode(kx, ky, ph, p.x(0, i), p.x(1, i));
+      v[i * 4 + 1] = m[0];
+      v[i * 4 + 2] = m[1];
+    }
+    v *= y[0];  // momentum scale
+    const Eigen::VectorXd Av = A * v;
+    Eigen::VectorXd w(J.rows);
+    op.preconditioner_solve(Av.data(), w.data());
+    worst = std::max(worst, (w - v).norm() / v.norm());
+    worst_unpreconditioned = std::max(worst_unpreconditioned, (Av - v).norm() / v.norm());
+  }
+  return {worst, worst_unpreconditioned};
+}
+
 TEST_CASE("diffusion preconditioner stays close to I - gamma J with no-slip walls",
           "[viscous][preconditioner]") {
   // For momentum vectors v, ||P^{-1}(I - gamma J) v - v|| / ||v|| measures how far the
@@ -212,28 +244,11 @@ TEST_CASE("diffusion preconditioner stays close to I - gamma J with no-slip wall
   auto y = op.initial_state();
   const Real dx = 1.0 / n;
   const Real gamma = 10 * dx * dx / mu * y[0] / p.volume[0];
-  CsrMatrix J = op.jacobian_pattern();
-  op.jacobian_implicit(0, y.data(), J);
-  const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(J.rows, J.cols) - gamma * to_dense(J);
-  op.preconditioner_setup(0, y.data(), gamma);
-  std::mt19937_64 gen(9);
-  std::uniform_real_distribution<Real> U(-1, 1);
-  Real worst = 0, worst_unpreconditioned = 0;
-  for (int trial = 0; trial < 5; ++trial) {
-    Eigen::VectorXd v = Eigen::VectorXd::Zero(J.rows);
-    const Real kx = 1 + trial, ky = 2 + trial % 2, ph = 3 * U(gen);
-    for (Index i = 0; i < p.size(); ++i) {
-      const Real x = p.x(0, i), yy = p.x(1, i);
-      v[i * 4 + 1] = std::sin(M_PI * kx * x + ph) * std::sin(M_PI * ky * yy);
-      v[i * 4 + 2] = std::cos(M_PI * ky * x) * std::sin(M_PI * kx * yy + ph);
-    }
-    v *= y[0];  // momentum scale
-    const Eigen::VectorXd Av = A * v;
-    Eigen::VectorXd w(J.rows);
-    op.preconditioner_solve(Av.data(), w.data());
-    worst = std::max(worst, (w - v).norm() / v.norm());
-    worst_unpreconditioned = std::max(worst_unpreconditioned, (Av - v).norm() / v.norm());
-  }
+  const auto [worst, worst_unpreconditioned] =
+      identity_deviation(op, p, y, gamma, 9, [](Real kx, Real ky, Real ph, Real x, Real yy) {
+        return Vec<2>(std::sin(M_PI * kx * x + ph) * std::sin(M_PI * ky * yy),
+                      std::cos(M_PI * ky * x) * std::sin(M_PI * kx * yy + ph));
+      });
   INFO("||P^-1 A v - v|| / ||v||: " << worst << "; unpreconditioned ||A v - v|| / ||v||: "
                                     << worst_unpreconditioned);
   CHECK(worst_unpreconditioned > 5);
@@ -262,27 +277,11 @@ TEST_CASE("pruned diffusion preconditioner on a jittered cloud: SPD, sparse, clo
   CHECK((Sd - Sd.transpose()).norm() <= 1e-13 * Sd.norm());
   INFO("nnz per row " << double(S.nnz()) / S.rows);
   CHECK(S.nnz() < 14 * S.rows);
-  CsrMatrix J = op.jacobian_pattern();
-  op.jacobian_implicit(0, y.data(), J);
-  const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(J.rows, J.cols) - gamma * to_dense(J);
-  std::mt19937_64 gen(3);
-  std::uniform_real_distribution<Real> U(-1, 1);
-  Real worst = 0, worst_unpreconditioned = 0;
-  for (int trial = 0; trial < 5; ++trial) {
-    Eigen::VectorXd v = Eigen::VectorXd::Zero(J.rows);
-    const Real kx = 1 + trial, ky = 2 + trial % 2, ph = 3 * U(gen);
-    for (Index i = 0; i < p.size(); ++i) {
-      const Real x = p.x(0, i), yy = p.x(1, i);
-      v[i * 4 + 1] = std::sin(2 * M_PI * kx * x + ph) * std::cos(2 * M_PI * ky * yy);
-      v[i * 4 + 2] = std::cos(2 * M_PI * ky * x) * std::sin(2 * M_PI * kx * yy + ph);
-    }
-    v *= y[0];
-    const Eigen::VectorXd Av = A * v;
-    Eigen::VectorXd w(J.rows);
-    op.preconditioner_solve(Av.data(), w.data());
-    worst = std::max(worst, (w - v).norm() / v.norm());
-    worst_unpreconditioned = std::max(worst_unpreconditioned, (Av - v).norm() / v.norm());
-  }
+  const auto [worst, worst_unpreconditioned] =
+      identity_deviation(op, p, y, gamma, 3, [](Real kx, Real ky, Real ph, Real x, Real yy) {
+        return Vec<2>(std::sin(2 * M_PI * kx * x + ph) * std::cos(2 * M_PI * ky * yy),
+                      std::cos(2 * M_PI * ky * x) * std::sin(2 * M_PI * kx * yy + ph));
+      });
   INFO("||P^-1 A v - v|| / ||v||: " << worst << "; unpreconditioned " << worst_unpreconditioned);
   CHECK(worst_unpreconditioned > 5);
   CHECK(worst < 1.0);

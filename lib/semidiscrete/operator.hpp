@@ -168,7 +168,6 @@ class SemiDiscreteOperator : public OdeSystem {
   CsrMatrix prec_;                      // scalar preconditioner matrix (n_ x n_)
   std::vector<Index> prec_diag_;        // position of each row's diagonal in prec_
   std::vector<Real> prec_mass_;         // V_i rho_i of the last setup
-  std::vector<Real> prec_scale_;        // per-row scaling of the pruned pairs
   mutable std::vector<Real> prec_rhs_;  // nvar - 1 right-hand sides, column-major
   std::unique_ptr<SparseCholesky> prec_chol_;
   std::unique_ptr<SparseLu> prec_lu_;  // when S is not positive definite

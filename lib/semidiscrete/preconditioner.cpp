@@ -106,16 +106,17 @@ void SemiDiscreteOperator<Dim>::preconditioner_setup(Real, const Real* y, Real g
   prec_mass_.resize(static_cast<std::size_t>(n_));
   std::vector<Real>& val = prec_.val;
   std::fill(val.begin(), val.end(), 0.0);
-  // The pattern decides which pairs are kept: it was pruned at the last neighbour build, and a
-  // moving cloud may bring a pair inside the radius before the next one.
-  auto slot = [&](Index i, Index j) -> Index {
+  // A pair is kept where it is within the pruning radius now and has a slot in the pattern
+  // (built at the last neighbour build: a moving cloud may bring a pair inside the radius before
+  // the next one, and the wall couplings put longer pairs into the pattern that stay pruned).
+  auto kept_slot = [&](Index i, Index j, Real r) -> Index {
+    if (!preconditioner_keeps(i, j, r)) return -1;
     const auto b = prec_.col.begin() + prec_.row_ptr[i],
                e = prec_.col.begin() + prec_.row_ptr[i + 1];
     const auto it = std::lower_bound(b, e, j);
     return it != e && *it == j ? static_cast<Index>(it - prec_.col.begin()) : -1;
   };
-  prec_scale_.resize(static_cast<std::size_t>(n_));
-  std::vector<Real>& scale = prec_scale_;
+  std::vector<Real> scale(static_cast<std::size_t>(n_));  // per-row scaling of the kept pairs
 #pragma omp parallel for schedule(dynamic, 64)
   for (Index i = 0; i < n_; ++i) {
     const Real Ti = c.sutherland ? temperature(i) : 0;
@@ -127,7 +128,7 @@ void SemiDiscreteOperator<Dim>::preconditioner_setup(Real, const Real* y, Real g
       const Real mu = c.sutherland ? mu_at(0.5 * (Ti + temperature(j))) : c.mu;
       const Real Kr2 = mu * dx.dot(geom_.area(k));
       all += Kr2;
-      if (slot(i, j) >= 0) kept += Kr2;
+      if (kept_slot(i, j, dx.norm()) >= 0) kept += Kr2;
     }
     scale[i] = kept > 0 && all > 0 ? all / kept : 1.0;
   }
@@ -140,9 +141,9 @@ void SemiDiscreteOperator<Dim>::preconditioner_setup(Real, const Real* y, Real g
       if (j == i) continue;
       // Same pair direction as the compact flux (add_diffusive_fluxes).
       const Vec<Dim> dx = box.displacement(p_.x.col(i), p_.x.col(j));
-      const Index at = slot(i, j);
-      if (at < 0) continue;
       const Real r = dx.norm();
+      const Index at = kept_slot(i, j, r);
+      if (at < 0) continue;
       const Real mu = c.sutherland ? mu_at(0.5 * (Ti + temperature(j))) : c.mu;
       const Real K = std::sqrt(scale[i] * scale[j]) * mu * dx.dot(geom_.area(k)) / (r * r);
       val[at] -= gamma * K;
