@@ -12,6 +12,10 @@ mlsale_driver_test(driver_mls_convergence_periodic mls_convergence ci --set peri
 mlsale_driver_test(driver_sod sod ci)
 mlsale_driver_test(driver_isentropic_vortex isentropic_vortex ci)
 mlsale_driver_test(driver_isentropic_vortex_jittered isentropic_vortex ci --set jitter=0.25)
+# Second order on a jittered cloud with the consistent areas (the default on fixed clouds):
+# measured 2.13-2.25 in every measure over 40 -> 80; the plain Eq. 81 areas give 1.75-1.84.
+mlsale_driver_test(driver_isentropic_vortex_jittered_order isentropic_vortex ci --set jitter=0.25
+  --ladder 40,80 --set check.min_order=2.0)
 mlsale_driver_test(driver_isentropic_vortex_fixed_step isentropic_vortex ci
   --set integrator.table=ARKODE_DORMAND_PRINCE_7_4_5 --set integrator.fixed_dt=0.05)
 mlsale_driver_test(driver_isentropic_vortex_quadratic isentropic_vortex ci
@@ -20,11 +24,17 @@ mlsale_driver_test(driver_shear_wave shear_wave ci)
 mlsale_driver_test(driver_taylor_green taylor_green ci)
 mlsale_driver_test(driver_couette couette ci)
 mlsale_driver_test(driver_poiseuille poiseuille ci)  # measured 1.86e-2; ci.toml sets check.velocity_rel = 4e-2
+# measured 7.26e-3 with the consistent areas, 1.45e-2 with the plain Eq. 81 areas, 3.64e-3 with
+# MLS degree 2 (docs/viscous.md)
 mlsale_driver_test(driver_taylor_green_jittered taylor_green ci --set jitter=0.25
-  --set check.velocity_rel=2e-2)  # measured 1.45e-2: the jittered-cloud defect, docs/verification.md
+  --set check.velocity_rel=1e-2)
 mlsale_driver_test(driver_cavity cavity ci)  # measured 1.66e-2 at 16^2; ci.toml: check 2.5e-2
 mlsale_driver_test(driver_ns_manufactured ns_manufactured ci)  # measured 3.48e-2; check 4e-2
 # Observed order on a lattice over 24 -> 32 (measured: density 1.93, velocity 2.74, pressure 1.92
 # in L2): every error measure at least 1.8, the issue's target for MLS degree 1.
 mlsale_driver_test(driver_ns_manufactured_order ns_manufactured ci --set jitter=0
   --ladder 24,32 --set check.min_order=1.8)
+# Jittered cloud (0.25), MLS degree 2, consistent areas, 32 -> 48: measured 2.47-2.98 in every
+# measure; the plain Eq. 81 areas give 1.69-2.21.
+mlsale_driver_test(driver_ns_manufactured_order_jittered ns_manufactured ci --set jitter=0.25
+  --set scheme.degree=2 --ladder 32,48 --set check.min_order=2.2)

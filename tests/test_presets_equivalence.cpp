@@ -401,6 +401,8 @@ SchemeSettings paper_form(const std::string& preset, const std::string& riemann)
   s.reconstruction = Reconstruction::first_order;  // the paper's single state per particle
   s.limiter = Limiter::none;
   s.low_mach = LowMachFix::none;  // the paper's plain Riemann flux, no low-Mach correction
+  // the paper's Eq. 81 areas; the consistent correction is ours (tests/test_area_correction.cpp)
+  if (s.area == AreaForm::consistent) s.area = AreaForm::antisymmetric;
   return s;
 }
 
@@ -408,7 +410,8 @@ const std::vector<std::string> solvers = {"central", "rusanov", "hllc", "roe"};
 
 }  // namespace
 
-TEST_CASE("mls-sph-ale is Eq. 15 with the areas of Eq. 81", "[presets]") {
+TEST_CASE("mls-sph-ale with scheme.area = antisymmetric is Eq. 15 with the areas of Eq. 81",
+          "[presets]") {
   const CloudSpec c;
   const auto p = make_cloud(c);
   const Kernel W(c.kernel, 2);

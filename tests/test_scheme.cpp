@@ -60,7 +60,7 @@ TEST_CASE("every preset resolves from scheme.preset alone and validates", "[sche
   CHECK(s.approx.gradient == GradientStrategy::mls);
   CHECK(s.approx.degree == 1);
   CHECK(s.flux == FluxForm::g_minus_fi);
-  CHECK(s.area == AreaForm::antisymmetric);
+  CHECK(s.area == AreaForm::consistent);
   s = scheme_preset("fvpm");
   CHECK(s.approx.gradient == GradientStrategy::shepard);
   CHECK(s.approx.degree == 0);
@@ -107,6 +107,14 @@ TEST_CASE("individual keys override the preset; the others come from the preset"
       resolve({"scheme.riemann=roe", "scheme.reconstruction=linear", "scheme.transport=ale",
                "scheme.shifting=0.05", "scheme.preset=fvpm"});
   CHECK(t.to_toml() == s.to_toml());
+
+  // The default preset's consistent areas stay on fixed clouds; moving clouds get the plain
+  // Eq. 81 areas unless scheme.area is given.
+  CHECK(resolve({}).area == AreaForm::consistent);
+  CHECK(resolve({"scheme.transport=ale"}).area == AreaForm::antisymmetric);
+  CHECK(resolve({"scheme.transport=lagrangian"}).area == AreaForm::antisymmetric);
+  CHECK(resolve({"scheme.transport=ale", "scheme.area=consistent"}).area == AreaForm::consistent);
+  CHECK(resolve({"scheme.area=antisymmetric"}).area == AreaForm::antisymmetric);
 
   // A gradient strategy set without a degree brings its own degree.
   s = resolve({"scheme.preset=mls-sph-ale", "scheme.gradient=kernel"});

@@ -169,6 +169,10 @@ void declare_common_parameters(Params& p, long resolution, double t_end) {
   p.declare_real("integrator.rtol", 1e-6, "relative tolerance", 1e-14, 1.0);
   p.declare_real("integrator.atol", 1e-9, "absolute tolerance", 0.0, 1.0);
   p.declare_real("integrator.fixed_dt", 0.0, "fixed step (0: adaptive)", 0.0, 1e12);
+  p.declare_real("integrator.initial_dt", 0.0,
+                 "first step (0: imex starts at cfl times the explicit stable step, explicit at "
+                 "ARKODE's error-based estimate)",
+                 0.0, 1e12);
   p.declare_real("integrator.cfl", 0.5, "safety factor on the explicit stability limit", 1e-3,
                  10.0);
   p.declare_int("integrator.max_steps", 10000000, "total step limit", 1, 1L << 40);

@@ -72,6 +72,7 @@ IntegratorSettings integrator_settings(const Params& p, const std::string& metho
   s.rtol = p.get_real("integrator.rtol");
   s.atol = p.get_real("integrator.atol");
   s.fixed_dt = p.get_real("integrator.fixed_dt");
+  s.initial_dt = p.get_real("integrator.initial_dt");
   s.max_steps = static_cast<long>(p.get_int("integrator.max_steps"));
   s.linear_solver = p.get_string("integrator.linear_solver");
   s.preconditioner = p.get_string("integrator.preconditioner");
@@ -307,7 +308,9 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     ra.case_name = ctx.name;
     ra.dim = Dim;
     ra.scheme_toml = scheme.to_toml();
-    ra.parameters_toml = P.to_toml();
+    Params stored = P;  // resolved scheme keys: a restart rebuilds this scheme, not the defaults
+    store_scheme_parameters(scheme, stored);
+    ra.parameters_toml = stored.to_toml();
     writer.emplace(ctx.output_path("h5"), ra, ctx.force);
     writer->write_snapshot(t0, snapshot());
   }
@@ -474,6 +477,16 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   stats.set("integrator_wall_seconds", st.wall_seconds);
   stats.set("neighbor_builds", op.geometry().neighbor_builds());
   stats.set("shape_builds", op.geometry().shape_builds());
+  if (op.scheme().area == AreaForm::consistent) {
+    const AreaCorrectionStats& ac = op.geometry().area_correction();
+    JsonValue c = JsonValue::object();
+    c.set("solves", ac.solves);
+    c.set("last_cg_iterations", ac.iterations);
+    c.set("moment_defect_before", ac.defect_before);
+    c.set("moment_defect_after", ac.defect_after);
+    c.set("max_relative_change", ac.max_relative_change);
+    stats.set("area_correction", c);
+  }
   ctx.summary.set("statistics", stats);
   ctx.summary.set("particles", op.particles());
   ctx.summary.set("unknowns", op.size());

@@ -32,8 +32,9 @@ struct Names {
 };
 
 const Names<FluxForm> flux_names{{{FluxForm::g_minus_fi, "g_minus_fi"}, {FluxForm::g, "g"}}};
-const Names<AreaForm> area_names{
-    {{AreaForm::antisymmetric, "antisymmetric"}, {AreaForm::collocation, "collocation"}}};
+const Names<AreaForm> area_names{{{AreaForm::antisymmetric, "antisymmetric"},
+                                  {AreaForm::consistent, "consistent"},
+                                  {AreaForm::collocation, "collocation"}}};
 const Names<Transport> transport_names{{{Transport::eulerian, "eulerian"},
                                         {Transport::lagrangian, "lagrangian"},
                                         {Transport::ale, "ale"}}};
@@ -134,8 +135,11 @@ std::vector<std::string> scheme_preset_names() {
 SchemeSettings scheme_preset(const std::string& name) {
   SchemeSettings s;
   s.preset = name;
-  if (name == "mls-sph-ale") return s;  // Eq. 13-20
-  if (name == "fvpm") {                 // Eq. 73, 78, 81: Shepard particle functions, plain G_ij
+  if (name == "mls-sph-ale") {  // Eq. 13-20, with the areas of Eq. 81 made linearly consistent
+    s.area = AreaForm::consistent;
+    return s;
+  }
+  if (name == "fvpm") {  // Eq. 73, 78, 81: Shepard particle functions, plain G_ij
     s.approx.gradient = GradientStrategy::shepard;
     s.approx.degree = 0;
     s.flux = FluxForm::g;
@@ -170,7 +174,7 @@ SchemeSettings scheme_preset(const std::string& name) {
 }
 
 void declare_scheme_parameters(Params& p) {
-  const SchemeSettings d;
+  const SchemeSettings d = scheme_preset("mls-sph-ale");
   p.declare_string("scheme.preset", d.preset,
                    "named setting of the operator; fields below override it",
                    scheme_preset_names());
@@ -184,7 +188,11 @@ void declare_scheme_parameters(Params& p) {
   p.declare_string("scheme.flux", to_string(d.flux), "pair flux: G_ij - F_i (Eq. 15) or G_ij",
                    flux_names.all());
   p.declare_string("scheme.area", to_string(d.area),
-                   "effective area: Eq. 81 or FPM collocation 2 V_i grad N_ji (Eq. 113)",
+                   "effective area: Eq. 81 (antisymmetric), Eq. 81 with the smallest antisymmetric "
+                   "correction that makes its first moment exact (consistent; the mls-sph-ale "
+                   "preset uses it on fixed clouds and antisymmetric on moving ones, where it "
+                   "is re-solved at every position update), or FPM collocation 2 V_i grad N_ji "
+                   "(Eq. 113)",
                    area_names.all());
   p.declare_string("scheme.transport", to_string(d.transport),
                    "transport velocity w: 0, u, or u + shifting", transport_names.all());
@@ -204,6 +212,35 @@ void declare_scheme_parameters(Params& p) {
                    "interface value of the diffusive flux", viscous_names.all());
   p.declare_real("scheme.skin_factor", d.skin_factor, "Verlet skin / h for moving clouds", 0.0,
                  2.0);
+}
+
+void store_scheme_parameters(const SchemeSettings& s, Params& p) {
+  auto put = [&](const std::string& key, const std::string& value) {
+    p.apply_override("scheme." + key + "=" + value);
+  };
+  auto real = [&](Real v) {
+    std::ostringstream o;
+    o.precision(17);
+    o << v;
+    return o.str();
+  };
+  put("preset", s.preset);
+  put("kernel", to_string(s.approx.kernel));
+  put("degree", std::to_string(s.approx.degree));
+  put("gradient", to_string(s.approx.gradient));
+  put("h_over_dx", real(s.h_over_dx));
+  put("flux", to_string(s.flux));
+  put("area", to_string(s.area));
+  put("transport", to_string(s.transport));
+  put("shifting", real(s.shifting));
+  put("evolve_volume", s.evolve_volume ? "true" : "false");
+  put("riemann", s.riemann);
+  put("reconstruction", to_string(s.reconstruction));
+  put("limiter", to_string(s.limiter));
+  put("venkat_k", real(s.venkat_k));
+  put("viscous_flux", to_string(s.viscous_flux));
+  put("low_mach", to_string(s.low_mach));
+  put("skin_factor", real(s.skin_factor));
 }
 
 // The preset fills every field; only keys given in a case file or with --set override it (a
@@ -230,6 +267,11 @@ SchemeSettings scheme_from_parameters(const Params& p) {
   if (set("area")) s.area = area_names.parse("area", p.get_string("scheme.area"));
   if (set("transport"))
     s.transport = transport_names.parse("transport", p.get_string("scheme.transport"));
+  // The preset's consistent areas cost one correction solve per position update on moving
+  // clouds (ALE vortex, 40^2, one period: 9.5x the CPU time for half the error, docs/schemes.md);
+  // there they stay the plain Eq. 81 areas unless asked for.
+  if (!set("area") && s.area == AreaForm::consistent && s.transport != Transport::eulerian)
+    s.area = AreaForm::antisymmetric;
   if (set("shifting")) s.shifting = p.get_real("scheme.shifting");
   if (set("evolve_volume")) s.evolve_volume = p.get_bool("scheme.evolve_volume");
   if (set("riemann")) s.riemann = p.get_string("scheme.riemann");

@@ -17,9 +17,11 @@ class Params;
 // Flux in the pair sum: `g_minus_fi` is [G_ij - F_i] (Eq. 15; exact for uniform states on any
 // cloud), `g` is plain G_ij (Eq. 73/82/91; conservative to round-off).
 enum class FluxForm { g_minus_fi, g };
-// Effective area: `antisymmetric` A_ij = V_i g_ij - V_j g_ji (Eq. 81); `collocation`
+// Effective area: `antisymmetric` A_ij = V_i g_ij - V_j g_ji (Eq. 81); `consistent` the same
+// plus the smallest antisymmetric correction that makes the zeroth and first moments exact on
+// rows without boundary terms (semidiscrete/area_correction.hpp); `collocation`
 // A_ij = 2 V_i g_ij, the Finite Point Method's strong form (Eq. 113) multiplied by V_i.
-enum class AreaForm { antisymmetric, collocation };
+enum class AreaForm { antisymmetric, consistent, collocation };
 // Transport velocity w: 0, u, or u plus a particle-shifting velocity (ALE).
 enum class Transport { eulerian, lagrangian, ale };
 // Interface value of the diffusive flux (issue 4): arithmetic average of D_i and D_j, or the
@@ -61,6 +63,9 @@ SchemeSettings scheme_preset(const std::string& name);
 // and overrides; fields the user did not set come from the chosen preset.
 void declare_scheme_parameters(Params& p);
 SchemeSettings scheme_from_parameters(const Params& p);
+// Sets every [scheme] key of p to the resolved value in s, so that parameters stored with a run
+// (restart files) give back s itself and not the declared defaults over the preset.
+void store_scheme_parameters(const SchemeSettings& s, Params& p);
 
 std::string to_string(FluxForm v);
 std::string to_string(AreaForm v);

@@ -66,7 +66,7 @@ void SemiDiscreteOperator<Dim>::add_advective_fluxes(Real* ydot) const {
     return State(Anorm * numerical_flux<Dim>(riemann_, Model::to_conserved(qL, gas),
                                              Model::to_conserved(qR, gas), n, wij, gas));
   };
-  const bool halve = scheme_.area == AreaForm::antisymmetric;
+  const bool halve = scheme_.area != AreaForm::collocation;
   if (halve) {
     if (pair_aflux_.cols() != nl.pairs()) pair_aflux_.resize(nvar, nl.pairs());
 #pragma omp parallel for schedule(dynamic, 64)

@@ -204,7 +204,7 @@ void SemiDiscreteOperator<Dim>::add_diffusive_fluxes(Real* ydot) const {
   // flips sign with e). With antisymmetric areas A_ji = -A_ij exactly (Eq. 81), so the pair
   // term D_ij . A_ij is computed once, for j > i, and read with the opposite sign by (j, i):
   // half the flux evaluations, the same sums in the same order as a loop over all pairs.
-  const bool halve = scheme_.area == AreaForm::antisymmetric;
+  const bool halve = scheme_.area != AreaForm::collocation;
   using Flux = Eigen::Matrix<Real, nvar * Dim, 1>;
   auto dot = [](const auto& D, const Vec<Dim>& A) {
     State r = State::Zero();

@@ -16,20 +16,6 @@ void Geometry<Dim>::update(const Positions& x, const Eigen::VectorXd& volume,
   }
   compute_shape_functions<Dim>(x, volume, h, nl_, kernel_, scheme_.approx, sf_);
 
-  const Index n = x.cols();
-  area_.resize(Dim, nl_.pairs());
-  const bool collocation = scheme_.area == AreaForm::collocation;
-#pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i) {
-    for (Index k = nl_.begin(i); k < nl_.end(i); ++k) {
-      const Index j = nl_.neighbor(k);
-      if (collocation)
-        area_.col(k) = 2 * volume[i] * sf_.grad.col(k);  // Eq. 113 times V_i
-      else
-        area_.col(k) = volume[i] * sf_.grad.col(k) - volume[j] * sf_.grad.col(nl_.reverse(k));
-    }
-  }
-
   // Boundary quadrature: MLS at each point with the degree of the scheme's gradient (Shepard for
   // the kernel strategies), so sum_j N_j(x_q) = 1 on truncated supports.
   const Index nq = boundary_.size();
@@ -52,6 +38,28 @@ void Geometry<Dim>::update(const Positions& x, const Eigen::VectorXd& volume,
   bq_grad_.resize(Dim, static_cast<Index>(grads.size()));
   for (std::size_t a = 0; a < grads.size(); ++a) bq_grad_.col(static_cast<Index>(a)) = grads[a];
   if (nq > 0) ++boundary_builds_;
+
+  const Index n = x.cols();
+  area_.resize(Dim, nl_.pairs());
+  const bool collocation = scheme_.area == AreaForm::collocation;
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    for (Index k = nl_.begin(i); k < nl_.end(i); ++k) {
+      const Index j = nl_.neighbor(k);
+      if (collocation)
+        area_.col(k) = 2 * volume[i] * sf_.grad.col(k);  // Eq. 113 times V_i
+      else
+        area_.col(k) = volume[i] * sf_.grad.col(k) - volume[j] * sf_.grad.col(nl_.reverse(k));
+    }
+  }
+
+  if (scheme_.area == AreaForm::consistent) {
+    // Rows in the support of a boundary quadrature point carry a boundary term in their moments
+    // (Eq. 13); they are left free and only interior rows are made exact.
+    std::vector<char> constrained(static_cast<std::size_t>(n), 1);
+    for (Index i : bq_index_) constrained[static_cast<std::size_t>(i)] = 0;
+    correction_.apply(nl_, box_, x, volume, constrained, area_);
+  }
 }
 
 template class Geometry<2>;

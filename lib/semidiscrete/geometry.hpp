@@ -7,6 +7,7 @@
 #include "neighbors/neighbor_list.hpp"
 #include "particles/boundary.hpp"
 #include "scheme/scheme_settings.hpp"
+#include "semidiscrete/area_correction.hpp"
 
 namespace mlsale {
 
@@ -37,6 +38,8 @@ class Geometry {
   long neighbor_builds() const { return nl_.builds(); }
   long shape_builds() const { return sf_.builds; }
   long boundary_builds() const { return boundary_builds_; }
+  // scheme.area = consistent: statistics of the last correction.
+  const AreaCorrectionStats& area_correction() const { return correction_.stats(); }
 
  private:
   Box<Dim> box_;
@@ -51,6 +54,7 @@ class Geometry {
   std::vector<Real> bq_value_;
   Eigen::Matrix<Real, Dim, Eigen::Dynamic> bq_grad_;
   long boundary_builds_ = 0;
+  AreaCorrection<Dim> correction_;
 };
 
 }  // namespace mlsale

@@ -685,12 +685,19 @@ void Integrator::Impl::configure_common(void* m) {
     check_flag(ERKStepSetCFLFraction(m, kCflFraction), "ERKStepSetCFLFraction");
   }
   // The stability function limits steps after the first; ARKODE's initial-step estimate does
-  // not consult it, so the first step is capped through hmax (lifted after that step).
+  // not consult it, so the first step is capped through hmax (lifted after that step). Without
+  // a given initial_dt an IMEX run starts at that cap: ARKODE's error-based estimate was 6x
+  // smaller on Taylor-Green Re 1 at rtol 1e-3 and the run took 7 steps instead of 5 to grow out
+  // of it, and no IMEX case measured needed more evaluations from the cap; a first step that is
+  // too large fails the error test and is retried shorter. Explicit runs keep ARKODE's estimate:
+  // starting them at the cap moved their step counts by -21 % to +25 % through the step
+  // controller (docs/time-integration.md).
   if (set.fixed_dt <= 0) {
     Real dt0 = sys.explicit_stable_dt(t, y.data());
     if (std::isfinite(dt0) && dt0 > 0) {
       Real cap = set.cfl_safety * dt0;
       check_flag(imex ? ARKStepSetMaxStep(m, cap) : ERKStepSetMaxStep(m, cap), "SetMaxStep");
+      if (set.initial_dt <= 0 && imex) check_flag(ARKStepSetInitStep(m, cap), "SetInitStep");
       first_step_capped = true;
     }
   }

@@ -26,7 +26,7 @@ struct IntegratorSettings {
   Real rtol = 1e-6;
   Real atol = 1e-9;
   Real fixed_dt = 0;    // 0: adaptive; > 0: fixed steps (the last one shortened to land on tout)
-  Real initial_dt = 0;  // 0: ARKODE's estimate (capped by the explicit stable step)
+  Real initial_dt = 0;  // 0: imex, cfl x the explicit stable step; explicit, ARKODE's estimate
   long max_steps = 10000000;  // total over the Integrator's life, not per advance_to
   // "direct": KLU (AMD ordering) on I - gamma J. "gmres": SPGMR with a left preconditioner,
   // refreshed only at linear-solver setups. "auto": direct while AMD's estimate of the factors

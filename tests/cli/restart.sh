@@ -22,6 +22,12 @@ echo "== fixed steps, moving (Lagrangian) cloud"
 "$sod" --restart "$work/lagrangian/sod.h5:2" --out "$work/lagrangian_r" | grep -E "^restart from"
 "$tool" compare "$work/lagrangian/sod.h5" "$work/lagrangian_r/sod.h5" 0 conserved position_state \
   position volume density
+echo "== fixed steps, another preset (the file stores the resolved scheme, not the defaults)"
+"$sod" --case "$src/cases/sod/ci.toml" "${common[@]}" --set integrator.fixed_dt=1e-3 \
+  --scheme sph-ale --out "$work/sph_ale" >/dev/null
+"$sod" --restart "$work/sph_ale/sod.h5:2" --out "$work/sph_ale_r" | grep -E "^restart from"
+"$tool" compare "$work/sph_ale/sod.h5" "$work/sph_ale_r/sod.h5" 0 conserved position_state \
+  position volume density
 echo "== fixed steps, Lagrangian vortex crossing the periodic boundary (unwrapped positions)"
 vortex="$bin/bin/isentropic_vortex"
 "$vortex" --case "$src/cases/isentropic_vortex/ci.toml" --set t_end=2 --set output.interval=0.5 \

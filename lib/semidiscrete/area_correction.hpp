@@ -1,0 +1,66 @@
+#pragma once
+// Linearly consistent antisymmetric areas (scheme.area = consistent, docs/schemes.md).
+//
+// The areas of Eq. 81 are antisymmetric, so the pair sum is conservative, but on irregular clouds
+// they miss the linear-consistency condition of the flux divergence with [G_ij - F_i] (Eq. 15),
+//   sum_j A_ij (x_j - x_i)^T = 2 V_i I,
+// because their V_j grad N_i(x_j) half is a nodal quadrature of an integral over a support of a
+// few spacings; the defect stays O(1) under refinement at fixed h/dx (docs/verification.md). In
+// the spirit of Chiu, Wang, Hu & Jameson (J. Comput. Phys. 231, 2012), who build antisymmetric
+// meshless coefficients satisfying consistency conditions through one global least-squares
+// problem, the MLS areas get the smallest antisymmetric change delta_ij = -delta_ji (in the sum
+// of |delta_ij|^2 over pairs with a nonzero area) that makes the first moment exact on every row
+// without a boundary term. The Lagrange conditions give
+//   delta_ij = 1/2 (L_i + L_j)(x_j - x_i),
+// with one Dim x Dim multiplier L_i per constrained row (zero elsewhere), solving a symmetric
+// positive definite sparse system: block-Jacobi conjugate gradients, matrix-free on the neighbour
+// graph, warm-started from the last solve (moving clouds).
+//
+// The zeroth moment sum_j A_ij = 0 is not imposed as well: on a periodic cloud both together
+// imply sum_i (sum_j delta_ij) x_i^T = 0 up to the pairs that wrap around the box, so the
+// wrapping pairs would have to carry a global correction (measured: CG stalls at 4e-3 relative
+// residual after 5000 iterations on a 40^2 jittered cloud).
+#include <vector>
+
+#include "neighbors/neighbor_list.hpp"
+
+namespace mlsale {
+
+struct AreaCorrectionStats {
+  int iterations = 0;        // CG iterations of the last solve
+  double defect_before = 0;  // max over constrained rows of |2 V_i I - sum_j A_ij r_ij^T| / V_i
+  double defect_after = 0;   //   (Frobenius norm), before and after the correction
+  double max_relative_change = 0;  // max_k |delta_k| / max_k |A_k|
+  long solves = 0;
+};
+
+template <int Dim>
+class AreaCorrection {
+ public:
+  // Corrects area (one column per stored pair of nl, antisymmetric on entry) in place.
+  // constrained[i] = 0 leaves row i's moment free (rows with boundary terms). Throws
+  // GeometryError when the system cannot be solved to the tolerance (a degenerate cloud).
+  void apply(const NeighborList<Dim>& nl, const Box<Dim>& box,
+             const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x, const Eigen::VectorXd& volume,
+             const std::vector<char>& constrained, Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area);
+  const AreaCorrectionStats& stats() const { return stats_; }
+
+  static constexpr int nm = Dim * Dim;        // multipliers per row: vec(L_i)
+  static constexpr double tolerance = 1e-12;  // CG: residual / right-hand side
+  static constexpr int max_iterations = 2000;
+
+ private:
+  using Mat = Eigen::Matrix<Real, Dim, Dim>;
+  using Multipliers = Eigen::Matrix<Real, nm, Eigen::Dynamic>;
+  // First moments sum_j delta_ij r_ij^T of the correction that the multipliers lam define.
+  void apply_operator(const Multipliers& lam, Multipliers& out) const;
+
+  const NeighborList<Dim>* nl_ = nullptr;
+  std::vector<char> on_;
+  std::vector<char> live_;                      // pair k has a nonzero area (and j != i)
+  Eigen::Matrix<Real, Dim, Eigen::Dynamic> r_;  // x_j - x_i per stored pair
+  Multipliers lam_;                             // last solution (warm start)
+  AreaCorrectionStats stats_;
+};
+
+}  // namespace mlsale

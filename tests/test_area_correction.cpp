@@ -1,0 +1,136 @@
+// scheme.area = consistent (semidiscrete/area_correction.hpp): the corrected areas are exactly
+// antisymmetric, make the first moment sum_j A_ij (x_j - x_i)^T = 2 V_i I exact on rows without
+// a boundary term, leave lattices untouched, and make the G_ij - F_i divergence of a linear flux
+// exact on jittered clouds.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "semidiscrete/geometry.hpp"
+#include "semidiscrete/operator.hpp"
+#include "support/clouds.hpp"
+
+using namespace mlsale;
+using Model = Euler<2>;
+
+namespace {
+
+SchemeSettings with_area(AreaForm a) {
+  SchemeSettings s;
+  s.area = a;
+  return s;
+}
+
+// max over rows of |2 V_i I - sum_j A_ij r_ij^T| / V_i (rows with flagged = false skipped).
+Real first_moment_defect(const Geometry<2>& g, const ParticleSet<2>& p,
+                         const std::vector<char>& skip) {
+  const auto& nl = g.neighbors();
+  Real worst = 0;
+  for (Index i = 0; i < p.size(); ++i) {
+    if (skip[i]) continue;
+    Eigen::Matrix2d M = Eigen::Matrix2d::Zero();
+    for (Index k = nl.begin(i); k < nl.end(i); ++k)
+      M += g.area(k) * g.box().displacement(p.x.col(i), p.x.col(nl.neighbor(k))).transpose();
+    worst =
+        std::max(worst, (2 * p.volume[i] * Eigen::Matrix2d::Identity() - M).norm() / p.volume[i]);
+  }
+  return worst;
+}
+
+Real antisymmetry_defect(const Geometry<2>& g) {
+  const auto& nl = g.neighbors();
+  Real worst = 0;
+  for (Index k = 0; k < nl.pairs(); ++k)
+    worst = std::max(worst, (g.area(k) + g.area(nl.reverse(k))).cwiseAbs().maxCoeff());
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("consistent areas: exact first moment, exact antisymmetry, small change", "[area]") {
+  for (Index n : {16, 32}) {
+    auto p = testing::unit_cloud<2>(n, 0.25, true, 1.3);
+    const std::vector<char> none(static_cast<std::size_t>(p.size()), 0);
+    Geometry<2> plain(testing::unit_box<2>(true), Boundary<2>{},
+                      with_area(AreaForm::antisymmetric));
+    Geometry<2> fixed(testing::unit_box<2>(true), Boundary<2>{}, with_area(AreaForm::consistent));
+    plain.update(p.x, p.volume, p.h);
+    fixed.update(p.x, p.volume, p.h);
+    const Real before = first_moment_defect(plain, p, none);
+    const Real after = first_moment_defect(fixed, p, none);
+    INFO("n " << n << " defect " << before << " -> " << after << ", CG "
+              << fixed.area_correction().iterations << ", change "
+              << fixed.area_correction().max_relative_change);
+    CHECK(before > 0.2);  // the O(1) nodal-quadrature defect of Eq. 81 on jittered clouds
+    CHECK(after < 1e-10);
+    CHECK(fixed.area_correction().defect_after < 1e-10);
+    CHECK(antisymmetry_defect(fixed) == 0.0);  // bit-exact: conservation of plain G_ij holds
+    CHECK(fixed.area_correction().max_relative_change < 0.15);
+    CHECK(fixed.area_correction().iterations < 100);  // well conditioned: no growth with n
+  }
+}
+
+TEST_CASE("consistent areas leave a lattice unchanged", "[area]") {
+  auto p = testing::unit_cloud<2>(16, 0.0, true, 1.3);
+  Geometry<2> plain(testing::unit_box<2>(true), Boundary<2>{}, with_area(AreaForm::antisymmetric));
+  Geometry<2> fixed(testing::unit_box<2>(true), Boundary<2>{}, with_area(AreaForm::consistent));
+  plain.update(p.x, p.volume, p.h);
+  fixed.update(p.x, p.volume, p.h);
+  Real diff = 0;
+  for (Index k = 0; k < plain.neighbors().pairs(); ++k)
+    diff = std::max(diff, (plain.area(k) - fixed.area(k)).cwiseAbs().maxCoeff());
+  CHECK(diff == 0.0);
+  CHECK(fixed.area_correction().iterations == 0);
+}
+
+TEST_CASE("consistent areas next to walls: interior rows exact, wall rows free", "[area]") {
+  auto p = testing::unit_cloud<2>(20, 0.25, false, 1.3);
+  const Box<2> box = testing::unit_box<2>(false);
+  std::array<BoundaryCondition<2>, 4> sides{};
+  const auto b = make_box_boundary(box, 1.0 / 20, p.h[0], sides);
+  Geometry<2> fixed(box, b, with_area(AreaForm::consistent));
+  fixed.update(p.x, p.volume, p.h);
+  std::vector<char> wall_row(static_cast<std::size_t>(p.size()), 0);
+  for (Index q = 0; q < b.size(); ++q)
+    for (Index a = fixed.bq_begin(q); a < fixed.bq_end(q); ++a) wall_row[fixed.bq_particle(a)] = 1;
+  long interior = 0;
+  for (char c : wall_row) interior += c ? 0 : 1;
+  REQUIRE(interior > 50);
+  CHECK(first_moment_defect(fixed, p, wall_row) < 1e-10);
+  CHECK(antisymmetry_defect(fixed) == 0.0);
+}
+
+TEST_CASE("consistent areas: G_ij - F_i is exact for a linear flux on a jittered cloud", "[area]") {
+  // Density linear in x, zero velocity, uniform pressure: the only flux is the pressure flux
+  // (0, p n, 0), uniform, and the mass flux is zero; so use a pressure linear in x, p = 1 + 0.3 x
+  // (the momentum flux p I is then linear), first-order states and the central flux, for which
+  // G_ij is the exact midpoint flux and sum_j (G_ij - F_i) . A_ij = V_i div F needs exactly the
+  // first moment.
+  IdealGas gas;
+  auto p = testing::unit_cloud<2>(24, 0.25, true, 1.3);
+  // Periodic box, so a linear field cannot be periodic: evaluate on the interior rows whose
+  // support does not wrap (x in [0.25, 0.75]).
+  for (Index i = 0; i < p.size(); ++i)
+    p.U.col(i) =
+        Model::to_conserved(Model::primitive(1.0, Vec<2>::Zero(), 1 + 0.3 * p.x(0, i)), gas);
+  for (AreaForm a : {AreaForm::antisymmetric, AreaForm::consistent}) {
+    SchemeSettings s = with_area(a);
+    s.riemann = "central";
+    s.reconstruction = Reconstruction::first_order;
+    s.low_mach = LowMachFix::none;
+    SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, s, {gas});
+    auto y = op.initial_state();
+    std::vector<Real> f(y.size());
+    op.rhs_explicit(0.0, y.data(), f.data());
+    Real worst = 0;
+    for (Index i = 0; i < p.size(); ++i) {
+      if (p.x(0, i) < 0.25 || p.x(0, i) > 0.75) continue;
+      // d(V rho u)/dt = -V dp/dx = -0.3 V
+      worst = std::max(worst, std::abs(f[i * 4 + 1] + 0.3 * p.volume[i]) / (0.3 * p.volume[i]));
+    }
+    INFO(to_string(a) << ": worst relative error of -V dp/dx " << worst);
+    if (a == AreaForm::consistent)
+      CHECK(worst < 1e-9);
+    else
+      CHECK(worst > 0.05);  // the defect the correction removes
+  }
+}
