@@ -268,8 +268,9 @@ SchemeSettings scheme_from_parameters(const Params& p) {
   if (set("transport"))
     s.transport = transport_names.parse("transport", p.get_string("scheme.transport"));
   // The preset's consistent areas cost one correction solve per position update on moving
-  // clouds (ALE vortex, 40^2, one period: 9.5x the CPU time for half the error, docs/schemes.md);
-  // there they stay the plain Eq. 81 areas unless asked for.
+  // clouds (ALE vortex, 40^2, one period: 9.5x the CPU time for half the error, and the 20-period
+  // run failed at t = 16.0 instead of 17.6, docs/schemes.md); there they stay the plain Eq. 81
+  // areas unless asked for.
   if (!set("area") && s.area == AreaForm::consistent && s.transport != Transport::eulerian)
     s.area = AreaForm::antisymmetric;
   if (set("shifting")) s.shifting = p.get_real("scheme.shifting");
