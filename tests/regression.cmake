@@ -24,6 +24,9 @@ mlsale_driver_test(driver_shear_wave shear_wave ci)
 mlsale_driver_test(driver_taylor_green taylor_green ci)
 mlsale_driver_test(driver_couette couette ci)
 mlsale_driver_test(driver_poiseuille poiseuille ci)  # measured 1.86e-2; ci.toml sets check.velocity_rel = 4e-2
+# The wall rows made consistent too: measured 9.6e-4 (the default consistent areas: 1.86e-2)
+mlsale_driver_test(driver_poiseuille_consistent_walls poiseuille ci
+  --set scheme.area=consistent_walls --set check.velocity_rel=2e-3)
 # measured 7.26e-3 with the consistent areas, 1.45e-2 with the plain Eq. 81 areas, 3.64e-3 with
 # MLS degree 2 (docs/viscous.md)
 mlsale_driver_test(driver_taylor_green_jittered taylor_green ci --set jitter=0.25

@@ -97,6 +97,38 @@ TEST_CASE("consistent areas next to walls: interior rows exact, wall rows free",
   REQUIRE(interior > 50);
   CHECK(first_moment_defect(fixed, p, wall_row) < 1e-10);
   CHECK(antisymmetry_defect(fixed) == 0.0);
+
+  // consistent_walls: the wall rows too, with their boundary first moment
+  // 2 sum_q w_q N_i(x_q) n_q (x_q - x_i)^T on the left-hand side.
+  Geometry<2> walls(box, b, with_area(AreaForm::consistent_walls));
+  walls.update(p.x, p.volume, p.h);
+  std::vector<Eigen::Matrix2d> bm(static_cast<std::size_t>(p.size()), Eigen::Matrix2d::Zero());
+  for (Index q = 0; q < b.size(); ++q)
+    for (Index a = walls.bq_begin(q); a < walls.bq_end(q); ++a) {
+      const Index i = walls.bq_particle(a);
+      bm[i] +=
+          b.weight[q] * walls.bq_value(a) * b.normal[q] * (b.point[q] - p.x.col(i)).transpose();
+    }
+  Real worst = 0, worst_plain = 0;
+  const auto& nl = walls.neighbors();
+  for (Index i = 0; i < p.size(); ++i) {
+    if (!wall_row[i]) continue;
+    Eigen::Matrix2d M = 2 * bm[i], M0 = 2 * bm[i];
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      const Vec<2> r = p.x.col(nl.neighbor(k)) - p.x.col(i);
+      M += walls.area(k) * r.transpose();
+      M0 += fixed.area(k) * r.transpose();
+    }
+    worst =
+        std::max(worst, (2 * p.volume[i] * Eigen::Matrix2d::Identity() - M).norm() / p.volume[i]);
+    worst_plain = std::max(
+        worst_plain, (2 * p.volume[i] * Eigen::Matrix2d::Identity() - M0).norm() / p.volume[i]);
+  }
+  INFO("wall rows: defect " << worst_plain << " (consistent) -> " << worst << " (walls)");
+  CHECK(worst_plain > 0.1);
+  CHECK(worst < 1e-10);
+  CHECK(first_moment_defect(walls, p, wall_row) < 1e-10);
+  CHECK(antisymmetry_defect(walls) == 0.0);
 }
 
 TEST_CASE("consistent areas: G_ij - F_i is exact for a linear flux on a jittered cloud", "[area]") {

@@ -477,7 +477,7 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   stats.set("integrator_wall_seconds", st.wall_seconds);
   stats.set("neighbor_builds", op.geometry().neighbor_builds());
   stats.set("shape_builds", op.geometry().shape_builds());
-  if (op.scheme().area == AreaForm::consistent) {
+  if (op.scheme().area == AreaForm::consistent || op.scheme().area == AreaForm::consistent_walls) {
     const AreaCorrectionStats& ac = op.geometry().area_correction();
     JsonValue c = JsonValue::object();
     c.set("solves", ac.solves);
@@ -485,6 +485,8 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     c.set("moment_defect_before", ac.defect_before);
     c.set("moment_defect_after", ac.defect_after);
     c.set("max_relative_change", ac.max_relative_change);
+    c.set("reversed_pairs_before", ac.reversed_before);
+    c.set("reversed_pairs_after", ac.reversed_after);
     stats.set("area_correction", c);
   }
   ctx.summary.set("statistics", stats);

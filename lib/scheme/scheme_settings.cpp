@@ -34,6 +34,7 @@ struct Names {
 const Names<FluxForm> flux_names{{{FluxForm::g_minus_fi, "g_minus_fi"}, {FluxForm::g, "g"}}};
 const Names<AreaForm> area_names{{{AreaForm::antisymmetric, "antisymmetric"},
                                   {AreaForm::consistent, "consistent"},
+                                  {AreaForm::consistent_walls, "consistent_walls"},
                                   {AreaForm::collocation, "collocation"}}};
 const Names<Transport> transport_names{{{Transport::eulerian, "eulerian"},
                                         {Transport::lagrangian, "lagrangian"},
@@ -189,10 +190,10 @@ void declare_scheme_parameters(Params& p) {
                    flux_names.all());
   p.declare_string("scheme.area", to_string(d.area),
                    "effective area: Eq. 81 (antisymmetric), Eq. 81 with the smallest antisymmetric "
-                   "correction that makes its first moment exact (consistent; the mls-sph-ale "
-                   "preset uses it on fixed clouds and antisymmetric on moving ones, where it "
-                   "is re-solved at every position update), or FPM collocation 2 V_i grad N_ji "
-                   "(Eq. 113)",
+                   "correction that makes its first moment exact away from boundaries (consistent; "
+                   "the mls-sph-ale preset uses it on fixed clouds and antisymmetric on moving "
+                   "ones, where it is re-solved at every position update), the same on the wall "
+                   "rows too (consistent_walls), or FPM collocation 2 V_i grad N_ji (Eq. 113)",
                    area_names.all());
   p.declare_string("scheme.transport", to_string(d.transport),
                    "transport velocity w: 0, u, or u + shifting", transport_names.all());

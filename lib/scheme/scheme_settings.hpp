@@ -18,10 +18,12 @@ class Params;
 // cloud), `g` is plain G_ij (Eq. 73/82/91; conservative to round-off).
 enum class FluxForm { g_minus_fi, g };
 // Effective area: `antisymmetric` A_ij = V_i g_ij - V_j g_ji (Eq. 81); `consistent` the same
-// plus the smallest antisymmetric correction that makes the zeroth and first moments exact on
-// rows without boundary terms (semidiscrete/area_correction.hpp); `collocation`
-// A_ij = 2 V_i g_ij, the Finite Point Method's strong form (Eq. 113) multiplied by V_i.
-enum class AreaForm { antisymmetric, consistent, collocation };
+// plus the smallest antisymmetric correction that makes the first moment exact on rows without
+// boundary terms (semidiscrete/area_correction.hpp); `consistent_walls` also on the rows with
+// boundary terms, the wall term included (channel flows; the lid-driven cavity is unstable with
+// it, docs/schemes.md); `collocation` A_ij = 2 V_i g_ij, the Finite Point Method's strong form
+// (Eq. 113) multiplied by V_i.
+enum class AreaForm { antisymmetric, consistent, consistent_walls, collocation };
 // Transport velocity w: 0, u, or u plus a particle-shifting velocity (ALE).
 enum class Transport { eulerian, lagrangian, ale };
 // Interface value of the diffusive flux (issue 4): arithmetic average of D_i and D_j, or the

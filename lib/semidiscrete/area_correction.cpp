@@ -25,22 +25,25 @@ void AreaCorrection<Dim>::apply_operator(const Multipliers& lam, Multipliers& ou
       Mat L = L_i;
       if (on_[j]) L += Eigen::Map<const Mat>(lam.col(j).data());
       const Vec<Dim> r = r_.col(k);
-      c += 0.5 * (L * r) * r.transpose();  // delta_ij r_ij^T
+      c += 0.5 * w_[k] * (L * r) * r.transpose();  // delta_ij r_ij^T
     }
     out.col(i) = Eigen::Map<const Eigen::Matrix<Real, nm, 1>>(c.data());
   }
 }
 
 template <int Dim>
-void AreaCorrection<Dim>::apply(const NeighborList<Dim>& nl, const Box<Dim>& box,
-                                const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x,
-                                const Eigen::VectorXd& volume, const std::vector<char>& constrained,
-                                Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area) {
+void AreaCorrection<Dim>::apply(
+    const NeighborList<Dim>& nl, const Box<Dim>& box,
+    const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x, const Eigen::VectorXd& volume,
+    const std::vector<char>& constrained,
+    const Eigen::Matrix<Real, Dim * Dim, Eigen::Dynamic>& boundary_moment,
+    Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area) {
   nl_ = &nl;
   on_ = constrained;
   const Index n = nl.size();
   r_.resize(Dim, nl.pairs());
   live_.assign(static_cast<std::size_t>(nl.pairs()), 0);
+  w_.assign(static_cast<std::size_t>(nl.pairs()), 0.0);
   Multipliers b(nm, n);
   // Block-Jacobi preconditioner: the row's own block, (1/2) sum_j r r^T acting on each row of
   // L_i, so one Dim x Dim inverse per row.
@@ -56,11 +59,13 @@ void AreaCorrection<Dim>::apply(const NeighborList<Dim>& nl, const Box<Dim>& box
       amax = std::max(amax, an);
       if (j == i || !(an > 0)) continue;
       live_[k] = 1;
+      w_[k] = 1;
       r_.col(k) = box.displacement(x.col(i), x.col(j));
       M += area.col(k) * r_.col(k).transpose();
-      R += 0.5 * r_.col(k) * r_.col(k).transpose();
+      R += 0.5 * w_[k] * r_.col(k) * r_.col(k).transpose();
     }
-    const Mat E = 2 * volume[i] * Mat::Identity() - M;
+    Mat E = 2 * volume[i] * Mat::Identity() - M;
+    if (boundary_moment.cols() == n) E -= 2 * Eigen::Map<const Mat>(boundary_moment.col(i).data());
     Mat Ri = Mat::Identity();
     if (on_[i]) {
       defect = std::max(defect, E.norm() / volume[i]);
@@ -121,24 +126,34 @@ void AreaCorrection<Dim>::apply(const NeighborList<Dim>& nl, const Box<Dim>& box
 
   // delta_ij from the multipliers: the same bits, negated, in row j (r_ji = -r_ij exactly).
   double change = 0, after = 0;
-#pragma omp parallel for schedule(static) reduction(max : change, after)
+  long rev0 = 0, rev1 = 0;
+#pragma omp parallel for schedule(static) reduction(max : change, after) reduction(+ : rev0, rev1)
   for (Index i = 0; i < n; ++i) {
     Mat M = Mat::Zero();
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       const Index j = nl.neighbor(k);
       if (j == i || !live_[k]) continue;
+      if (area.col(k).dot(r_.col(k)) < 0) ++rev0;
       if (solve && (on_[i] || on_[j])) {
         Mat L = on_[i] ? Mat(Eigen::Map<const Mat>(lam_.col(i).data())) : Mat(Mat::Zero());
         if (on_[j]) L += Eigen::Map<const Mat>(lam_.col(j).data());
-        const Vec<Dim> d = 0.5 * (L * r_.col(k));
+        const Vec<Dim> d = 0.5 * w_[k] * (L * r_.col(k));
         area.col(k) += d;
         change = std::max(change, d.norm());
       }
+      if (area.col(k).dot(r_.col(k)) < 0) ++rev1;
       M += area.col(k) * r_.col(k).transpose();
     }
-    if (on_[i]) after = std::max(after, (2 * volume[i] * Mat::Identity() - M).norm() / volume[i]);
+    if (on_[i]) {
+      Mat E = 2 * volume[i] * Mat::Identity() - M;
+      if (boundary_moment.cols() == n)
+        E -= 2 * Eigen::Map<const Mat>(boundary_moment.col(i).data());
+      after = std::max(after, E.norm() / volume[i]);
+    }
   }
   stats_.defect_after = after;
+  stats_.reversed_before = rev0;
+  stats_.reversed_after = rev1;
   stats_.max_relative_change = amax > 0 ? change / amax : 0;
 }
 

@@ -31,6 +31,8 @@ struct AreaCorrectionStats {
   double defect_before = 0;  // max over constrained rows of |2 V_i I - sum_j A_ij r_ij^T| / V_i
   double defect_after = 0;   //   (Frobenius norm), before and after the correction
   double max_relative_change = 0;  // max_k |delta_k| / max_k |A_k|
+  long reversed_before = 0;        // stored pairs with A_ij . (x_j - x_i) < 0, before and after
+  long reversed_after = 0;
   long solves = 0;
 };
 
@@ -40,9 +42,13 @@ class AreaCorrection {
   // Corrects area (one column per stored pair of nl, antisymmetric on entry) in place.
   // constrained[i] = 0 leaves row i's moment free (rows with boundary terms). Throws
   // GeometryError when the system cannot be solved to the tolerance (a degenerate cloud).
+  // boundary_moment (Dim * Dim rows, column-major, one column per particle; may be empty): the
+  // first moment sum_q w_q N_i(x_q) n_q (x_q - x_i)^T of row i's boundary term.
   void apply(const NeighborList<Dim>& nl, const Box<Dim>& box,
              const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x, const Eigen::VectorXd& volume,
-             const std::vector<char>& constrained, Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area);
+             const std::vector<char>& constrained,
+             const Eigen::Matrix<Real, Dim * Dim, Eigen::Dynamic>& boundary_moment,
+             Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area);
   const AreaCorrectionStats& stats() const { return stats_; }
 
   static constexpr int nm = Dim * Dim;        // multipliers per row: vec(L_i)
@@ -57,7 +63,9 @@ class AreaCorrection {
 
   const NeighborList<Dim>* nl_ = nullptr;
   std::vector<char> on_;
-  std::vector<char> live_;                      // pair k has a nonzero area (and j != i)
+  std::vector<char> live_;
+  std::vector<Real> w_;  // pair weights of the correction (uniform; kept for experiments) // pair k
+                         // has a nonzero area (and j != i)
   Eigen::Matrix<Real, Dim, Eigen::Dynamic> r_;  // x_j - x_i per stored pair
   Multipliers lam_;                             // last solution (warm start)
   AreaCorrectionStats stats_;

@@ -53,12 +53,27 @@ void Geometry<Dim>::update(const Positions& x, const Eigen::VectorXd& volume,
     }
   }
 
-  if (scheme_.area == AreaForm::consistent) {
-    // Rows in the support of a boundary quadrature point carry a boundary term in their moments
-    // (Eq. 13); they are left free and only interior rows are made exact.
+  if (scheme_.area == AreaForm::consistent || scheme_.area == AreaForm::consistent_walls) {
     std::vector<char> constrained(static_cast<std::size_t>(n), 1);
-    for (Index i : bq_index_) constrained[static_cast<std::size_t>(i)] = 0;
-    correction_.apply(nl_, box_, x, volume, constrained, area_);
+    Eigen::Matrix<Real, Dim * Dim, Eigen::Dynamic> bmom;
+    if (scheme_.area == AreaForm::consistent) {
+      // Rows in the support of a boundary quadrature point stay free.
+      for (Index i : bq_index_) constrained[static_cast<std::size_t>(i)] = 0;
+    } else if (nq > 0) {
+      // consistent_walls: those rows carry the boundary term of Eq. 13,
+      // sum_q w_q N_i(x_q) (G_b - F_i) . n_q, in their first moment, and are made exact too:
+      //   sum_j A_ij r_ij^T + 2 sum_q w_q N_i(x_q) n_q (x_q - x_i)^T = 2 V_i I.
+      bmom.setZero(Dim * Dim, n);
+      for (Index q = 0; q < nq; ++q)
+        for (Index a = bq_offsets_[q]; a < bq_offsets_[q + 1]; ++a) {
+          const Index i = bq_index_[a];
+          const Eigen::Matrix<Real, Dim, Dim> m =
+              boundary_.weight[q] * bq_value_[a] * boundary_.normal[q] *
+              box_.displacement(x.col(i), boundary_.point[q]).transpose();
+          bmom.col(i) += Eigen::Map<const Eigen::Matrix<Real, Dim * Dim, 1>>(m.data());
+        }
+    }
+    correction_.apply(nl_, box_, x, volume, constrained, bmom, area_);
   }
 }
 
