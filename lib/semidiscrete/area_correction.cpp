@@ -105,7 +105,8 @@ void AreaCorrection<Dim>::apply(
     while (res.norm() > tolerance * bnorm) {
       if (stats_.iterations >= max_iterations || !(rz > 0)) {
         std::ostringstream msg;
-        msg << "scheme.area = consistent: the area-correction system did not converge ("
+        msg << "scheme.area = consistent or consistent_walls: the area-correction system did "
+               "not converge ("
             << stats_.iterations << " CG iterations, residual " << res.norm() / bnorm
             << " of the right-hand side; largest first-moment defect " << defect
             << "); the cloud is too irregular for this correction, use scheme.area = "

@@ -10,7 +10,8 @@
 // meshless coefficients satisfying consistency conditions through one global least-squares
 // problem, the MLS areas get the smallest antisymmetric change delta_ij = -delta_ji (in the sum
 // of |delta_ij|^2 over pairs with a nonzero area) that makes the first moment exact on every row
-// without a boundary term. The Lagrange conditions give
+// without a boundary term (consistent), or on every row with its boundary moment included
+// (consistent_walls, Geometry::update). The Lagrange conditions give
 //   delta_ij = 1/2 (L_i + L_j)(x_j - x_i),
 // with one Dim x Dim multiplier L_i per constrained row (zero elsewhere), solving a symmetric
 // positive definite sparse system: block-Jacobi conjugate gradients, matrix-free on the neighbour
@@ -27,9 +28,11 @@
 namespace mlsale {
 
 struct AreaCorrectionStats {
-  int iterations = 0;        // CG iterations of the last solve
-  double defect_before = 0;  // max over constrained rows of |2 V_i I - sum_j A_ij r_ij^T| / V_i
-  double defect_after = 0;   //   (Frobenius norm), before and after the correction
+  int iterations = 0;  // CG iterations of the last solve
+  // max over constrained rows of |2 V_i I - sum_j A_ij r_ij^T - 2 B_i| / V_i (Frobenius norm;
+  // B_i the boundary moment, zero unless given), before and after the correction
+  double defect_before = 0;
+  double defect_after = 0;
   double max_relative_change = 0;  // max_k |delta_k| / max_k |A_k|
   long reversed_before = 0;        // stored pairs with A_ij . (x_j - x_i) < 0, before and after
   long reversed_after = 0;
