@@ -688,7 +688,7 @@ void Integrator::Impl::configure_common(void* m) {
   // not consult it, so the first step is capped through hmax (lifted after that step). Without
   // a given initial_dt an IMEX run starts at that cap: ARKODE's error-based estimate was 6x
   // smaller on Taylor-Green Re 1 at rtol 1e-3 and the run took 7 steps instead of 5 to grow out
-  // of it, and no IMEX case measured needed more evaluations from the cap; a first step that is
+  // of it, and no IMEX case measured took more steps from the cap; a first step that is
   // too large fails the error test and is retried shorter. Explicit runs keep ARKODE's estimate:
   // starting them at the cap moved their step counts by -21 % to +25 % through the step
   // controller (docs/time-integration.md).
