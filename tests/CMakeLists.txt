@@ -1,5 +1,5 @@
 # Each tests/test_<name>.cpp becomes one Catch2 executable and one CTest test labelled "unit".
-# Tests labelled "long" (set in tests/long/) are validation runs CI does not execute.
+# Tests labelled "long" (tests/long.cmake) are validation runs CI does not execute.
 add_library(mlsale_catch_main OBJECT catch_main.cpp)
 if(TARGET Catch2::Catch2)
   target_link_libraries(mlsale_catch_main PUBLIC Catch2::Catch2)
@@ -18,6 +18,9 @@ foreach(src ${MLSALE_TESTS})
 endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regression.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/regression.cmake)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/long.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/long.cmake)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)

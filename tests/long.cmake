@@ -1,0 +1,27 @@
+# Validation runs behind the issues' accuracy targets, labelled "long": CI does not run them
+# (`ctest -LE long`); `ctest -L long` does (a few minutes on 2 cores). Each is a driver run with
+# --check, so it exits non-zero when its target is missed.
+function(mlsale_long_test name driver)
+  add_test(NAME ${name} COMMAND ${PROJECT_BINARY_DIR}/bin/${driver} --check --force
+    --out ${CMAKE_CURRENT_BINARY_DIR}/out/${name} ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS long ENVIRONMENT "OMP_NUM_THREADS=2")
+endfunction()
+
+# Issue 3: isentropic vortex, one period, jitter 0.25, default (consistent) areas: observed
+# order >= 1.8 in every measure over 40 -> 80 -> 160 (measured 1.84-1.98 over 80 -> 160), and
+# density L2 <= 2.5e-2 at every resolution (measured 2.11e-2 at 40).
+mlsale_long_test(long_isentropic_vortex_jittered_order isentropic_vortex --set t_end=10
+  --set jitter=0.25 --ladder 40,80,160 --set check.min_order=1.8 --set check.density_l2=2.5e-2)
+# Issue 4: Poiseuille start-up, 40 across, consistent_walls: relative L2 velocity error <= 1e-3
+# at 0.1, 0.5 and 2 diffusion times (measured 8.0e-4, 4.7e-4, 4.6e-4).
+foreach(t 0.1 0.5 2)
+  mlsale_long_test(long_poiseuille_t${t} poiseuille --set resolution=40 --set t_diffusion=${t}
+    --set scheme.area=consistent_walls --set check.velocity_rel=1e-3)
+endforeach()
+# Issue 4: manufactured Navier-Stokes solution on a jittered cloud, MLS degree 2: order >= 1.8 in
+# every measure over 24 -> 32 -> 48 (measured 2.47-2.98 over 32 -> 48), relative L2 velocity
+# error <= 2e-2 at every resolution (measured 1.54e-2 at 24).
+mlsale_long_test(long_ns_manufactured_jittered_degree2 ns_manufactured
+  --case ${PROJECT_SOURCE_DIR}/cases/ns_manufactured/default.toml --set jitter=0.25
+  --set scheme.degree=2 --set integrator.method=explicit --ladder 24,32,48
+  --set check.min_order=1.8 --set check.velocity_rel=2e-2)
