@@ -216,32 +216,8 @@ void declare_scheme_parameters(Params& p) {
 }
 
 void store_scheme_parameters(const SchemeSettings& s, Params& p) {
-  auto put = [&](const std::string& key, const std::string& value) {
-    p.apply_override("scheme." + key + "=" + value);
-  };
-  auto real = [&](Real v) {
-    std::ostringstream o;
-    o.precision(17);
-    o << v;
-    return o.str();
-  };
-  put("preset", s.preset);
-  put("kernel", to_string(s.approx.kernel));
-  put("degree", std::to_string(s.approx.degree));
-  put("gradient", to_string(s.approx.gradient));
-  put("h_over_dx", real(s.h_over_dx));
-  put("flux", to_string(s.flux));
-  put("area", to_string(s.area));
-  put("transport", to_string(s.transport));
-  put("shifting", real(s.shifting));
-  put("evolve_volume", s.evolve_volume ? "true" : "false");
-  put("riemann", s.riemann);
-  put("reconstruction", to_string(s.reconstruction));
-  put("limiter", to_string(s.limiter));
-  put("venkat_k", real(s.venkat_k));
-  put("viscous_flux", to_string(s.viscous_flux));
-  put("low_mach", to_string(s.low_mach));
-  put("skin_factor", real(s.skin_factor));
+  // to_toml() lists every [scheme] key with its resolved value (tests/test_scheme.cpp).
+  p.load_string(s.to_toml(), "resolved scheme");
 }
 
 // The preset fills every field; only keys given in a case file or with --set override it (a

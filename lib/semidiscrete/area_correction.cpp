@@ -25,7 +25,7 @@ void AreaCorrection<Dim>::apply_operator(const Multipliers& lam, Multipliers& ou
       Mat L = L_i;
       if (on_[j]) L += Eigen::Map<const Mat>(lam.col(j).data());
       const Vec<Dim> r = r_.col(k);
-      c += 0.5 * w_[k] * (L * r) * r.transpose();  // delta_ij r_ij^T
+      c += 0.5 * (L * r) * r.transpose();  // delta_ij r_ij^T
     }
     out.col(i) = Eigen::Map<const Eigen::Matrix<Real, nm, 1>>(c.data());
   }
@@ -43,7 +43,6 @@ void AreaCorrection<Dim>::apply(
   const Index n = nl.size();
   r_.resize(Dim, nl.pairs());
   live_.assign(static_cast<std::size_t>(nl.pairs()), 0);
-  w_.assign(static_cast<std::size_t>(nl.pairs()), 0.0);
   Multipliers b(nm, n);
   // Block-Jacobi preconditioner: the row's own block, (1/2) sum_j r r^T acting on each row of
   // L_i, so one Dim x Dim inverse per row.
@@ -59,10 +58,9 @@ void AreaCorrection<Dim>::apply(
       amax = std::max(amax, an);
       if (j == i || !(an > 0)) continue;
       live_[k] = 1;
-      w_[k] = 1;
       r_.col(k) = box.displacement(x.col(i), x.col(j));
       M += area.col(k) * r_.col(k).transpose();
-      R += 0.5 * w_[k] * r_.col(k) * r_.col(k).transpose();
+      R += 0.5 * r_.col(k) * r_.col(k).transpose();
     }
     Mat E = 2 * volume[i] * Mat::Identity() - M;
     if (boundary_moment.cols() == n) E -= 2 * Eigen::Map<const Mat>(boundary_moment.col(i).data());
@@ -138,7 +136,7 @@ void AreaCorrection<Dim>::apply(
       if (solve && (on_[i] || on_[j])) {
         Mat L = on_[i] ? Mat(Eigen::Map<const Mat>(lam_.col(i).data())) : Mat(Mat::Zero());
         if (on_[j]) L += Eigen::Map<const Mat>(lam_.col(j).data());
-        const Vec<Dim> d = 0.5 * w_[k] * (L * r_.col(k));
+        const Vec<Dim> d = 0.5 * (L * r_.col(k));
         area.col(k) += d;
         change = std::max(change, d.norm());
       }

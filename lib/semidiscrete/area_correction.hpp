@@ -66,9 +66,7 @@ class AreaCorrection {
 
   const NeighborList<Dim>* nl_ = nullptr;
   std::vector<char> on_;
-  std::vector<char> live_;
-  std::vector<Real> w_;  // pair weights of the correction (uniform; kept for experiments) // pair k
-                         // has a nonzero area (and j != i)
+  std::vector<char> live_;                      // pair k has a nonzero area (and j != i)
   Eigen::Matrix<Real, Dim, Eigen::Dynamic> r_;  // x_j - x_i per stored pair
   Multipliers lam_;                             // last solution (warm start)
   AreaCorrectionStats stats_;
