@@ -16,6 +16,13 @@ mlsale_driver_test(driver_isentropic_vortex_jittered isentropic_vortex ci --set 
 # measured 2.13-2.25 in every measure over 40 -> 80; the plain Eq. 81 areas give 1.75-1.84.
 mlsale_driver_test(driver_isentropic_vortex_jittered_order isentropic_vortex ci --set jitter=0.25
   --ladder 40,80 --set check.min_order=2.0)
+# Moving clouds, two periods at 20^2 with the default scheme (closed areas, volume relaxation
+# 0.05): measured density L2 4.49e-2 (Lagrangian) and 4.12e-2 (ALE), mass, momentum and energy
+# to 1e-14. Without the relaxation and with Eq. 81 areas the Lagrangian run failed at t = 8.6.
+mlsale_driver_test(driver_isentropic_vortex_lagrangian isentropic_vortex ci --set resolution=20
+  --set t_end=20 --set scheme.transport=lagrangian --set check.density_l2=6e-2)
+mlsale_driver_test(driver_isentropic_vortex_ale isentropic_vortex ci --set resolution=20
+  --set t_end=20 --set scheme.transport=ale --set check.density_l2=6e-2)
 mlsale_driver_test(driver_isentropic_vortex_fixed_step isentropic_vortex ci
   --set integrator.table=ARKODE_DORMAND_PRINCE_7_4_5 --set integrator.fixed_dt=0.05)
 mlsale_driver_test(driver_isentropic_vortex_quadratic isentropic_vortex ci

@@ -166,3 +166,69 @@ TEST_CASE("consistent areas: G_ij - F_i is exact for a linear flux on a jittered
       CHECK(worst > 0.05);  // the defect the correction removes
   }
 }
+
+TEST_CASE("closed areas: every row's zeroth moment closes with its boundary term", "[area]") {
+  // Checked here from the geometry's own areas and boundary weights, not from the closure's
+  // statistics: sum_j A_ij + sum_q w_q N_i(x_q) n_q, relative to V_i^(1/2).
+  auto zeroth = [](const Geometry<2>& g, const ParticleSet<2>& p, const Boundary<2>& b) {
+    std::vector<Vec<2>> s(static_cast<std::size_t>(p.size()), Vec<2>::Zero());
+    const auto& nl = g.neighbors();
+    for (Index i = 0; i < p.size(); ++i)
+      for (Index k = nl.begin(i); k < nl.end(i); ++k) s[i] += g.area(k);
+    for (Index q = 0; q < b.size(); ++q)
+      for (Index a = g.bq_begin(q); a < g.bq_end(q); ++a)
+        s[g.bq_particle(a)] += b.weight[q] * g.bq_value(a) * b.normal[q];
+    Real worst = 0;
+    for (Index i = 0; i < p.size(); ++i)
+      worst = std::max(worst, s[i].norm() / std::sqrt(p.volume[i]));
+    return worst;
+  };
+  for (bool periodic : {true, false}) {
+    auto p = testing::unit_cloud<2>(20, 0.25, periodic, 1.3);
+    const Box<2> box = testing::unit_box<2>(periodic);
+    Boundary<2> b;
+    if (!periodic) {
+      std::array<BoundaryCondition<2>, 4> sides{};
+      b = make_box_boundary(box, 1.0 / 20, p.h[0], sides);
+    }
+    Geometry<2> plain(box, b, with_area(AreaForm::antisymmetric));
+    Geometry<2> closed(box, b, with_area(AreaForm::closed));
+    plain.update(p.x, p.volume, p.h);
+    closed.update(p.x, p.volume, p.h);
+    const Real before = zeroth(plain, p, b), after = zeroth(closed, p, b);
+    INFO((periodic ? "periodic" : "walls") << ": defect " << before << " -> " << after << ", CG "
+                                           << closed.area_correction().iterations << ", change "
+                                           << closed.area_correction().max_relative_change);
+    CHECK(before > 0.05);
+    CHECK(after < 1e-10);
+    CHECK(antisymmetry_defect(closed) == 0.0);
+    CHECK(closed.area_correction().max_relative_change < 0.15);
+  }
+}
+
+TEST_CASE("closed areas: G_ij - F_i conserves to round-off on a jittered cloud", "[area]") {
+  // sum_j F_i . A_ij vanishes on every row, so the totals of the G_ij - F_i right-hand side are
+  // zero, where Eq. 81 leaves the zeroth-moment defect times the fluxes.
+  auto p = testing::unit_cloud<2>(16, 0.3, true, 1.3);
+  const IdealGas gas(1.4);
+  for (Index i = 0; i < p.size(); ++i) {
+    const Vec<2> x = p.x.col(i);
+    p.U.col(i) = Model::to_conserved(
+        Model::primitive(1 + 0.2 * std::sin(2 * M_PI * x[0]),
+                         Vec<2>(0.3 * std::cos(2 * M_PI * x[1]), 0.1), 1 + 0.1 * x[0] * x[1]),
+        gas);
+  }
+  auto totals = [&](AreaForm a) {
+    FlowPhysics<2> phys;
+    phys.gas = gas;
+    SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, with_area(a), phys);
+    const auto y = op.initial_state();
+    std::vector<Real> f(y.size());
+    op.rhs_explicit(0, y.data(), f.data());
+    return op.totals(f.data()).cwiseAbs().maxCoeff();
+  };
+  const Real eq81 = totals(AreaForm::antisymmetric), closed = totals(AreaForm::closed);
+  INFO("max |sum_i d(V_i U_i)/dt|: Eq. 81 " << eq81 << ", closed " << closed);
+  CHECK(eq81 > 1e-6);
+  CHECK(closed < 1e-12);
+}

@@ -217,6 +217,44 @@ TEST_CASE("Lagrangian particles carry a uniform flow: state unchanged, cloud tra
   CHECK(op.geometry().shape_builds() > 1);  // moving clouds recompute shape functions
 }
 
+TEST_CASE("volume relaxation moves volume between particles and keeps a uniform flow uniform",
+          "[operator]") {
+  // scheme.volume_relaxation enters only through the interface velocities w_ij, which Eq. 20
+  // and the moving-interface flux share: a uniform state must stay uniform to round-off while
+  // the volumes change.
+  IdealGas gas;
+  auto p = testing::unit_cloud<2>(14, 0.25, true, 1.3);
+  const Vec<2> u(0.7, -0.4);
+  for (Index i = 0; i < p.size(); ++i)
+    p.U.col(i) = Model::to_conserved(Model::primitive(1.0, u, 1.0), gas);
+  for (AreaForm area : {AreaForm::antisymmetric, AreaForm::closed}) {
+    SchemeSettings s = scheme_with(FluxForm::g_minus_fi);
+    s.transport = Transport::ale;
+    s.area = area;
+    s.volume_relaxation = 0.2;
+    SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, s, {gas});
+    IntegratorSettings is;
+    is.method = "explicit";
+    Integrator integ(op, 0.0, op.initial_state(), is);
+    integ.advance_to(0.1);
+    const auto q = op.particles_of(integ.state().data());
+    Real du = 0, dv = 0;
+    for (Index i = 0; i < p.size(); ++i) {
+      const auto prim = Model::to_primitive(Model::State(q.U.col(i)), gas);
+      du = std::max(du, (prim.segment<2>(1) - u).norm() + std::abs(prim[0] - 1.0));
+      dv = std::max(dv, std::abs(q.volume[i] - p.volume[i]) / p.volume[i]);
+    }
+    const Real dtotal = std::abs(q.volume.sum() - p.volume.sum()) / p.volume.sum();
+    INFO(to_string(area) << ": max state change " << du << ", max volume change " << dv
+                         << ", total volume change " << dtotal);
+    CHECK(du < 1e-11);
+    CHECK(dv > 1e-3);  // the relaxation did act
+    // Eq. 20 sums to -sum_i w_i . sum_j A_ij: zero for closed areas only (w_i carries the
+    // shifting velocity, which differs between particles on a jittered cloud).
+    if (area == AreaForm::closed) CHECK(dtotal < 1e-12);
+  }
+}
+
 TEST_CASE("far-field, inflow and outflow boundaries preserve a matching uniform stream",
           "[operator]") {
   IdealGas gas;

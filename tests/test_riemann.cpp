@@ -313,7 +313,7 @@ TEST_CASE("Thornber low-Mach correction: scales the velocity jump, keeps the mea
   // Pair states: mean velocity, density and pressure untouched; jump scaled by min(1, M).
   Prim qL(1.0, 0.3, -0.1, 1.0), qR(1.1, 0.1, 0.05, 0.9);
   const Prim L0 = qL, R0 = qR;
-  thornber_correct<2>(qL, qR, Vec<2>::Zero(), gas);
+  thornber_correct<2>(qL, qR, gas);
   const Real mL = Vec<2>(0.3, -0.1).norm() / gas.sound_speed(1.0, 1.0);
   const Real mR = Vec<2>(0.1, 0.05).norm() / gas.sound_speed(1.1, 0.9);
   const Real z = std::max(mL, mR);
@@ -325,7 +325,7 @@ TEST_CASE("Thornber low-Mach correction: scales the velocity jump, keeps the mea
   // Supersonic: nothing changes.
   Prim sL(1.0, 3.0, 0.0, 1.0), sR(1.0, 2.0, 0.0, 1.0);
   const Prim s0 = sL;
-  thornber_correct<2>(sL, sR, Vec<2>::Zero(), gas);
+  thornber_correct<2>(sL, sR, gas);
   CHECK(sL == s0);
 
   // A wall (mirror state) seen by HLLC: the interior state has a small normal velocity u_n
@@ -339,7 +339,7 @@ TEST_CASE("Thornber low-Mach correction: scales the velocity jump, keeps the mea
     Prim ghost = in;
     ghost.segment<2>(1) = -in.segment<2>(1);  // no-slip wall at rest
     Prim a = in, b = ghost;
-    if (corrected) thornber_correct<2>(a, b, Vec<2>::Zero(), gas);
+    if (corrected) thornber_correct<2>(a, b, gas);
     const auto F = numerical_flux<2>(RiemannSolver::hllc, Model::to_conserved(a, gas),
                                      Model::to_conserved(b, gas), n, Vec<2>::Zero(), gas);
     return (F[1] - p) / (rho * U * U);  // normal momentum flux minus p, in dynamic pressures

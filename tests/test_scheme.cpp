@@ -108,11 +108,13 @@ TEST_CASE("individual keys override the preset; the others come from the preset"
                "scheme.shifting=0.05", "scheme.preset=fvpm"});
   CHECK(t.to_toml() == s.to_toml());
 
-  // The default preset's consistent areas stay on fixed clouds; moving clouds get the plain
-  // Eq. 81 areas unless scheme.area is given.
+  // The default preset's consistent areas stay on fixed clouds; moving clouds get the closed
+  // areas unless scheme.area is given.
   CHECK(resolve({}).area == AreaForm::consistent);
-  CHECK(resolve({"scheme.transport=ale"}).area == AreaForm::antisymmetric);
-  CHECK(resolve({"scheme.transport=lagrangian"}).area == AreaForm::antisymmetric);
+  CHECK(resolve({"scheme.transport=ale"}).area == AreaForm::closed);
+  CHECK(resolve({"scheme.transport=lagrangian"}).area == AreaForm::closed);
+  CHECK(resolve({"scheme.transport=ale"}).volume_relaxation == 0.05);
+  CHECK(resolve({"scheme.preset=fvpm"}).volume_relaxation == 0.0);
   CHECK(resolve({"scheme.transport=ale", "scheme.area=consistent"}).area == AreaForm::consistent);
   CHECK(resolve({"scheme.area=antisymmetric"}).area == AreaForm::antisymmetric);
 

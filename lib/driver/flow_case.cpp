@@ -477,7 +477,8 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   stats.set("integrator_wall_seconds", st.wall_seconds);
   stats.set("neighbor_builds", op.geometry().neighbor_builds());
   stats.set("shape_builds", op.geometry().shape_builds());
-  if (op.scheme().area == AreaForm::consistent || op.scheme().area == AreaForm::consistent_walls) {
+  if (const AreaForm af = op.scheme().area;
+      af == AreaForm::consistent || af == AreaForm::consistent_walls || af == AreaForm::closed) {
     const AreaCorrectionStats& ac = op.geometry().area_correction();
     JsonValue c = JsonValue::object();
     c.set("solves", ac.solves);
@@ -566,17 +567,29 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
 template <int Dim>
 bool check_relative_velocity_error(DriverContext& ctx, const FlowCase<Dim>& fc,
                                    const FlowResult<Dim>& r) {
+  // Per component as well: in the channels the exact v is 0, and a compressible flow's v (the
+  // expansion by viscous heating) is model, not discretisation, error (docs/viscous.md).
+  using Model = Euler<Dim>;
+  const ParticleSet<Dim>& p = r.final_state;
   Real norm = 0, vol = 0;
-  for (Index i = 0; i < r.final_state.size(); ++i) {
-    const auto q = fc.exact(r.final_state.x.col(i), r.t_end);
-    norm += r.final_state.volume[i] * q.template segment<Dim>(1).squaredNorm();
-    vol += r.final_state.volume[i];
+  Vec<Dim> comp = Vec<Dim>::Zero();
+  for (Index i = 0; i < p.size(); ++i) {
+    const auto q = fc.exact(p.x.col(i), r.t_end);
+    const auto qh = Model::to_primitive(typename Model::State(p.U.col(i)), fc.physics.gas);
+    norm += p.volume[i] * q.template segment<Dim>(1).squaredNorm();
+    comp +=
+        p.volume[i] * (qh.template segment<Dim>(1) - q.template segment<Dim>(1)).cwiseAbs2().eval();
+    vol += p.volume[i];
   }
   const Real rel = r.errors->velocity.l2 / std::sqrt(norm / vol);
   const Real tol = ctx.params.get_real("check.velocity_rel");
   ctx.summary.set("velocity_rel_l2", rel);
+  JsonValue by_comp = JsonValue::array();
+  for (int a = 0; a < Dim; ++a) by_comp.push(std::sqrt(comp[a] / norm));
+  ctx.summary.set("velocity_rel_l2_components", by_comp);
   ctx.metrics.push_back({"velocity_rel_l2", rel});
-  ctx.report() << "relative L2 velocity error " << rel << "\ncheck: " << rel
+  ctx.report() << "relative L2 velocity error " << rel << " (x " << std::sqrt(comp[0] / norm)
+               << ", y " << std::sqrt(comp[Dim - 1] / norm) << ")\ncheck: " << rel
                << (rel <= tol ? " <= " : " > ") << tol << "\n";
   return rel <= tol;
 }

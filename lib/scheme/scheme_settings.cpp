@@ -35,6 +35,7 @@ const Names<FluxForm> flux_names{{{FluxForm::g_minus_fi, "g_minus_fi"}, {FluxFor
 const Names<AreaForm> area_names{{{AreaForm::antisymmetric, "antisymmetric"},
                                   {AreaForm::consistent, "consistent"},
                                   {AreaForm::consistent_walls, "consistent_walls"},
+                                  {AreaForm::closed, "closed"},
                                   {AreaForm::collocation, "collocation"}}};
 const Names<Transport> transport_names{{{Transport::eulerian, "eulerian"},
                                         {Transport::lagrangian, "lagrangian"},
@@ -103,6 +104,7 @@ void SchemeSettings::validate() const {
     fail("scheme.limiter = " + std::string(to_string(limiter)) +
          " has nothing to limit with scheme.reconstruction = first_order");
   if (shifting < 0) fail("scheme.shifting must be >= 0");
+  if (volume_relaxation < 0) fail("scheme.volume_relaxation must be >= 0");
 }
 
 std::string SchemeSettings::to_toml() const {
@@ -119,6 +121,7 @@ std::string SchemeSettings::to_toml() const {
     << "transport = \"" << to_string(transport) << "\"\n"
     << "shifting = " << shifting << "\n"
     << "evolve_volume = " << (evolve_volume ? "true" : "false") << "\n"
+    << "volume_relaxation = " << volume_relaxation << "\n"
     << "riemann = \"" << riemann << "\"\n"
     << "reconstruction = \"" << to_string(reconstruction) << "\"\n"
     << "limiter = \"" << to_string(limiter) << "\"\n"
@@ -138,6 +141,9 @@ SchemeSettings scheme_preset(const std::string& name) {
   s.preset = name;
   if (name == "mls-sph-ale") {  // Eq. 13-20, with the areas of Eq. 81 made linearly consistent
     s.area = AreaForm::consistent;
+    // Used on moving clouds only (like the shifting): without it the 40^2 ALE vortex failed at
+    // t = 33 with a zero volume; with 0.05 or 0.2 it runs 20 periods (docs/verification.md).
+    s.volume_relaxation = 0.05;
     return s;
   }
   if (name == "fvpm") {  // Eq. 73, 78, 81: Shepard particle functions, plain G_ij
@@ -193,12 +199,18 @@ void declare_scheme_parameters(Params& p) {
                    "correction that makes its first moment exact away from boundaries (consistent; "
                    "the mls-sph-ale preset uses it on fixed clouds and antisymmetric on moving "
                    "ones, where it is re-solved at every position update), the same on the wall "
-                   "rows too (consistent_walls), or FPM collocation 2 V_i grad N_ji (Eq. 113)",
+                   "rows too (consistent_walls), Eq. 81 corrected so that every row's areas and "
+                   "boundary term sum to zero (closed: exact conservation, the Eq. 20 volumes "
+                   "keep their total), or FPM collocation 2 V_i grad N_ji (Eq. 113)",
                    area_names.all());
   p.declare_string("scheme.transport", to_string(d.transport),
                    "transport velocity w: 0, u, or u + shifting", transport_names.all());
   p.declare_real("scheme.shifting", d.shifting, "ALE particle-shifting coefficient", 0.0, 1.0);
   p.declare_bool("scheme.evolve_volume", d.evolve_volume, "evolve V_i by Eq. 20");
+  p.declare_real("scheme.volume_relaxation", d.volume_relaxation,
+                 "moving clouds: interface velocity kappa c_ij (r_j - r_i) n_ij that evens out "
+                 "r_i = V_i sum_j W_ij between neighbours (0: Eq. 20 alone)",
+                 0.0, 10.0);
   p.declare_string("scheme.riemann", d.riemann, "Riemann solver for the advective flux",
                    riemann_names);
   p.declare_string("scheme.reconstruction", to_string(d.reconstruction),
@@ -244,14 +256,14 @@ SchemeSettings scheme_from_parameters(const Params& p) {
   if (set("area")) s.area = area_names.parse("area", p.get_string("scheme.area"));
   if (set("transport"))
     s.transport = transport_names.parse("transport", p.get_string("scheme.transport"));
-  // The preset's consistent areas cost one correction solve per position update on moving
-  // clouds (ALE vortex, 40^2, one period: 9.5x the CPU time for half the error, and the 20-period
-  // run failed at t = 16.0 instead of 17.6, docs/schemes.md); there they stay the plain Eq. 81
-  // areas unless asked for.
+  // On moving clouds the preset's areas are the closed ones unless asked for: with Eq. 81 the
+  // G_ij - F_i totals drift with the disorder the motion brings (mass +61 % on the 40^2 ALE
+  // vortex over 20 periods), and the consistent areas failed sooner there (docs/schemes.md).
   if (!set("area") && s.area == AreaForm::consistent && s.transport != Transport::eulerian)
-    s.area = AreaForm::antisymmetric;
+    s.area = AreaForm::closed;
   if (set("shifting")) s.shifting = p.get_real("scheme.shifting");
   if (set("evolve_volume")) s.evolve_volume = p.get_bool("scheme.evolve_volume");
+  if (set("volume_relaxation")) s.volume_relaxation = p.get_real("scheme.volume_relaxation");
   if (set("riemann")) s.riemann = p.get_string("scheme.riemann");
   if (set("reconstruction"))
     s.reconstruction = recon_names.parse("reconstruction", p.get_string("scheme.reconstruction"));

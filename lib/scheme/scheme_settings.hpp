@@ -21,9 +21,11 @@ enum class FluxForm { g_minus_fi, g };
 // plus the smallest antisymmetric correction that makes the first moment exact on rows without
 // boundary terms (semidiscrete/area_correction.hpp); `consistent_walls` also on the rows with
 // boundary terms, the wall term included (channel flows; the lid-driven cavity is unstable with
-// it, docs/schemes.md); `collocation` A_ij = 2 V_i g_ij, the Finite Point Method's strong form
+// it, docs/schemes.md); `closed` Eq. 81 plus the smallest antisymmetric correction that closes
+// every row's zeroth moment with its boundary term (exact conservation; moving clouds keep their
+// total volume); `collocation` A_ij = 2 V_i g_ij, the Finite Point Method's strong form
 // (Eq. 113) multiplied by V_i.
-enum class AreaForm { antisymmetric, consistent, consistent_walls, collocation };
+enum class AreaForm { antisymmetric, consistent, consistent_walls, closed, collocation };
 // Transport velocity w: 0, u, or u plus a particle-shifting velocity (ALE).
 enum class Transport { eulerian, lagrangian, ale };
 // Interface value of the diffusive flux (issue 4): arithmetic average of D_i and D_j, or the
@@ -44,6 +46,10 @@ struct SchemeSettings {
   Transport transport = Transport::eulerian;
   Real shifting = 0.02;       // ALE shifting coefficient (dimensionless), see docs/schemes.md
   bool evolve_volume = true;  // Eq. 20; false keeps V_i fixed (FPM)
+  // Moving clouds: kappa of the interface velocity that moves volume between neighbours until
+  // V_i sum_j W_ij (Eq. 31's partition with one-point quadrature) is even; 0 = Eq. 20 alone
+  // (advective_flux.cpp, docs/schemes.md). Unused on fixed clouds.
+  Real volume_relaxation = 0;
   std::string riemann = "hllc";
   Reconstruction reconstruction = Reconstruction::linear;
   Limiter limiter = Limiter::none;

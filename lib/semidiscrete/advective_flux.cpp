@@ -51,6 +51,24 @@ void SemiDiscreteOperator<Dim>::add_advective_fluxes(Real* ydot) const {
     return Prim(q + phi_.col(a).cwiseProduct(dq));
   };
 
+  const bool relax = volume_ratio_.size() > 0;
+  const Real kappa = scheme_.volume_relaxation;
+  // w_ij of Eq. 20 and of the moving-interface flux: the mean of w_i and w_j, plus, with
+  // scheme.volume_relaxation = kappa, a normal velocity that moves volume from the particle with
+  // the larger r = V / v to its neighbour, dw_ij = kappa c_ij (r_j - r_i) A_ij / |A_ij|
+  // (relax_volumes). It is symmetric, as w_ij must be: conservation and the preservation of
+  // uniform states hold as without it, and the volume moves with its content, upwinded by the
+  // Riemann solver, so a density is not changed by the relaxation itself.
+  auto interface_velocity = [&](Index i, Index j, const Vec<Dim>& n) {
+    Vec<Dim> wij = 0.5 * (w_.col(i) + w_.col(j));
+    if (relax && volume_ratio_[i] > 0 && volume_ratio_[j] > 0) {
+      const Real c = 0.5 * (gas.sound_speed(prim_(0, i), prim_(nvar - 1, i)) +
+                            gas.sound_speed(prim_(0, j), prim_(nvar - 1, j)));
+      wij += kappa * c * (volume_ratio_[j] - volume_ratio_[i]) * n;
+    }
+    return wij;
+  };
+
   // |A_ij| G_ij for the pair stored at k = (i, j): the flux through the pair's face.
   auto pair_flux = [&](Index i, Index k, const Vec<Dim>& A, Real Anorm) {
     const Index j = nl.neighbor(k);
@@ -61,8 +79,8 @@ void SemiDiscreteOperator<Dim>::add_advective_fluxes(Real* ydot) const {
       qL = prim_.col(i);
       qR = prim_.col(j);
     }
-    const Vec<Dim> wij = 0.5 * (w_.col(i) + w_.col(j));
-    if (low_mach) thornber_correct<Dim>(qL, qR, wij, gas);  // riemann/low_mach.hpp
+    const Vec<Dim> wij = interface_velocity(i, j, n);
+    if (low_mach) thornber_correct<Dim>(qL, qR, gas);  // riemann/low_mach.hpp
     return State(Anorm * numerical_flux<Dim>(riemann_, Model::to_conserved(qL, gas),
                                              Model::to_conserved(qR, gas), n, wij, gas));
   };
@@ -102,7 +120,7 @@ void SemiDiscreteOperator<Dim>::add_advective_fluxes(Real* ydot) const {
       else
         rhs += pair_aflux_.col(nl.reverse(k));
       A_sum += A;
-      if (moving_) dV += (0.5 * (wi + w_.col(j)) - wi).dot(A);
+      if (moving_) dV += (interface_velocity(i, j, A / Anorm) - wi).dot(A);
     }
     if (minus_fi) {
       // + sum_j F_w(U_i) . A_ij = F_w(U_i) . (sum_j A_ij): F_w is linear in the area vector.

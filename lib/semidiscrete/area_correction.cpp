@@ -79,7 +79,9 @@ void AreaCorrection<Dim>::apply(
   stats_.iterations = 0;
 
   // Preconditioned conjugate gradients on the constrained rows, from the last multipliers.
-  if (lam_.cols() != n) lam_.setZero(nm, n);
+  // From zero, not from the last solve: the areas stay a function of the positions and volumes
+  // alone, so a restarted run repeats the bits of an uninterrupted one (cli_restart).
+  lam_.setZero(nm, n);
   auto precondition = [&](const Multipliers& r, Multipliers& z) {
     z.resize(nm, n);
 #pragma omp parallel for schedule(static)
@@ -157,5 +159,111 @@ void AreaCorrection<Dim>::apply(
 }
 
 template class AreaCorrection<2>;
+
+template <int Dim>
+void AreaClosure<Dim>::laplacian(const Field& l, Field& out) const {
+  const NeighborList<Dim>& nl = *nl_;
+  const Index n = nl.size();
+  out.resize(Dim, n);
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    Vec<Dim> s = Vec<Dim>::Zero();
+    for (Index k = nl.begin(i); k < nl.end(i); ++k)
+      if (live_[k]) s += l.col(i) - l.col(nl.neighbor(k));
+    out.col(i) = s;
+  }
+}
+
+template <int Dim>
+void AreaClosure<Dim>::apply(const NeighborList<Dim>& nl, const Eigen::VectorXd& volume,
+                             const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& boundary_sum,
+                             Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area) {
+  nl_ = &nl;
+  const Index n = nl.size();
+  live_.assign(static_cast<std::size_t>(nl.pairs()), 0);
+  Field b(Dim, n);
+  Eigen::VectorXd degree(n);
+  const Real d_exp = static_cast<Real>(Dim - 1) / Dim;
+  double defect = 0;
+  Real amax = 0;
+#pragma omp parallel for schedule(static) reduction(max : defect, amax)
+  for (Index i = 0; i < n; ++i) {
+    Vec<Dim> S = Vec<Dim>::Zero();
+    Real deg = 0;
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      const Real an = area.col(k).norm();
+      amax = std::max(amax, an);
+      // A live pair is one with a nonzero area in both rows (the areas are antisymmetric).
+      if (nl.neighbor(k) == i || !(an > 0)) continue;
+      live_[k] = 1;
+      S += area.col(k);
+      deg += 1;
+    }
+    if (boundary_sum.cols() == n) S += boundary_sum.col(i);
+    b.col(i) = -S;
+    degree[i] = deg > 0 ? deg : 1;
+    defect = std::max(defect, S.norm() / std::pow(volume[i], d_exp));
+  }
+  // Consistent up to round-off: remove the constant component the Laplacian cannot reach.
+  const Vec<Dim> mean = b.rowwise().mean();
+  b.colwise() -= mean;
+  ++stats_.solves;
+  stats_.defect_before = defect;
+  stats_.iterations = 0;
+
+  lam_.setZero(Dim, n);  // from zero, as AreaCorrection: restarts repeat the bits
+  const double bnorm = b.norm();
+  const double bscale = amax * std::sqrt(static_cast<double>(n));
+  const bool solve = bnorm > 1e-13 * bscale;  // lattices: the defect is round-off
+  if (solve) {
+    Field Ap, res, z, p;
+    laplacian(lam_, Ap);
+    res = b - Ap;
+    z = res.array().rowwise() / degree.transpose().array();
+    p = z;
+    double rz = res.cwiseProduct(z).sum();
+    while (res.norm() > tolerance * bnorm) {
+      if (stats_.iterations >= max_iterations || !(rz > 0)) {
+        std::ostringstream msg;
+        msg << "scheme.area = closed: the area-closure system did not converge ("
+            << stats_.iterations << " CG iterations, residual " << res.norm() / bnorm
+            << " of the right-hand side; largest zeroth-moment defect " << defect
+            << "); the neighbour graph may be disconnected, use scheme.area = antisymmetric";
+        throw GeometryError(msg.str());
+      }
+      laplacian(p, Ap);
+      const double alpha = rz / p.cwiseProduct(Ap).sum();
+      lam_ += alpha * p;
+      res -= alpha * Ap;
+      z = res.array().rowwise() / degree.transpose().array();
+      const double rz_new = res.cwiseProduct(z).sum();
+      p = z + (rz_new / rz) * p;
+      rz = rz_new;
+      ++stats_.iterations;
+    }
+  }
+
+  // delta_ij = l_i - l_j: the same bits, negated, in row j.
+  double change = 0, after = 0;
+#pragma omp parallel for schedule(static) reduction(max : change, after)
+  for (Index i = 0; i < n; ++i) {
+    Vec<Dim> S = Vec<Dim>::Zero();
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      if (!live_[k]) continue;
+      if (solve) {
+        const Vec<Dim> d = lam_.col(i) - lam_.col(nl.neighbor(k));
+        area.col(k) += d;
+        change = std::max(change, d.norm());
+      }
+      S += area.col(k);
+    }
+    if (boundary_sum.cols() == n) S += boundary_sum.col(i);
+    after = std::max(after, S.norm() / std::pow(volume[i], d_exp));
+  }
+  stats_.defect_after = after;
+  stats_.max_relative_change = amax > 0 ? change / amax : 0;
+}
+
+template class AreaClosure<2>;
 
 }  // namespace mlsale

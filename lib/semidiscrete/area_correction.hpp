@@ -15,7 +15,7 @@
 //   delta_ij = 1/2 (L_i + L_j)(x_j - x_i),
 // with one Dim x Dim multiplier L_i per constrained row (zero elsewhere), solving a symmetric
 // positive definite sparse system: block-Jacobi conjugate gradients, matrix-free on the neighbour
-// graph, warm-started from the last solve (moving clouds).
+// graph, started from zero at every solve (so a restart repeats the bits).
 //
 // The zeroth moment sum_j A_ij = 0 is not imposed as well: on a periodic cloud both together
 // imply sum_i (sum_j delta_ij) x_i^T = 0 up to the pairs that wrap around the box, so the
@@ -68,7 +68,40 @@ class AreaCorrection {
   std::vector<char> on_;
   std::vector<char> live_;                      // pair k has a nonzero area (and j != i)
   Eigen::Matrix<Real, Dim, Eigen::Dynamic> r_;  // x_j - x_i per stored pair
-  Multipliers lam_;                             // last solution (warm start)
+  Multipliers lam_;                             // multipliers of the last solve
+  AreaCorrectionStats stats_;
+};
+
+// Closed areas (scheme.area = closed): the smallest antisymmetric change that makes every row's
+// zeroth moment close with its boundary term, sum_j A_ij + sum_q w_q N_i(x_q) n_q = 0, the
+// discrete form of the closed surface of a control volume (FVPM's exact areas have it by
+// construction, Quinlan et al. 2014). Then sum_j F_i . A_ij adds nothing to row i, so G_ij - F_i
+// and G_ij coincide and the scheme conserves mass, momentum and energy exactly; on moving clouds
+// the Eq. 20 volumes keep their total (the sum of dV_i/dt is -sum_i w_i . sum_j A_ij). The
+// Lagrange conditions give delta_ij = l_i - l_j, one vector l_i per row, from the graph
+// Laplacian system sum_j (l_i - l_j) = -(sum_j A_ij + B_i): singular (constants) but consistent,
+// since the A_ij sum to zero by antisymmetry and the boundary terms over a closed boundary;
+// Jacobi-preconditioned conjugate gradients, started from zero at every solve.
+// Stats: defect = max_i |sum_j A_ij + B_i| / V_i^((Dim - 1) / Dim); no reversed-pair counts.
+template <int Dim>
+class AreaClosure {
+ public:
+  // boundary_sum (Dim rows, one column per particle; may be empty): B_i = sum_q w_q N_i(x_q) n_q.
+  void apply(const NeighborList<Dim>& nl, const Eigen::VectorXd& volume,
+             const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& boundary_sum,
+             Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area);
+  const AreaCorrectionStats& stats() const { return stats_; }
+
+  static constexpr double tolerance = 1e-12;  // CG: residual / right-hand side
+  static constexpr int max_iterations = 5000;
+
+ private:
+  using Field = Eigen::Matrix<Real, Dim, Eigen::Dynamic>;
+  void laplacian(const Field& l, Field& out) const;
+
+  const NeighborList<Dim>* nl_ = nullptr;
+  std::vector<char> live_;
+  Field lam_;
   AreaCorrectionStats stats_;
 };
 

@@ -62,7 +62,7 @@ void SemiDiscreteOperator<Dim>::add_boundary_fluxes(Real* ydot) const {
     // wall pressure, a term that grows as 1/M against the dynamic pressure (docs/riemann.md).
     // The far field and the inflow/outflow conditions keep their characteristic fluxes.
     const bool wall = bc.type == BoundaryType::slip_wall || bc.type == BoundaryType::no_slip_wall;
-    if (low_mach_walls && wall) thornber_correct<Dim>(qb, ghost, Vec<Dim>::Zero(), gas);
+    if (low_mach_walls && wall) thornber_correct<Dim>(qb, ghost, gas);
     const State Gb = numerical_flux<Dim>(riemann_, Model::to_conserved(qb, gas),
                                          Model::to_conserved(ghost, gas), n, Vec<Dim>::Zero(), gas);
     for (Index a = geom_.bq_begin(q); a < geom_.bq_end(q); ++a) {

@@ -74,6 +74,15 @@ void Geometry<Dim>::update(const Positions& x, const Eigen::VectorXd& volume,
         }
     }
     correction_.apply(nl_, box_, x, volume, constrained, bmom, area_);
+  } else if (scheme_.area == AreaForm::closed) {
+    Eigen::Matrix<Real, Dim, Eigen::Dynamic> bsum;
+    if (nq > 0) {
+      bsum.setZero(Dim, n);
+      for (Index q = 0; q < nq; ++q)
+        for (Index a = bq_offsets_[q]; a < bq_offsets_[q + 1]; ++a)
+          bsum.col(bq_index_[a]) += boundary_.weight[q] * bq_value_[a] * boundary_.normal[q];
+    }
+    closure_.apply(nl_, volume, bsum, area_);
   }
 }
 

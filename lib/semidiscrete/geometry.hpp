@@ -38,8 +38,10 @@ class Geometry {
   long neighbor_builds() const { return nl_.builds(); }
   long shape_builds() const { return sf_.builds; }
   long boundary_builds() const { return boundary_builds_; }
-  // scheme.area = consistent: statistics of the last correction.
-  const AreaCorrectionStats& area_correction() const { return correction_.stats(); }
+  // scheme.area = consistent, consistent_walls or closed: statistics of the last correction.
+  const AreaCorrectionStats& area_correction() const {
+    return scheme_.area == AreaForm::closed ? closure_.stats() : correction_.stats();
+  }
 
  private:
   Box<Dim> box_;
@@ -55,6 +57,7 @@ class Geometry {
   Eigen::Matrix<Real, Dim, Eigen::Dynamic> bq_grad_;
   long boundary_builds_ = 0;
   AreaCorrection<Dim> correction_;
+  AreaClosure<Dim> closure_;
 };
 
 }  // namespace mlsale

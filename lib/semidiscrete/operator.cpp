@@ -30,6 +30,7 @@ SemiDiscreteOperator<Dim>::SemiDiscreteOperator(const ParticleSet<Dim>& initial,
   phi_.setOnes(nvar, n_);
   geom_.update(p_.x, p_.volume, p_.h);
   ++counters_.geometry_updates;
+  if (moving_ && scheme_.volume_relaxation > 0) volume_ratio_.setZero(n_);
 
   phys_.validate();
   viscous_ = phys_.viscous();
@@ -126,6 +127,7 @@ void SemiDiscreteOperator<Dim>::prepare_states(Real t, const Real* y) {
     prim_.col(i) = q;
   }
   transport_velocity();
+  if (volume_ratio_.size() > 0) relax_volumes();
   if (scheme_.reconstruction == Reconstruction::first_order) return;
 
   const auto& nl = geom_.neighbors();
@@ -190,12 +192,10 @@ void SemiDiscreteOperator<Dim>::transport_velocity() {
   const auto& nl = geom_.neighbors();
   const auto& W = geom_.kernel();
   const Box<Dim>& box = geom_.box();
-  std::vector<char> near_wall(static_cast<std::size_t>(n_), 0);
-  for (Index q = 0; q < geom_.boundary().size(); ++q)
-    for (Index a = geom_.bq_begin(q); a < geom_.bq_end(q); ++a) near_wall[geom_.bq_particle(a)] = 1;
+  const std::vector<char> wall = near_wall();
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n_; ++i) {
-    if (near_wall[i]) continue;
+    if (wall[i]) continue;
     Vec<Dim> gradC = Vec<Dim>::Zero();
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       const Index j = nl.neighbor(k);
@@ -205,6 +205,42 @@ void SemiDiscreteOperator<Dim>::transport_velocity() {
     }
     const Real c = phys_.gas.sound_speed(prim_(0, i), prim_(nvar - 1, i));
     w_.col(i) -= scheme_.shifting * c * p_.h[i] * gradC;
+  }
+}
+
+template <int Dim>
+std::vector<char> SemiDiscreteOperator<Dim>::near_wall() const {
+  std::vector<char> wall(static_cast<std::size_t>(n_), 0);
+  for (Index q = 0; q < geom_.boundary().size(); ++q)
+    for (Index a = geom_.bq_begin(q); a < geom_.bq_end(q); ++a) wall[geom_.bq_particle(a)] = 1;
+  return wall;
+}
+
+template <int Dim>
+void SemiDiscreteOperator<Dim>::relax_volumes() {
+  // Eq. 20 keeps V_i consistent with the motion (a uniform state stays uniform) but nothing ties
+  // V_i to the positions: any w changes V_i and the space around i alike, so a mismatch, once
+  // made by the discretisation, never decays. On the ALE vortex the ratio of V_i to the
+  // particles' Voronoi volumes spread to 0.08 - 4.4 until a volume reached zero
+  // (docs/verification.md). The paper's other volume, Eq. 31, partitions the domain by the
+  // particle functions; with psi_i = W_i / sum_j W_j and one-point quadrature at x_i it is
+  // v_i = 1 / sum_j W_ij (Hopkins 2015). Here r_i = V_i / v_i; add_advective_fluxes turns its
+  // differences into interface velocities (docs/schemes.md). Supports truncated by a wall are
+  // marked with r_i = 0 and take no part.
+  const auto& nl = geom_.neighbors();
+  const auto& W = geom_.kernel();
+  const Box<Dim>& box = geom_.box();
+  const std::vector<char> wall = near_wall();
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n_; ++i) {
+    if (wall[i]) {
+      volume_ratio_[i] = 0;
+      continue;
+    }
+    Real sum = 0;
+    for (Index k = nl.begin(i); k < nl.end(i); ++k)
+      sum += W.value(box.displacement(p_.x.col(i), p_.x.col(nl.neighbor(k))).norm(), p_.h[i]);
+    volume_ratio_[i] = p_.volume[i] * sum;  // the list holds i itself, so sum > 0
   }
 }
 

@@ -141,6 +141,10 @@ class SemiDiscreteOperator : public OdeSystem {
   // Primitive variables, gradients, Hessians and limiter factors from V U.
   void prepare_states(Real t, const Real* y);
   void transport_velocity();
+  // scheme.volume_relaxation: fills volume_ratio_ from the current positions and volumes.
+  void relax_volumes();
+  // Particles in the support of a boundary quadrature point (their kernel sums are truncated).
+  std::vector<char> near_wall() const;
   void add_advective_fluxes(Real* ydot) const;
   void add_boundary_fluxes(Real* ydot) const;
   void add_motion(Real* ydot) const;
@@ -195,6 +199,7 @@ class SemiDiscreteOperator : public OdeSystem {
   Eigen::Matrix<Real, nvar * Dim*(Dim + 1) / 2, Eigen::Dynamic> hess_;
   Eigen::Matrix<Real, nvar, Eigen::Dynamic> phi_;  // limiter factors
   Positions w_;                                    // transport velocities
+  Eigen::VectorXd volume_ratio_;  // scheme.volume_relaxation: V_i sum_j W_ij (0 near walls)
 };
 
 }  // namespace mlsale
