@@ -333,6 +333,8 @@ def main():
     ap.add_argument("--compare", metavar="FILE.h5", help="mlsale output to compare against")
     ap.add_argument("--verify", action="store_true",
                     help="self-convergence: also solve with cells/2 and with rtol*100")
+    ap.add_argument("--check", type=float, metavar="TOL",
+                    help="with --compare: exit 1 unless mlsale vs reference (total) <= TOL")
     ap.add_argument("--table-row", action="store_true",
                     help="with --compare: also print one machine-readable line (ROW ...)")
     args = ap.parse_args()
@@ -389,6 +391,11 @@ def main():
               f"ref {np.sum(w * p_r) / w.sum() - m.p0:.4e}")
         if args.table_row:
             print("ROW " + " ".join(f"{x:.4e}" for x in (*e_ms, *e_mr, *e_sr)))
+        if args.check is not None:
+            ok = e_mr[2] <= args.check
+            print(f"check: mlsale vs reference {e_mr[2]:.4e} {'<=' if ok else '>'} {args.check:g}")
+            if not ok:
+                sys.exit(1)
     else:
         sel = np.linspace(0, args.cells - 1, 11).astype(int)
         print("   y         u            u_series     v")
