@@ -82,6 +82,14 @@ mlsale_cli_test(cli_cavity_re1000_case 0 "low_mach = \"thornber_pairs\"" "warnin
   ${PROJECT_BINARY_DIR}/bin/cavity --case ${PROJECT_SOURCE_DIR}/cases/cavity/re1000.toml
   --set resolution=16 --set t_end=0.02)
 
+# Viscous flow with MLS degree 1 on a jittered cloud warns (its error floor, docs/viscous.md);
+# degree 2 does not.
+mlsale_cli_test(cli_viscous_degree1_jitter_warning 0 "warning: MLS degree 1 viscous.*degree=2" ""
+  ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set jitter=0.25 --set t_end=0.001)
+mlsale_cli_test(cli_viscous_degree2_jitter_quiet 0 "velocity" "warning"
+  ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set jitter=0.25 --set t_end=0.001
+  --set scheme.degree=2)
+
 # Cylinder machinery (coarse, short): forces, zero lift, wake measures, series in the output.
 add_test(NAME cli_cylinder COMMAND bash ${MLSALE_CLI}/cylinder.sh ${PROJECT_BINARY_DIR}
   ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/cylinder)

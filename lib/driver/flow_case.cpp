@@ -219,6 +219,13 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   spec.h_over_dx = scheme.effective_h_over_dx();
   spec.jitter = P.get_real("jitter");
   spec.seed = static_cast<std::uint64_t>(P.get_int("seed"));
+  // Measured, not guessed: the degree-1 viscous flux has an error floor on irregular clouds
+  // (ns_manufactured, jitter 0.25: velocity 2.07e-3 at 48^2 and at 64^2, docs/viscous.md).
+  if (fc.physics.viscous() && spec.jitter > 0 && scheme.approx.degree < 2 &&
+      scheme.approx.gradient == GradientStrategy::mls)
+    std::cerr << ctx.name << ": warning: MLS degree " << scheme.approx.degree
+              << " viscous fluxes do not converge on a jittered cloud (jitter = " << spec.jitter
+              << "); use --set scheme.degree=2 (docs/viscous.md)\n";
   ParticleSet<Dim> cloud = restart         ? restart->cloud
                            : fc.make_cloud ? fc.make_cloud(dx, spec.h_over_dx)
                                            : make_lattice(spec);
