@@ -89,6 +89,10 @@ mlsale_cli_test(cli_viscous_degree1_jitter_warning 0 "warning: MLS degree 1 visc
 mlsale_cli_test(cli_viscous_degree2_jitter_quiet 0 "velocity" "warning"
   ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set jitter=0.25 --set t_end=0.001
   --set scheme.degree=2)
+# Viscous flow on a moving cloud runs explicitly; IMEX is refused with the reason (exit 2).
+mlsale_cli_test(cli_viscous_moving_imex 2 "moving cloud.*integrator.method = explicit" "run:"
+  ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set scheme.transport=ale
+  --set integrator.method=imex --set t_end=0.001)
 
 # Cylinder machinery (coarse, short): forces, zero lift, wake measures, series in the output.
 add_test(NAME cli_cylinder COMMAND bash ${MLSALE_CLI}/cylinder.sh ${PROJECT_BINARY_DIR}

@@ -38,6 +38,10 @@ mlsale_driver_test(driver_poiseuille_consistent_walls poiseuille ci
 # MLS degree 2 (docs/viscous.md)
 mlsale_driver_test(driver_taylor_green_jittered taylor_green ci --set jitter=0.25
   --set check.velocity_rel=1e-2)
+# Viscous flow on a moving (ALE) cloud, explicit: measured 6.99e-3 (Eulerian 1.07e-3,
+# docs/viscous.md)
+mlsale_driver_test(driver_taylor_green_ale taylor_green ci --set scheme.transport=ale
+  --set check.velocity_rel=1e-2)
 mlsale_driver_test(driver_cavity cavity ci)  # measured 1.66e-2 at 16^2; ci.toml: check 2.5e-2
 mlsale_driver_test(driver_ns_manufactured ns_manufactured ci)  # measured 3.48e-2; check 4e-2
 # Observed order on a lattice over 24 -> 32 (measured: density 1.93, velocity 2.74, pressure 1.92

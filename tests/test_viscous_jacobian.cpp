@@ -129,14 +129,20 @@ TEST_CASE("inviscid operator builds no implicit part", "[viscous]") {
   CHECK(op.explicit_stable_dt(0, y.data()) == op.advective_stable_dt(y.data()));
 }
 
-TEST_CASE("viscous flow on moving particles is a configuration error", "[viscous]") {
+TEST_CASE("viscous flow on moving particles: explicit diffusion, implicit refused", "[viscous]") {
+  // The Jacobian holds the geometry fixed, so a moving viscous cloud treats diffusion
+  // explicitly (the viscous limit enters its stable step) and refuses the implicit treatment.
   auto p = testing::unit_cloud<2>(8, 0.0, true, 1.3);
   random_smooth_state(p, IdealGas{}, 3);
   SchemeSettings s;
   s.transport = Transport::lagrangian;
-  CHECK_THROWS_AS(SemiDiscreteOperator<2>(p, testing::unit_box<2>(true), Boundary<2>{}, s,
-                                          viscous_physics(false)),
-                  ConfigError);
+  SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, s,
+                             viscous_physics(false));
+  CHECK(op.diffusion_treatment() == DiffusionTreatment::explicit_);
+  const auto y = op.initial_state();
+  CHECK(op.explicit_stable_dt(0, y.data()) ==
+        std::min(op.advective_stable_dt(y.data()), op.viscous_stable_dt(y.data())));
+  CHECK_THROWS_AS(op.set_diffusion_treatment(DiffusionTreatment::implicit), ConfigError);
 }
 
 TEST_CASE("exact Jacobian of rhs_implicit matches central differences, periodic jittered clouds",

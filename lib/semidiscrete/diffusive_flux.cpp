@@ -305,6 +305,7 @@ void SemiDiscreteOperator<Dim>::rhs_implicit(Real, const Real* y, Real* ydot) {
   ++counters_.rhs_implicit;
   std::fill(ydot, ydot + size_, 0.0);
   if (!viscous_) return;
+  sync_geometry(y);
   prepare_diffusion(y);
   add_diffusive_fluxes(ydot);
   add_boundary_diffusive_fluxes(ydot);
@@ -416,6 +417,7 @@ const CsrMatrix& SemiDiscreteOperator<Dim>::jacobian_pattern() const {
 template <int Dim>
 void SemiDiscreteOperator<Dim>::jacobian_implicit(Real, const Real* y, CsrMatrix& J) {
   if (!viscous_) throw Error("jacobian_implicit: the operator has no implicit part (mu = 0)");
+  if (moving_) throw Error("jacobian_implicit: not available on a moving cloud");
   build_jacobian_pattern();
   ++counters_.jacobian_evals;
   prepare_diffusion(y);

@@ -35,12 +35,10 @@ SemiDiscreteOperator<Dim>::SemiDiscreteOperator(const ParticleSet<Dim>& initial,
   phys_.validate();
   viscous_ = phys_.viscous();
   if (viscous_) {
-    // The Jacobian of the diffusive part is exact only for a fixed geometry: moving clouds would
-    // need the derivatives of g_ij and A_ij with respect to the positions.
-    if (moving_)
-      throw ConfigError(
-          "viscous flow (mu > 0) needs scheme.transport = \"eulerian\"; moving "
-          "particles with the implicit diffusive part are not implemented");
+    // The Jacobian of the diffusive part is exact only for a fixed geometry (moving clouds would
+    // need the derivatives of g_ij and A_ij with respect to the positions, and a pattern that
+    // follows the neighbour list), so a moving viscous cloud treats diffusion explicitly.
+    if (moving_) treatment_ = DiffusionTreatment::explicit_;
     wv_.setZero(Dim + 1, n_);
     wgrad_.setZero((Dim + 1) * Dim, n_);
     self_coef_.setZero(Dim, n_);
@@ -91,6 +89,11 @@ typename SemiDiscreteOperator<Dim>::State SemiDiscreteOperator<Dim>::totals(cons
 template <int Dim>
 void SemiDiscreteOperator<Dim>::sync_geometry(const Real* y) {
   if (!moving_) return;
+  // f_E and f_I of one state (method = explicit sums them) share one geometry update.
+  const Real* motion = y + n_ * nvar;
+  const std::size_t nm = static_cast<std::size_t>(n_ * (Dim + 1));
+  if (synced_.size() == nm && std::equal(motion, motion + nm, synced_.begin())) return;
+  synced_.assign(motion, motion + nm);
   for (Index i = 0; i < n_; ++i) {
     Vec<Dim> x;
     for (int a = 0; a < Dim; ++a) x[a] = y[n_ * nvar + i * Dim + a];
@@ -101,6 +104,16 @@ void SemiDiscreteOperator<Dim>::sync_geometry(const Real* y) {
   }
   geom_.update(p_.x, p_.volume, p_.h);
   ++counters_.geometry_updates;
+}
+
+template <int Dim>
+void SemiDiscreteOperator<Dim>::set_diffusion_treatment(DiffusionTreatment t) {
+  if (moving_ && viscous_ && t == DiffusionTreatment::implicit)
+    throw ConfigError(
+        "viscous flow on a moving cloud (scheme.transport = " + to_string(scheme_.transport) +
+        ") runs with integrator.method = explicit (auto picks it): the implicit "
+        "Jacobian does not follow the moving geometry");
+  treatment_ = t;
 }
 
 template <int Dim>

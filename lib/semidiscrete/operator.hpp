@@ -106,7 +106,9 @@ class SemiDiscreteOperator : public OdeSystem {
     return prec_use_lu_ ? "LU (KLU)" : "Cholesky (CHOLMOD)";
   }
 
-  void set_diffusion_treatment(DiffusionTreatment t) { treatment_ = t; }
+  // Throws ConfigError for implicit diffusion on a moving cloud (its Jacobian would miss the
+  // motion of the geometry).
+  void set_diffusion_treatment(DiffusionTreatment t);
   DiffusionTreatment diffusion_treatment() const { return treatment_; }
   // Advective/acoustic limit V_i^(1/d) / (|u - w| + c), minimised over particles.
   Real advective_stable_dt(const Real* y) const;
@@ -199,6 +201,7 @@ class SemiDiscreteOperator : public OdeSystem {
   Eigen::Matrix<Real, nvar * Dim*(Dim + 1) / 2, Eigen::Dynamic> hess_;
   Eigen::Matrix<Real, nvar, Eigen::Dynamic> phi_;  // limiter factors
   Positions w_;                                    // transport velocities
+  std::vector<Real> synced_;      // positions and volumes of the last sync_geometry
   Eigen::VectorXd volume_ratio_;  // scheme.volume_relaxation: V_i sum_j W_ij (0 near walls)
 };
 
