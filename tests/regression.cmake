@@ -10,6 +10,9 @@ endfunction()
 mlsale_driver_test(driver_mls_convergence mls_convergence ci)
 mlsale_driver_test(driver_mls_convergence_periodic mls_convergence ci --set periodic=true)
 mlsale_driver_test(driver_sod sod ci)
+# ALE through a shock, limited (the default closed areas): measured density L1 6.54e-3. Before
+# the closure projected each connected component of the pair graph, its CG diverged here.
+mlsale_driver_test(driver_sod_ale sod ci --set scheme.transport=ale)
 mlsale_driver_test(driver_isentropic_vortex isentropic_vortex ci)
 mlsale_driver_test(driver_isentropic_vortex_jittered isentropic_vortex ci --set jitter=0.25)
 # Second order on a jittered cloud with the consistent areas (the default on fixed clouds):

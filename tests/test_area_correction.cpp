@@ -232,3 +232,38 @@ TEST_CASE("closed areas: G_ij - F_i conserves to round-off on a jittered cloud",
   CHECK(eq81 > 1e-6);
   CHECK(closed < 1e-12);
 }
+
+TEST_CASE("closed areas on a cloud torn into two parts close each part", "[area]") {
+  // A strip with walls at x = 0 and 1, periodic in y, whose cloud has a gap wider than the
+  // support at 0.4 < x < 0.6: the pair graph
+  // has two components, and each one's areas plus boundary terms sum to -(the missing face),
+  // not to zero, so the Laplacian must be solved on each component with its own mean removed
+  // (the ALE Sod tube's rarefaction tore its cloud this way, and CG diverged before).
+  auto full = testing::unit_cloud<2>(20, 0.25, false, 1.3);
+  std::vector<Index> keep;
+  for (Index i = 0; i < full.size(); ++i)
+    if (full.x(0, i) < 0.4 || full.x(0, i) > 0.6) keep.push_back(i);
+  ParticleSet<2> p(static_cast<Index>(keep.size()));
+  for (std::size_t a = 0; a < keep.size(); ++a) {
+    p.x.col(a) = full.x.col(keep[a]);
+    p.volume[a] = full.volume[keep[a]];
+    p.h[a] = full.h[keep[a]];
+  }
+  Box<2> box = testing::unit_box<2>(false);
+  box.periodic = {false, true};
+  std::array<BoundaryCondition<2>, 4> sides{};
+  const auto b = make_box_boundary(box, 1.0 / 20, p.h[0], sides);
+  REQUIRE(b.size() > 0);
+  Geometry<2> closed(box, b, with_area(AreaForm::closed));
+  closed.update(p.x, p.volume, p.h);
+  const auto& st = closed.area_correction();
+  INFO("components " << st.components << ", defect " << st.defect_before << " -> "
+                     << st.defect_after << ", CG " << st.iterations);
+  // Each part lacks the face across the gap, so its net defect (about one unit of normal per
+  // unit length) cannot be closed; it is spread evenly over the part's rows: 1 / (8 x 20 rows),
+  // 0.125 in units of V^(1/2). The solve must converge to that, not diverge.
+  CHECK(st.components == 2);
+  CHECK(st.defect_after < 0.15);
+  CHECK(st.defect_after < st.defect_before / 10);
+  CHECK(antisymmetry_defect(closed) == 0.0);
+}

@@ -495,6 +495,7 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     c.set("max_relative_change", ac.max_relative_change);
     c.set("reversed_pairs_before", ac.reversed_before);
     c.set("reversed_pairs_after", ac.reversed_after);
+    if (af == AreaForm::closed) c.set("graph_components", ac.components);
     stats.set("area_correction", c);
   }
   ctx.summary.set("statistics", stats);

@@ -204,9 +204,36 @@ void AreaClosure<Dim>::apply(const NeighborList<Dim>& nl, const Eigen::VectorXd&
     degree[i] = deg > 0 ? deg : 1;
     defect = std::max(defect, S.norm() / std::pow(volume[i], d_exp));
   }
-  // Consistent up to round-off: remove the constant component the Laplacian cannot reach.
-  const Vec<Dim> mean = b.rowwise().mean();
-  b.colwise() -= mean;
+  // The Laplacian cannot reach the constants of each connected component of the pair graph. On
+  // one component the defects sum to zero up to round-off. A cloud torn apart (a Lagrangian or
+  // ALE rarefaction: the ALE Sod tube) has several; a part that lacks the face across its tear
+  // keeps its net defect, spread evenly over its rows. Without this projection CG diverged.
+  std::vector<Index> comp(static_cast<std::size_t>(n), -1);
+  std::vector<Index> stack;
+  Index ncomp = 0;
+  for (Index s = 0; s < n; ++s) {
+    if (comp[s] >= 0) continue;
+    comp[s] = ncomp;
+    stack.assign(1, s);
+    while (!stack.empty()) {
+      const Index i = stack.back();
+      stack.pop_back();
+      for (Index k = nl.begin(i); k < nl.end(i); ++k)
+        if (live_[k] && comp[nl.neighbor(k)] < 0) {
+          comp[nl.neighbor(k)] = ncomp;
+          stack.push_back(nl.neighbor(k));
+        }
+    }
+    ++ncomp;
+  }
+  Field mean = Field::Zero(Dim, ncomp);
+  Eigen::VectorXd count = Eigen::VectorXd::Zero(ncomp);
+  for (Index i = 0; i < n; ++i) {
+    mean.col(comp[i]) += b.col(i);
+    count[comp[i]] += 1;
+  }
+  for (Index i = 0; i < n; ++i) b.col(i) -= mean.col(comp[i]) / count[comp[i]];
+  stats_.components = ncomp;
   ++stats_.solves;
   stats_.defect_before = defect;
   stats_.iterations = 0;

@@ -34,7 +34,8 @@ struct AreaCorrectionStats {
   double defect_before = 0;
   double defect_after = 0;
   double max_relative_change = 0;  // max_k |delta_k| / max_k |A_k|
-  long reversed_before = 0;        // stored pairs with A_ij . (x_j - x_i) < 0, before and after
+  long components = 0;       // closed areas: connected components of the pair graph (1 when whole)
+  long reversed_before = 0;  // stored pairs with A_ij . (x_j - x_i) < 0, before and after
   long reversed_after = 0;
   long solves = 0;
 };
