@@ -53,6 +53,14 @@ Real rhs_scale(const std::vector<Real>& f, Index n) {
   return s;
 }
 
+// A 14^2 jittered (0.25) periodic cloud carrying the uniform state rho = 1, u, p = 1.
+ParticleSet<2> uniform_flow_cloud(const Vec<2>& u, const IdealGas& gas) {
+  auto p = testing::unit_cloud<2>(14, 0.25, true, 1.3);
+  for (Index i = 0; i < p.size(); ++i)
+    p.U.col(i) = Model::to_conserved(Model::primitive(1.0, u, 1.0), gas);
+  return p;
+}
+
 }  // namespace
 
 TEST_CASE("plain G_ij conserves mass, momentum and energy to round-off", "[operator]") {
@@ -191,10 +199,8 @@ TEST_CASE("an Eulerian inviscid run builds the geometry once and no linear solve
 TEST_CASE("Lagrangian particles carry a uniform flow: state unchanged, cloud translated",
           "[operator]") {
   IdealGas gas;
-  auto p = testing::unit_cloud<2>(14, 0.25, true, 1.3);
   const Vec<2> u(0.7, -0.4);
-  for (Index i = 0; i < p.size(); ++i)
-    p.U.col(i) = Model::to_conserved(Model::primitive(1.0, u, 1.0), gas);
+  const auto p = uniform_flow_cloud(u, gas);
   SchemeSettings s = scheme_with(FluxForm::g_minus_fi);
   s.transport = Transport::lagrangian;
   SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, s, {gas});
@@ -223,10 +229,8 @@ TEST_CASE("volume relaxation moves volume between particles and keeps a uniform 
   // and the moving-interface flux share: a uniform state must stay uniform to round-off while
   // the volumes change.
   IdealGas gas;
-  auto p = testing::unit_cloud<2>(14, 0.25, true, 1.3);
   const Vec<2> u(0.7, -0.4);
-  for (Index i = 0; i < p.size(); ++i)
-    p.U.col(i) = Model::to_conserved(Model::primitive(1.0, u, 1.0), gas);
+  const auto p = uniform_flow_cloud(u, gas);
   for (AreaForm area : {AreaForm::antisymmetric, AreaForm::closed}) {
     SchemeSettings s = scheme_with(FluxForm::g_minus_fi);
     s.transport = Transport::ale;

@@ -139,8 +139,11 @@ void SemiDiscreteOperator<Dim>::prepare_states(Real t, const Real* y) {
       fail_state(t, i, "non-positive or non-finite pressure");
     prim_.col(i) = q;
   }
-  transport_velocity();
-  if (volume_ratio_.size() > 0) relax_volumes();
+  if (moving_) {
+    const std::vector<char> wall = near_wall();
+    transport_velocity(wall);
+    if (volume_ratio_.size() > 0) relax_volumes(wall);
+  }
   if (scheme_.reconstruction == Reconstruction::first_order) return;
 
   const auto& nl = geom_.neighbors();
@@ -194,8 +197,8 @@ void SemiDiscreteOperator<Dim>::prepare_states(Real t, const Real* y) {
 }
 
 template <int Dim>
-void SemiDiscreteOperator<Dim>::transport_velocity() {
-  if (scheme_.transport == Transport::eulerian) return;  // w_ stays zero
+void SemiDiscreteOperator<Dim>::transport_velocity(const std::vector<char>& wall) {
+  // Moving clouds only (prepare_states); on fixed clouds w_ stays zero.
   for (Index i = 0; i < n_; ++i) w_.col(i) = prim_.col(i).template segment<Dim>(1);
   if (scheme_.transport != Transport::ale || scheme_.shifting <= 0) return;
   // ALE: w = u + dw with a Fickian particle-shifting velocity (Lind et al. 2012, J. Comput.
@@ -205,7 +208,6 @@ void SemiDiscreteOperator<Dim>::transport_velocity() {
   const auto& nl = geom_.neighbors();
   const auto& W = geom_.kernel();
   const Box<Dim>& box = geom_.box();
-  const std::vector<char> wall = near_wall();
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n_; ++i) {
     if (wall[i]) continue;
@@ -230,7 +232,7 @@ std::vector<char> SemiDiscreteOperator<Dim>::near_wall() const {
 }
 
 template <int Dim>
-void SemiDiscreteOperator<Dim>::relax_volumes() {
+void SemiDiscreteOperator<Dim>::relax_volumes(const std::vector<char>& wall) {
   // Eq. 20 keeps V_i consistent with the motion (a uniform state stays uniform) but nothing ties
   // V_i to the positions: any w changes V_i and the space around i alike, so a mismatch, once
   // made by the discretisation, never decays. On the ALE vortex the ratio of V_i to the
@@ -243,7 +245,6 @@ void SemiDiscreteOperator<Dim>::relax_volumes() {
   const auto& nl = geom_.neighbors();
   const auto& W = geom_.kernel();
   const Box<Dim>& box = geom_.box();
-  const std::vector<char> wall = near_wall();
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n_; ++i) {
     if (wall[i]) {

@@ -142,9 +142,10 @@ class SemiDiscreteOperator : public OdeSystem {
   void sync_geometry(const Real* y);
   // Primitive variables, gradients, Hessians and limiter factors from V U.
   void prepare_states(Real t, const Real* y);
-  void transport_velocity();
+  // wall: near_wall() of the current geometry, computed once per right-hand side.
+  void transport_velocity(const std::vector<char>& wall);
   // scheme.volume_relaxation: fills volume_ratio_ from the current positions and volumes.
-  void relax_volumes();
+  void relax_volumes(const std::vector<char>& wall);
   // Particles in the support of a boundary quadrature point (their kernel sums are truncated).
   std::vector<char> near_wall() const;
   void add_advective_fluxes(Real* ydot) const;
