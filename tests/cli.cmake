@@ -83,12 +83,19 @@ mlsale_cli_test(cli_cavity_re1000_case 0 "low_mach = \"thornber_pairs\"" "warnin
   --set resolution=16 --set t_end=0.02)
 
 # Viscous flow with MLS degree 1 on a jittered cloud warns (its error floor, docs/viscous.md);
-# degree 2 does not.
-mlsale_cli_test(cli_viscous_degree1_jitter_warning 0 "warning: MLS degree 1 viscous.*degree=2" ""
+# degree 2, or degree-2 viscous gradients alone, do not.
+mlsale_cli_test(cli_viscous_degree1_jitter_warning 0 "warning: MLS degree 1 viscous.*viscous_degree=2" ""
   ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set jitter=0.25 --set t_end=0.001)
 mlsale_cli_test(cli_viscous_degree2_jitter_quiet 0 "velocity" "warning"
   ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set jitter=0.25 --set t_end=0.001
   --set scheme.degree=2)
+mlsale_cli_test(cli_viscous_gradient_degree2_jitter_quiet 0 "^viscous_degree = 2$" "warning"
+  ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set jitter=0.25 --set t_end=0.001
+  --set scheme.viscous_degree=2)
+# Bad input: degree-2 viscous gradients need an MLS gradient strategy.
+mlsale_cli_test(cli_viscous_degree_kernel 2 "scheme.viscous_degree = 2 needs scheme.gradient = mls" ""
+  ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set t_end=0.001
+  --scheme sph-ale --set scheme.viscous_degree=2)
 # Viscous flow on a moving cloud runs explicitly; IMEX is refused with the reason (exit 2).
 mlsale_cli_test(cli_viscous_moving_imex 2 "moving cloud.*integrator.method = explicit" "run:"
   ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set scheme.transport=ale

@@ -22,15 +22,17 @@ foreach(t 0.1 0.5 2)
   mlsale_long_test(long_poiseuille_t${t} poiseuille --set resolution=40 --set t_diffusion=${t}
     --set scheme.area=consistent_walls --set check.velocity_rel=1e-3)
 endforeach()
-# Issue 4: Couette start-up, 40 across, consistent_walls, against the compressible 1D reference
-# of the same model (the incompressible series lacks the heating-driven v of 1.65e-3 at
-# t = 0.1): relative L2 velocity error <= 1e-3 at 0.1, 0.5 and 2 diffusion times (measured
-# 2.7e-4 at 0.1). Needs python3-scipy (installed by ./mlsale).
+# Issue 4: Couette start-up, 40 across, consistent wall rows in the diffusive sum and degree-2
+# viscous gradients, against the compressible 1D reference of the same model (the incompressible
+# series lacks the heating-driven v of 1.65e-3 at t = 0.1): relative L2 velocity error <= 1e-3 at
+# 0.1, 0.5 and 2 diffusion times (measured 2.15e-4, 5.6e-6, 1.1e-8; scheme.area =
+# consistent_walls gave 2.7e-4, 3.5e-6, 2.6e-11). Needs python3-scipy (installed by ./mlsale).
 foreach(t 0.1 0.5 2)
   add_test(NAME long_couette_reference_t${t} COMMAND bash
     ${PROJECT_SOURCE_DIR}/tests/cli/channel_reference.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
     ${CMAKE_CURRENT_BINARY_DIR}/out/long_couette_reference_t${t} couette 1e-3
-    --set resolution=40 --set t_diffusion=${t} --set scheme.area=consistent_walls)
+    --set resolution=40 --set t_diffusion=${t} --set scheme.viscous_area=consistent_walls
+    --set scheme.viscous_degree=2)
   set_tests_properties(long_couette_reference_t${t} PROPERTIES LABELS long
     ENVIRONMENT "OMP_NUM_THREADS=2")
 endforeach()

@@ -37,6 +37,18 @@ mlsale_driver_test(driver_poiseuille poiseuille ci)  # measured 1.86e-2; ci.toml
 # The wall rows made consistent too: measured 9.6e-4 (the default consistent areas: 1.86e-2)
 mlsale_driver_test(driver_poiseuille_consistent_walls poiseuille ci
   --set scheme.area=consistent_walls --set check.velocity_rel=2e-3)
+# Consistent wall rows in the diffusive pair sum only (the advective areas stay the default):
+# measured 9.5e-4, as with consistent_walls everywhere.
+mlsale_driver_test(driver_poiseuille_viscous_area poiseuille ci
+  --set scheme.viscous_area=consistent_walls --set check.velocity_rel=2e-3)
+# The issue's channel target, 40 across, with viscous_area = consistent_walls and degree-2
+# viscous gradients: measured 5.84e-4, 1.30e-4, 1.54e-4 at t = 0.1, 0.5, 2 H^2/nu (about 4 s
+# each). The default scheme gives 3.45e-3 to 3.52e-3 (docs/viscous.md).
+foreach(t 0.1 0.5 2)
+  mlsale_driver_test(driver_poiseuille_target_t${t} poiseuille default
+    --set t_diffusion=${t} --set scheme.viscous_area=consistent_walls
+    --set scheme.viscous_degree=2 --set check.velocity_rel=1e-3)
+endforeach()
 # measured 7.26e-3 with the consistent areas, 1.45e-2 with the plain Eq. 81 areas, 3.64e-3 with
 # MLS degree 2 (docs/viscous.md)
 mlsale_driver_test(driver_taylor_green_jittered taylor_green ci --set jitter=0.25
@@ -46,6 +58,9 @@ mlsale_driver_test(driver_taylor_green_jittered taylor_green ci --set jitter=0.2
 mlsale_driver_test(driver_taylor_green_ale taylor_green ci --set scheme.transport=ale
   --set check.velocity_rel=1e-2)
 mlsale_driver_test(driver_cavity cavity ci)  # measured 1.66e-2 at 16^2; ci.toml: check 2.5e-2
+# The cavity is stable with consistent wall rows in the diffusive sum only (measured 2.03e-2;
+# scheme.area = consistent_walls fails at t = 1.38 with a negative density at a lid corner).
+mlsale_driver_test(driver_cavity_viscous_area cavity ci --set scheme.viscous_area=consistent_walls)
 mlsale_driver_test(driver_ns_manufactured ns_manufactured ci)  # measured 3.48e-2; check 4e-2
 # Observed order on a lattice over 24 -> 32 (measured: density 1.93, velocity 2.74, pressure 1.92
 # in L2): every error measure at least 1.8, the issue's target for MLS degree 1.
@@ -55,3 +70,8 @@ mlsale_driver_test(driver_ns_manufactured_order ns_manufactured ci --set jitter=
 # measure; the plain Eq. 81 areas give 1.69-2.21.
 mlsale_driver_test(driver_ns_manufactured_order_jittered ns_manufactured ci --set jitter=0.25
   --set scheme.degree=2 --ladder 32,48 --set check.min_order=2.2)
+# The same cloud with MLS degree 1 everywhere except the gradients inside the viscous flux
+# (scheme.viscous_degree = 2), 32 -> 48: measured 2.03-2.79 in every measure (the issue's 1.8 for
+# degree 1); with degree-1 viscous gradients the velocity stalls (2.07e-3 at 48^2, 2.08e-3 at 64^2).
+mlsale_driver_test(driver_ns_manufactured_order_jittered_viscous_degree2 ns_manufactured ci
+  --set jitter=0.25 --set scheme.viscous_degree=2 --ladder 32,48 --set check.min_order=1.8)

@@ -165,6 +165,12 @@ TEST_CASE("inconsistent combinations are rejected with a message naming both fie
       {{"scheme.preset=mls-sph-ale", "scheme.reconstruction=quadratic"},
        "scheme.reconstruction",
        "scheme.degree"},
+      {{"scheme.preset=sph-ale", "scheme.viscous_degree=2"},
+       "scheme.viscous_degree",
+       "scheme.gradient"},
+      {{"scheme.preset=fpm", "scheme.viscous_area=consistent"},
+       "scheme.viscous_area",
+       "scheme.area"},
   };
   for (const auto& c : bad) {
     std::string all;
@@ -206,4 +212,21 @@ TEST_CASE("to_toml lists every [scheme] key and reads back to the same settings"
     p.load_file(f.string());
     CHECK(scheme_from_parameters(p).to_toml() == toml);
   }
+}
+
+TEST_CASE("viscous gradient degree and viscous areas: unset means the scheme's own", "[scheme]") {
+  Params p;
+  declare_scheme_parameters(p);
+  SchemeSettings s = scheme_from_parameters(p);
+  CHECK(s.viscous_degree == 0);
+  CHECK(s.effective_viscous_degree() == s.approx.degree);
+  CHECK_FALSE(s.viscous_area.has_value());
+  CHECK_THAT(s.to_toml(), Contains("viscous_area = \"same\""));
+  p.apply_override("scheme.viscous_degree=2");
+  p.apply_override("scheme.viscous_area=consistent_walls");
+  s = scheme_from_parameters(p);
+  CHECK(s.effective_viscous_degree() == 2);
+  REQUIRE(s.viscous_area.has_value());
+  CHECK(*s.viscous_area == AreaForm::consistent_walls);
+  CHECK(s.area == AreaForm::consistent);  // the advective areas stay the preset's
 }

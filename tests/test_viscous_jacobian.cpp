@@ -115,6 +115,21 @@ FlowPhysics<2> viscous_physics(bool sutherland) {
   return ph;
 }
 
+// A lattice channel strip n across holding the steady Poiseuille parabola u = 4 y (1 - y) at
+// rest density and Mach 0.1 pressure.
+testing::ChannelStrip parabola_channel(Index n) {
+  auto c = testing::channel_strip(n);
+  auto& p = c.particles;
+  IdealGas gas;
+  const Real pres = 100.0 / gas.gamma;
+  for (Index i = 0; i < p.size(); ++i) {
+    const Real y = p.x(1, i);
+    p.U.col(i) =
+        Model::to_conserved(Model::primitive(1.0, Vec<2>(4 * y * (1 - y), 0.0), pres), gas);
+  }
+  return c;
+}
+
 }  // namespace
 
 TEST_CASE("inviscid operator builds no implicit part", "[viscous]") {
@@ -155,6 +170,8 @@ TEST_CASE("exact Jacobian of rhs_implicit matches central differences, periodic 
         SchemeSettings s;
         s.viscous_flux = vf;
         s.flux = ff;
+        // Degree-2 viscous gradients under degree-1 areas: other weights, the same chain rule.
+        s.viscous_degree = suth ? 2 : 0;
         SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, s,
                                    viscous_physics(suth));
         REQUIRE(op.has_implicit());
@@ -163,7 +180,7 @@ TEST_CASE("exact Jacobian of rhs_implicit matches central differences, periodic 
                            << r.worst_rel << " over " << r.compared << ", outside " << r.outside
                            << ", worst at (" << r.worst_row << ", " << r.worst_col << ") fd "
                            << r.worst_fd << " exact " << r.worst_exact << ", worst absolute/scale "
-                           << r.worst_abs);
+                           << r.worst_abs << ", viscous degree " << s.viscous_degree);
         CHECK(r.compared > 1000);
         CHECK(r.worst_abs < 1e-8);
         CHECK(r.worst_rel < 1e-6);
@@ -172,28 +189,32 @@ TEST_CASE("exact Jacobian of rhs_implicit matches central differences, periodic 
 }
 
 TEST_CASE("exact Jacobian with no-slip walls (moving, isothermal, adiabatic)", "[viscous]") {
-  for (auto vf : {ViscousFlux::average, ViscousFlux::compact}) {
-    auto p = testing::unit_cloud<2>(9, 0.3, false, 1.3, 13);
-    random_smooth_state(p, IdealGas{}, 9);
-    std::array<BoundaryCondition<2>, 4> sides{};
-    for (auto& b : sides) b.type = BoundaryType::no_slip_wall;
-    sides[3].velocity = Vec<2>(1.0, 0.0);  // moving lid
-    sides[2].temperature = 1.2;            // isothermal bottom; the others adiabatic
-    sides[0].temperature = 0.9;
-    const Box<2> box = testing::unit_box<2>(false);
-    const auto b = make_box_boundary(box, 1.0 / 9, p.h[0], sides);
-    SchemeSettings s;
-    s.viscous_flux = vf;
-    SemiDiscreteOperator<2> op(p, box, b, s, viscous_physics(true));
-    const auto r = check_jacobian(op);
-    INFO(to_string(vf) << ": worst relative " << r.worst_rel << " over " << r.compared
-                       << ", outside " << r.outside << ", worst at (" << r.worst_row << ", "
-                       << r.worst_col << ") fd " << r.worst_fd << " exact " << r.worst_exact
-                       << ", worst absolute/scale " << r.worst_abs);
-    CHECK(r.worst_abs < 1e-8);
-    CHECK(r.worst_rel < 1e-6);
-    CHECK(r.outside == 0);
-  }
+  for (auto vf : {ViscousFlux::average, ViscousFlux::compact})
+    for (int vdeg : {0, 2}) {
+      // Degree 2 needs six neighbours at the corner quadrature points: h = 1.6 dx, its default.
+      auto p = testing::unit_cloud<2>(9, 0.3, false, vdeg == 2 ? 1.6 : 1.3, 13);
+      random_smooth_state(p, IdealGas{}, 9);
+      std::array<BoundaryCondition<2>, 4> sides{};
+      for (auto& b : sides) b.type = BoundaryType::no_slip_wall;
+      sides[3].velocity = Vec<2>(1.0, 0.0);  // moving lid
+      sides[2].temperature = 1.2;            // isothermal bottom; the others adiabatic
+      sides[0].temperature = 0.9;
+      const Box<2> box = testing::unit_box<2>(false);
+      const auto b = make_box_boundary(box, 1.0 / 9, p.h[0], sides);
+      SchemeSettings s;
+      s.viscous_flux = vf;
+      s.viscous_degree = vdeg;  // 2: the wall values and gradients at x_q come from degree 2 too
+      if (vdeg == 2) s.viscous_area = AreaForm::consistent_walls;  // its own areas in the pair sum
+      SemiDiscreteOperator<2> op(p, box, b, s, viscous_physics(true));
+      const auto r = check_jacobian(op);
+      INFO(to_string(vf) << " viscous degree " << vdeg << ": worst relative " << r.worst_rel
+                         << " over " << r.compared << ", outside " << r.outside << ", worst at ("
+                         << r.worst_row << ", " << r.worst_col << ") fd " << r.worst_fd << " exact "
+                         << r.worst_exact << ", worst absolute/scale " << r.worst_abs);
+      CHECK(r.worst_abs < 1e-8);
+      CHECK(r.worst_rel < 1e-6);
+      CHECK(r.outside == 0);
+    }
 }
 
 TEST_CASE("diffusive part vanishes for uniform flow and conserves with plain G", "[viscous]") {
@@ -338,15 +359,8 @@ TEST_CASE("viscous force on the steady Poiseuille parabola: exact inside, measur
   // 0.592 (resolution-independent, 40 and 80 across), which is the source of the Poiseuille
   // start-up error of docs/viscous.md (a profile offset set up between rows 1 and 2).
   for (Index n : {40, 80}) {
-    auto c = testing::channel_strip(n);
+    auto c = parabola_channel(n);
     auto& p = c.particles;
-    IdealGas gas;
-    const Real pres = 100.0 / gas.gamma;
-    for (Index i = 0; i < p.size(); ++i) {
-      const Real y = p.x(1, i);
-      p.U.col(i) =
-          Model::to_conserved(Model::primitive(1.0, Vec<2>(4 * y * (1 - y), 0.0), pres), gas);
-    }
     FlowPhysics<2> ph;
     ph.mu = 1.0;
     SemiDiscreteOperator<2> op(p, c.spec.box, c.walls, SchemeSettings{}, ph);
@@ -367,5 +381,36 @@ TEST_CASE("viscous force on the steady Poiseuille parabola: exact inside, measur
     CHECK(std::abs(ratio[0] - ratio[static_cast<std::size_t>(n - 1)]) < 1e-9);  // symmetric
     CHECK(std::abs(ratio[0] - 1.163) < 0.01);
     CHECK(std::abs(ratio[1] - 0.592) < 0.01);
+  }
+}
+
+TEST_CASE("viscous force on the Poiseuille parabola with degree-2 viscous gradients", "[viscous]") {
+  // Degree-2 gradients are exact for the parabola, so the compact interface flux is the exact
+  // linear stress at each pair midpoint and at each wall point. What is left is the first moment
+  // of the areas: exact on every row with consistent_walls (to the tolerance of its CG), so every
+  // row balances the body force to 3e-6; the default areas leave the wall rows free, and those
+  // rows stay off.
+  for (Index n : {20, 40}) {
+    auto c = parabola_channel(n);
+    auto& p = c.particles;
+    FlowPhysics<2> ph;
+    ph.mu = 1.0;
+    for (AreaForm area : {AreaForm::consistent_walls, AreaForm::consistent}) {
+      SchemeSettings s;
+      s.area = area;
+      s.viscous_degree = 2;
+      SemiDiscreteOperator<2> op(p, c.spec.box, c.walls, s, ph);
+      auto y = op.initial_state();
+      std::vector<Real> f(y.size());
+      op.rhs_implicit(0, y.data(), f.data());
+      Real worst = 0;
+      for (Index i = 0; i < p.size(); ++i)
+        worst = std::max(worst, std::abs(-f[i * 4 + 1] / (8.0 * p.volume[i]) - 1));
+      INFO(n << " across, " << to_string(area) << ": largest |force / body force - 1| " << worst);
+      if (area == AreaForm::consistent_walls)
+        CHECK(worst < 1e-5);
+      else
+        CHECK(worst > 0.05);
+    }
   }
 }

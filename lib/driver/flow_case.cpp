@@ -221,11 +221,12 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   spec.seed = static_cast<std::uint64_t>(P.get_int("seed"));
   // Measured, not guessed: the degree-1 viscous flux has an error floor on irregular clouds
   // (ns_manufactured, jitter 0.25: velocity 2.07e-3 at 48^2 and at 64^2, docs/viscous.md).
-  if (fc.physics.viscous() && spec.jitter > 0 && scheme.approx.degree < 2 &&
+  // Degree-2 viscous gradients remove it (velocity order 2.73 over 48 -> 64).
+  if (fc.physics.viscous() && spec.jitter > 0 && scheme.effective_viscous_degree() < 2 &&
       scheme.approx.gradient == GradientStrategy::mls)
-    std::cerr << ctx.name << ": warning: MLS degree " << scheme.approx.degree
+    std::cerr << ctx.name << ": warning: MLS degree " << scheme.effective_viscous_degree()
               << " viscous fluxes do not converge on a jittered cloud (jitter = " << spec.jitter
-              << "); use --set scheme.degree=2 (docs/viscous.md)\n";
+              << "); use --set scheme.viscous_degree=2 (or scheme.degree=2; docs/viscous.md)\n";
   ParticleSet<Dim> cloud = restart         ? restart->cloud
                            : fc.make_cloud ? fc.make_cloud(dx, spec.h_over_dx)
                                            : make_lattice(spec);
@@ -484,9 +485,7 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   stats.set("integrator_wall_seconds", st.wall_seconds);
   stats.set("neighbor_builds", op.geometry().neighbor_builds());
   stats.set("shape_builds", op.geometry().shape_builds());
-  if (const AreaForm af = op.scheme().area;
-      af == AreaForm::consistent || af == AreaForm::consistent_walls || af == AreaForm::closed) {
-    const AreaCorrectionStats& ac = op.geometry().area_correction();
+  auto correction_json = [](AreaForm af, const AreaCorrectionStats& ac) {
     JsonValue c = JsonValue::object();
     c.set("solves", ac.solves);
     c.set("last_cg_iterations", ac.iterations);
@@ -496,8 +495,16 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     c.set("reversed_pairs_before", ac.reversed_before);
     c.set("reversed_pairs_after", ac.reversed_after);
     if (af == AreaForm::closed) c.set("graph_components", ac.components);
-    stats.set("area_correction", c);
-  }
+    return c;
+  };
+  auto corrected = [](AreaForm af) {
+    return af == AreaForm::consistent || af == AreaForm::consistent_walls || af == AreaForm::closed;
+  };
+  if (const AreaForm af = op.scheme().area; corrected(af))
+    stats.set("area_correction", correction_json(af, op.geometry().area_correction()));
+  if (op.geometry().separate_viscous_area() && corrected(*op.scheme().viscous_area))
+    stats.set("viscous_area_correction",
+              correction_json(*op.scheme().viscous_area, op.geometry().viscous_area_correction()));
   ctx.summary.set("statistics", stats);
   ctx.summary.set("particles", op.particles());
   ctx.summary.set("unknowns", op.size());

@@ -72,6 +72,10 @@ Real SchemeSettings::effective_h_over_dx() const {
   return p <= 1 ? 1.3 : (p == 2 ? 1.6 : 2.0);
 }
 
+int SchemeSettings::effective_viscous_degree() const {
+  return viscous_degree > 0 ? viscous_degree : approx.degree;
+}
+
 void SchemeSettings::validate() const {
   auto fail = [](const std::string& m) { throw ConfigError("inconsistent scheme: " + m); };
   if (approx.gradient == GradientStrategy::mls && approx.degree < 1)
@@ -103,6 +107,16 @@ void SchemeSettings::validate() const {
   if (limiter != Limiter::none && reconstruction == Reconstruction::first_order)
     fail("scheme.limiter = " + std::string(to_string(limiter)) +
          " has nothing to limit with scheme.reconstruction = first_order");
+  if (viscous_area && (*viscous_area == AreaForm::collocation || area == AreaForm::collocation) &&
+      *viscous_area != area)
+    fail("scheme.viscous_area = " + to_string(*viscous_area) +
+         " with scheme.area = " + to_string(area) +
+         ": collocation areas are not antisymmetric and cannot be mixed with pair-sum areas");
+  if (viscous_degree < 0 || viscous_degree > 3) fail("scheme.viscous_degree must be 0..3");
+  if (viscous_degree > 0 && approx.gradient != GradientStrategy::mls)
+    fail("scheme.viscous_degree = " + std::to_string(viscous_degree) +
+         " needs scheme.gradient = mls (got " + to_string(approx.gradient) +
+         "): the viscous gradients are MLS gradients of that degree");
   if (shifting < 0) fail("scheme.shifting must be >= 0");
   if (volume_relaxation < 0) fail("scheme.volume_relaxation must be >= 0");
 }
@@ -127,6 +141,8 @@ std::string SchemeSettings::to_toml() const {
     << "limiter = \"" << to_string(limiter) << "\"\n"
     << "venkat_k = " << venkat_k << "\n"
     << "viscous_flux = \"" << to_string(viscous_flux) << "\"\n"
+    << "viscous_degree = " << viscous_degree << "\n"
+    << "viscous_area = \"" << (viscous_area ? to_string(*viscous_area) : "same") << "\"\n"
     << "low_mach = \"" << to_string(low_mach) << "\"\n"
     << "skin_factor = " << skin_factor << "\n";
   return o.str();
@@ -197,8 +213,8 @@ void declare_scheme_parameters(Params& p) {
   p.declare_string("scheme.area", to_string(d.area),
                    "effective area: Eq. 81 (antisymmetric), Eq. 81 with the smallest antisymmetric "
                    "correction that makes its first moment exact away from boundaries (consistent; "
-                   "the mls-sph-ale preset uses it on fixed clouds and antisymmetric on moving "
-                   "ones, where it is re-solved at every position update), the same on the wall "
+                   "the mls-sph-ale preset uses it on fixed clouds and closed on moving ones, "
+                   "where the areas are re-solved at every position update), the same on the wall "
                    "rows too (consistent_walls), Eq. 81 corrected so that every row's areas and "
                    "boundary term sum to zero (closed: exact conservation, the Eq. 20 volumes "
                    "keep their total), or FPM collocation 2 V_i grad N_ji (Eq. 113)",
@@ -223,6 +239,12 @@ void declare_scheme_parameters(Params& p) {
                    low_mach_names.all());
   p.declare_string("scheme.viscous_flux", to_string(d.viscous_flux),
                    "interface value of the diffusive flux", viscous_names.all());
+  p.declare_int("scheme.viscous_degree", d.viscous_degree,
+                "MLS degree of the gradients in the diffusive flux (0: scheme.degree)", 0, 3);
+  std::vector<std::string> vareas{"same"};
+  for (const auto& a : area_names.all()) vareas.push_back(a);
+  p.declare_string("scheme.viscous_area", "same",
+                   "effective areas of the diffusive pair sum (same: scheme.area)", vareas);
   p.declare_real("scheme.skin_factor", d.skin_factor, "Verlet skin / h for moving clouds", 0.0,
                  2.0);
 }
@@ -273,6 +295,15 @@ SchemeSettings scheme_from_parameters(const Params& p) {
     s.low_mach = low_mach_names.parse("low_mach", p.get_string("scheme.low_mach"));
   if (set("viscous_flux"))
     s.viscous_flux = viscous_names.parse("viscous_flux", p.get_string("scheme.viscous_flux"));
+  if (set("viscous_degree"))
+    s.viscous_degree = static_cast<int>(p.get_int("scheme.viscous_degree"));
+  if (set("viscous_area")) {
+    const std::string v = p.get_string("scheme.viscous_area");
+    if (v == "same")
+      s.viscous_area.reset();
+    else
+      s.viscous_area = area_names.parse("viscous_area", v);
+  }
   if (set("skin_factor")) s.skin_factor = p.get_real("scheme.skin_factor");
   s.approx.hessian = s.reconstruction == Reconstruction::quadratic;
   s.validate();

@@ -2,6 +2,7 @@
 // SchemeSettings: every choice of the one MLS-SPH-ALE operator, each a case-file key under
 // [scheme]. Named presets (design §5, paper §5) only fill this struct; the operator has one
 // pair loop and no preset-specific code paths.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,10 +56,19 @@ struct SchemeSettings {
   Limiter limiter = Limiter::none;
   Real venkat_k = 5.0;
   ViscousFlux viscous_flux = ViscousFlux::compact;
+  // MLS degree of the velocity and temperature gradients inside the diffusive flux; 0 = the
+  // scheme's degree. Degree 2 under degree-1 areas makes those gradients exact for quadratics,
+  // which the viscous pair sum needs on irregular clouds (docs/viscous.md).
+  int viscous_degree = 0;
+  // Areas of the diffusive pair sum when they differ from `area` (unset: the same). The channel
+  // flows want consistent_walls there, the advective flux next to the cavity's corners does not.
+  std::optional<AreaForm> viscous_area;
   LowMachFix low_mach = LowMachFix::thornber;
   Real skin_factor = 0.1;  // Verlet skin in units of h for moving clouds
 
   Real effective_h_over_dx() const;
+  // The degree of the viscous gradients: viscous_degree, or the scheme's degree when 0.
+  int effective_viscous_degree() const;
   // Throws ConfigError naming both fields of an inconsistent combination.
   void validate() const;
   std::string to_toml() const;

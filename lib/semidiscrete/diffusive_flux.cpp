@@ -116,8 +116,8 @@ void wall_values(const Geometry<Dim>& geom, const Eigen::Matrix<Real, Dim + 1, E
   G.setZero();
   for (Index a = geom.bq_begin(q); a < geom.bq_end(q); ++a) {
     const Index j = geom.bq_particle(a);
-    wq += geom.bq_value(a) * wv.col(j);
-    const Vec<Dim> g = geom.bq_grad(a);
+    wq += geom.bq_viscous_value(a) * wv.col(j);
+    const Vec<Dim> g = geom.bq_viscous_grad(a);
     for (int v = 0; v < nw; ++v)
       for (int d = 0; d < Dim; ++d) G[v * Dim + d] += wv(v, j) * g[d];
   }
@@ -169,7 +169,7 @@ template <int Dim>
 void SemiDiscreteOperator<Dim>::prepare_diffusion(const Real* y) {
   const Real cv = phys_.gas.cv();
   const auto& nl = geom_.neighbors();
-  const auto& sf = geom_.shape();
+  const auto& vg = geom_.viscous_grad();
   constexpr int nw = Dim + 1;
   for (Index i = 0; i < n_; ++i) {
     const Real r = y[i * nvar];
@@ -187,7 +187,7 @@ void SemiDiscreteOperator<Dim>::prepare_diffusion(const Real* y) {
       const Index j = nl.neighbor(k);
       if (j == i) continue;
       for (int v = 0; v < nw; ++v)
-        for (int a = 0; a < Dim; ++a) g[v * Dim + a] += (wv_(v, j) - wv_(v, i)) * sf.grad(a, k);
+        for (int a = 0; a < Dim; ++a) g[v * Dim + a] += (wv_(v, j) - wv_(v, i)) * vg(a, k);
     }
     wgrad_.col(i) = g;
   }
@@ -233,7 +233,7 @@ void SemiDiscreteOperator<Dim>::add_diffusive_fluxes(Real* ydot) const {
     for (Index i = 0; i < n_; ++i)
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.neighbor(k);
-        if (j > i) pair_dflux_.col(k) = dot(interface_flux(i, j), geom_.area(k));
+        if (j > i) pair_dflux_.col(k) = dot(interface_flux(i, j), geom_.viscous_area(k));
       }
   }
 #pragma omp parallel for schedule(dynamic, 64)
@@ -243,7 +243,7 @@ void SemiDiscreteOperator<Dim>::add_diffusive_fluxes(Real* ydot) const {
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       const Index j = nl.neighbor(k);
       if (j == i) continue;
-      const Vec<Dim> A = geom_.area(k);
+      const Vec<Dim> A = geom_.viscous_area(k);
       A_sum += A;
       if (!halve)
         rhs += dot(interface_flux(i, j), A);
@@ -425,7 +425,7 @@ void SemiDiscreteOperator<Dim>::jacobian_implicit(Real, const Real* y, CsrMatrix
     J = pattern_;
   }
   const auto& nl = geom_.neighbors();
-  const auto& sf = geom_.shape();
+  const auto& vg = geom_.viscous_grad();
   const Box<Dim>& box = geom_.box();
   const auto c = coefficients<Dim>(phys_);
   const bool minus_fi = scheme_.flux == FluxForm::g_minus_fi;
@@ -496,7 +496,7 @@ void SemiDiscreteOperator<Dim>::jacobian_implicit(Real, const Real* y, CsrMatrix
       auto chain = [&](Index p, const FG& F) {
         for (Index k = nl.begin(p); k < nl.end(p); ++k) {
           const Index m = nl.neighbor(k);
-          const Vec<Dim> cf = m == p ? Vec<Dim>(self_coef_.col(p)) : Vec<Dim>(sf.grad.col(k));
+          const Vec<Dim> cf = m == p ? Vec<Dim>(self_coef_.col(p)) : Vec<Dim>(vg.col(k));
           Ew& t = acc[slot[m]];
           for (int u = 0; u < nw; ++u)
             for (int bb = 0; bb < Dim; ++bb) t.col(u) += F.col(u * Dim + bb) * cf[bb];
@@ -506,7 +506,7 @@ void SemiDiscreteOperator<Dim>::jacobian_implicit(Real, const Real* y, CsrMatrix
       FG F, Hi = FG::Zero();
       Vec<Dim> A_sum = Vec<Dim>::Zero();
       for (Index k = nl.begin(i); k < nl.end(i); ++k)
-        if (nl.neighbor(k) != i) A_sum += geom_.area(k);
+        if (nl.neighbor(k) != i) A_sum += geom_.viscous_area(k);
       const Jac Ji = flux_jac(wv_.col(i).data(), wgrad_.col(i).data(), true);
       // Particle-i flux terms: -c D_i . A_sum (both forms) and 1/2 D_i . A_sum (average).
       const Real wi = (minus_fi ? -1.0 : 0.0) + (compact ? 0.0 : 0.5);
@@ -518,7 +518,7 @@ void SemiDiscreteOperator<Dim>::jacobian_implicit(Real, const Real* y, CsrMatrix
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         const Index j = nl.neighbor(k);
         if (j == i) continue;
-        const Vec<Dim> A = geom_.area(k);
+        const Vec<Dim> A = geom_.viscous_area(k);
         if (!compact) {  // 1/2 D_j . A_ij
           const Jac Jj = flux_jac(wv_.col(j).data(), wgrad_.col(j).data(), true);
           contract(Jj, Vec<Dim>(0.5 * A), E, F);
@@ -598,8 +598,8 @@ void SemiDiscreteOperator<Dim>::jacobian_implicit(Real, const Real* y, CsrMatrix
       const Real wN = b.weight[q] * geom_.bq_value(a);
       for (Index a2 = geom_.bq_begin(q); a2 < geom_.bq_end(q); ++a2) {
         const Index m = geom_.bq_particle(a2);
-        const Real Nm = geom_.bq_value(a2);
-        const Vec<Dim> gm = geom_.bq_grad(a2);
+        const Real Nm = geom_.bq_viscous_value(a2);
+        const Vec<Dim> gm = geom_.bq_viscous_grad(a2);
         Ew dw = Ew::Zero();
         for (int u = 0; u < nw; ++u) {
           dw.col(u) += E.col(u) * (1 - mask[u]) * Nm;
@@ -616,7 +616,7 @@ void SemiDiscreteOperator<Dim>::jacobian_implicit(Real, const Real* y, CsrMatrix
         add_block(j, j, Ej);
         for (Index k = nl.begin(j); k < nl.end(j); ++k) {
           const Index m = nl.neighbor(k);
-          const Vec<Dim> cf = m == j ? Vec<Dim>(self_coef_.col(j)) : Vec<Dim>(sf.grad.col(k));
+          const Vec<Dim> cf = m == j ? Vec<Dim>(self_coef_.col(j)) : Vec<Dim>(vg.col(k));
           Ew t = Ew::Zero();
           for (int u = 0; u < nw; ++u)
             for (int bb = 0; bb < Dim; ++bb) t.col(u) += Fj.col(u * Dim + bb) * cf[bb];

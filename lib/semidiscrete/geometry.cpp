@@ -4,7 +4,13 @@ namespace mlsale {
 
 template <int Dim>
 Geometry<Dim>::Geometry(const Box<Dim>& box, const Boundary<Dim>& boundary, const SchemeSettings& s)
-    : box_(box), boundary_(boundary), scheme_(s), kernel_(s.approx.kernel, Dim) {}
+    : box_(box),
+      boundary_(boundary),
+      scheme_(s),
+      kernel_(s.approx.kernel, Dim),
+      separate_viscous_(s.approx.gradient == GradientStrategy::mls &&
+                        s.effective_viscous_degree() != s.approx.degree),
+      separate_viscous_area_(s.viscous_area && *s.viscous_area != s.area) {}
 
 template <int Dim>
 void Geometry<Dim>::update(const Positions& x, const Eigen::VectorXd& volume,
@@ -15,6 +21,12 @@ void Geometry<Dim>::update(const Positions& x, const Eigen::VectorXd& volume,
     nl_.build(box_, x, h, kernel_.kappa(), skin_);
   }
   compute_shape_functions<Dim>(x, volume, h, nl_, kernel_, scheme_.approx, sf_);
+  if (separate_viscous_) {
+    ApproxSettings va = scheme_.approx;
+    va.degree = scheme_.effective_viscous_degree();
+    va.hessian = false;
+    compute_shape_functions<Dim>(x, volume, h, nl_, kernel_, va, vsf_);
+  }
 
   // Boundary quadrature: MLS at each point with the degree of the scheme's gradient (Shepard for
   // the kernel strategies), so sum_j N_j(x_q) = 1 on truncated supports.
@@ -37,26 +49,53 @@ void Geometry<Dim>::update(const Positions& x, const Eigen::VectorXd& volume,
   }
   bq_grad_.resize(Dim, static_cast<Index>(grads.size()));
   for (std::size_t a = 0; a < grads.size(); ++a) bq_grad_.col(static_cast<Index>(a)) = grads[a];
+  if (separate_viscous_) {
+    // The same supports (one search radius), so the entries line up with bq_index_.
+    const int vdeg = scheme_.effective_viscous_degree();
+    vbq_value_.assign(bq_value_.size(), 0.0);
+    vbq_grad_.resize(Dim, bq_grad_.cols());
+    for (Index q = 0; q < nq; ++q) {
+      mls_at_point<Dim>(boundary_.point[q], boundary_.h[q], x, nl_, kernel_, vdeg,
+                        scheme_.approx.min_rcond, ps);
+      if (static_cast<Index>(ps.index.size()) != bq_offsets_[q + 1] - bq_offsets_[q])
+        throw Error("Geometry: viscous boundary support differs from the scheme's");
+      for (std::size_t a = 0; a < ps.index.size(); ++a) {
+        const Index e = bq_offsets_[q] + static_cast<Index>(a);
+        vbq_value_[static_cast<std::size_t>(e)] = ps.value[a];
+        vbq_grad_.col(e) = ps.grad[a];
+      }
+    }
+  }
   if (nq > 0) ++boundary_builds_;
 
+  build_areas(scheme_.area, x, volume, area_, correction_, closure_);
+  if (separate_viscous_area_)
+    build_areas(*scheme_.viscous_area, x, volume, varea_, vcorrection_, vclosure_);
+}
+
+template <int Dim>
+void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::VectorXd& volume,
+                                Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area,
+                                AreaCorrection<Dim>& correction, AreaClosure<Dim>& closure) {
+  const Index nq = boundary_.size();
   const Index n = x.cols();
-  area_.resize(Dim, nl_.pairs());
-  const bool collocation = scheme_.area == AreaForm::collocation;
+  area.resize(Dim, nl_.pairs());
+  const bool collocation = form == AreaForm::collocation;
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     for (Index k = nl_.begin(i); k < nl_.end(i); ++k) {
       const Index j = nl_.neighbor(k);
       if (collocation)
-        area_.col(k) = 2 * volume[i] * sf_.grad.col(k);  // Eq. 113 times V_i
+        area.col(k) = 2 * volume[i] * sf_.grad.col(k);  // Eq. 113 times V_i
       else
-        area_.col(k) = volume[i] * sf_.grad.col(k) - volume[j] * sf_.grad.col(nl_.reverse(k));
+        area.col(k) = volume[i] * sf_.grad.col(k) - volume[j] * sf_.grad.col(nl_.reverse(k));
     }
   }
 
-  if (scheme_.area == AreaForm::consistent || scheme_.area == AreaForm::consistent_walls) {
+  if (form == AreaForm::consistent || form == AreaForm::consistent_walls) {
     std::vector<char> constrained(static_cast<std::size_t>(n), 1);
     Eigen::Matrix<Real, Dim * Dim, Eigen::Dynamic> bmom;
-    if (scheme_.area == AreaForm::consistent) {
+    if (form == AreaForm::consistent) {
       // Rows in the support of a boundary quadrature point stay free.
       for (Index i : bq_index_) constrained[static_cast<std::size_t>(i)] = 0;
     } else if (nq > 0) {
@@ -73,8 +112,8 @@ void Geometry<Dim>::update(const Positions& x, const Eigen::VectorXd& volume,
           bmom.col(i) += Eigen::Map<const Eigen::Matrix<Real, Dim * Dim, 1>>(m.data());
         }
     }
-    correction_.apply(nl_, box_, x, volume, constrained, bmom, area_);
-  } else if (scheme_.area == AreaForm::closed) {
+    correction.apply(nl_, box_, x, volume, constrained, bmom, area);
+  } else if (form == AreaForm::closed) {
     Eigen::Matrix<Real, Dim, Eigen::Dynamic> bsum;
     if (nq > 0) {
       bsum.setZero(Dim, n);
@@ -82,7 +121,7 @@ void Geometry<Dim>::update(const Positions& x, const Eigen::VectorXd& volume,
         for (Index a = bq_offsets_[q]; a < bq_offsets_[q + 1]; ++a)
           bsum.col(bq_index_[a]) += boundary_.weight[q] * bq_value_[a] * boundary_.normal[q];
     }
-    closure_.apply(nl_, volume, bsum, area_);
+    closure.apply(nl_, volume, bsum, area);
   }
 }
 

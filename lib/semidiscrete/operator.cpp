@@ -8,6 +8,17 @@
 
 namespace mlsale {
 
+namespace {
+// An inviscid run has no use for separate viscous gradient weights or areas: none are built.
+SchemeSettings geometry_settings(SchemeSettings s, bool viscous) {
+  if (!viscous) {
+    s.viscous_degree = 0;
+    s.viscous_area.reset();
+  }
+  return s;
+}
+}  // namespace
+
 template <int Dim>
 SemiDiscreteOperator<Dim>::SemiDiscreteOperator(const ParticleSet<Dim>& initial,
                                                 const Box<Dim>& box, const Boundary<Dim>& boundary,
@@ -19,7 +30,7 @@ SemiDiscreteOperator<Dim>::SemiDiscreteOperator(const ParticleSet<Dim>& initial,
       phys_(physics),
       riemann_(riemann_solver_from_string(scheme.riemann)),
       p_(initial),
-      geom_(box, boundary, scheme) {
+      geom_(box, boundary, geometry_settings(scheme, physics.viscous())) {
   scheme_.validate();
   size_ = n_ * nvar + (moving_ ? n_ * (Dim + 1) : 0);
   prim_.resize(nvar, n_);
@@ -43,10 +54,10 @@ SemiDiscreteOperator<Dim>::SemiDiscreteOperator(const ParticleSet<Dim>& initial,
     wgrad_.setZero((Dim + 1) * Dim, n_);
     self_coef_.setZero(Dim, n_);
     const auto& nl = geom_.neighbors();
-    const auto& sf = geom_.shape();
+    const auto& vg = geom_.viscous_grad();
     for (Index i = 0; i < n_; ++i)
       for (Index k = nl.begin(i); k < nl.end(i); ++k)
-        if (nl.neighbor(k) != i) self_coef_.col(i) -= sf.grad.col(k);
+        if (nl.neighbor(k) != i) self_coef_.col(i) -= vg.col(k);
   }
 }
 

@@ -126,7 +126,7 @@ void SemiDiscreteOperator<Dim>::preconditioner_setup(Real, const Real* y, Real g
       if (j == i) continue;
       const Vec<Dim> dx = box.displacement(p_.x.col(i), p_.x.col(j));
       const Real mu = c.sutherland ? mu_at(0.5 * (Ti + temperature(j))) : c.mu;
-      const Real Kr2 = mu * dx.dot(geom_.area(k));
+      const Real Kr2 = mu * dx.dot(geom_.viscous_area(k));
       all += Kr2;
       if (kept_slot(i, j, dx.norm()) >= 0) kept += Kr2;
     }
@@ -145,7 +145,7 @@ void SemiDiscreteOperator<Dim>::preconditioner_setup(Real, const Real* y, Real g
       const Index at = kept_slot(i, j, r);
       if (at < 0) continue;
       const Real mu = c.sutherland ? mu_at(0.5 * (Ti + temperature(j))) : c.mu;
-      const Real K = std::sqrt(scale[i] * scale[j]) * mu * dx.dot(geom_.area(k)) / (r * r);
+      const Real K = std::sqrt(scale[i] * scale[j]) * mu * dx.dot(geom_.viscous_area(k)) / (r * r);
       val[at] -= gamma * K;
       diag += gamma * K;
     }
