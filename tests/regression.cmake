@@ -33,6 +33,10 @@ mlsale_driver_test(driver_isentropic_vortex_quadratic isentropic_vortex ci
 mlsale_driver_test(driver_shear_wave shear_wave ci)
 mlsale_driver_test(driver_taylor_green taylor_green ci)
 mlsale_driver_test(driver_couette couette ci)
+# Wall rows first-moment exact and closed in the diffusive sum: measured 3.82e-3 (the default
+# areas 7.30e-3, which fail this bound).
+mlsale_driver_test(driver_couette_viscous_area_closed couette ci
+  --set scheme.viscous_area=consistent_walls_closed --set check.velocity_rel=5e-3)
 mlsale_driver_test(driver_poiseuille poiseuille ci)  # measured 1.86e-2; ci.toml sets check.velocity_rel = 4e-2
 # The wall rows made consistent too: measured 9.6e-4 (the default consistent areas: 1.86e-2)
 mlsale_driver_test(driver_poiseuille_consistent_walls poiseuille ci

@@ -44,6 +44,75 @@ Real antisymmetry_defect(const Geometry<2>& g) {
   return worst;
 }
 
+// A 20^2 cloud jittered by 0.25 in the unit box with walls on every side.
+struct WalledCloud {
+  ParticleSet<2> p;
+  Box<2> box;
+  Boundary<2> b;
+  Geometry<2> geometry(AreaForm a) const {
+    Geometry<2> g(box, b, with_area(a));
+    g.update(p.x, p.volume, p.h);
+    return g;
+  }
+};
+WalledCloud walled_cloud() {
+  WalledCloud w;
+  w.p = testing::unit_cloud<2>(20, 0.25, false, 1.3);
+  w.box = testing::unit_box<2>(false);
+  std::array<BoundaryCondition<2>, 4> sides{};
+  w.b = make_box_boundary(w.box, 1.0 / 20, w.p.h[0], sides);
+  return w;
+}
+
+// Rows in the support of a boundary quadrature point.
+std::vector<char> wall_rows(const Geometry<2>& g, const Boundary<2>& b, Index n) {
+  std::vector<char> wall(static_cast<std::size_t>(n), 0);
+  for (Index q = 0; q < b.size(); ++q)
+    for (Index a = g.bq_begin(q); a < g.bq_end(q); ++a) wall[g.bq_particle(a)] = 1;
+  return wall;
+}
+
+// max over the rows flagged in `rows` of |2 V_i I - sum_j A_ij r_ij^T - 2 B_i| / V_i, with the
+// boundary first moment B_i = sum_q w_q N_i(x_q) n_q (x_q - x_i)^T, from area (the geometry's
+// areas, or another geometry's on the same cloud).
+template <class AreaOf>
+Real wall_first_moment_defect(const Geometry<2>& g, const ParticleSet<2>& p, const Boundary<2>& b,
+                              const std::vector<char>& rows, const AreaOf& area) {
+  std::vector<Eigen::Matrix2d> bm(static_cast<std::size_t>(p.size()), Eigen::Matrix2d::Zero());
+  for (Index q = 0; q < b.size(); ++q)
+    for (Index a = g.bq_begin(q); a < g.bq_end(q); ++a) {
+      const Index i = g.bq_particle(a);
+      bm[i] += b.weight[q] * g.bq_value(a) * b.normal[q] * (b.point[q] - p.x.col(i)).transpose();
+    }
+  Real worst = 0;
+  const auto& nl = g.neighbors();
+  for (Index i = 0; i < p.size(); ++i) {
+    if (!rows[i]) continue;
+    Eigen::Matrix2d M = 2 * bm[i];
+    for (Index k = nl.begin(i); k < nl.end(i); ++k)
+      M += area(k) * (p.x.col(nl.neighbor(k)) - p.x.col(i)).transpose();
+    worst =
+        std::max(worst, (2 * p.volume[i] * Eigen::Matrix2d::Identity() - M).norm() / p.volume[i]);
+  }
+  return worst;
+}
+
+// max over the flagged rows of |sum_j A_ij + sum_q w_q N_i(x_q) n_q| / V_i^(1/2).
+Real zeroth_moment_defect(const Geometry<2>& g, const ParticleSet<2>& p, const Boundary<2>& b,
+                          const std::vector<char>& rows) {
+  std::vector<Vec<2>> s(static_cast<std::size_t>(p.size()), Vec<2>::Zero());
+  const auto& nl = g.neighbors();
+  for (Index i = 0; i < p.size(); ++i)
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) s[i] += g.area(k);
+  for (Index q = 0; q < b.size(); ++q)
+    for (Index a = g.bq_begin(q); a < g.bq_end(q); ++a)
+      s[g.bq_particle(a)] += b.weight[q] * g.bq_value(a) * b.normal[q];
+  Real worst = 0;
+  for (Index i = 0; i < p.size(); ++i)
+    if (rows[i]) worst = std::max(worst, s[i].norm() / std::sqrt(p.volume[i]));
+  return worst;
+}
+
 }  // namespace
 
 TEST_CASE("consistent areas: exact first moment, exact antisymmetry, small change", "[area]") {
@@ -83,15 +152,11 @@ TEST_CASE("consistent areas leave a lattice unchanged", "[area]") {
 }
 
 TEST_CASE("consistent areas next to walls: interior rows exact, wall rows free", "[area]") {
-  auto p = testing::unit_cloud<2>(20, 0.25, false, 1.3);
-  const Box<2> box = testing::unit_box<2>(false);
-  std::array<BoundaryCondition<2>, 4> sides{};
-  const auto b = make_box_boundary(box, 1.0 / 20, p.h[0], sides);
-  Geometry<2> fixed(box, b, with_area(AreaForm::consistent));
-  fixed.update(p.x, p.volume, p.h);
-  std::vector<char> wall_row(static_cast<std::size_t>(p.size()), 0);
-  for (Index q = 0; q < b.size(); ++q)
-    for (Index a = fixed.bq_begin(q); a < fixed.bq_end(q); ++a) wall_row[fixed.bq_particle(a)] = 1;
+  const WalledCloud w = walled_cloud();
+  const auto& p = w.p;
+  const Boundary<2>& b = w.b;
+  const Geometry<2> fixed = w.geometry(AreaForm::consistent);
+  const std::vector<char> wall_row = wall_rows(fixed, b, p.size());
   long interior = 0;
   for (char c : wall_row) interior += c ? 0 : 1;
   REQUIRE(interior > 50);
@@ -100,30 +165,11 @@ TEST_CASE("consistent areas next to walls: interior rows exact, wall rows free",
 
   // consistent_walls: the wall rows too, with their boundary first moment
   // 2 sum_q w_q N_i(x_q) n_q (x_q - x_i)^T on the left-hand side.
-  Geometry<2> walls(box, b, with_area(AreaForm::consistent_walls));
-  walls.update(p.x, p.volume, p.h);
-  std::vector<Eigen::Matrix2d> bm(static_cast<std::size_t>(p.size()), Eigen::Matrix2d::Zero());
-  for (Index q = 0; q < b.size(); ++q)
-    for (Index a = walls.bq_begin(q); a < walls.bq_end(q); ++a) {
-      const Index i = walls.bq_particle(a);
-      bm[i] +=
-          b.weight[q] * walls.bq_value(a) * b.normal[q] * (b.point[q] - p.x.col(i)).transpose();
-    }
-  Real worst = 0, worst_plain = 0;
-  const auto& nl = walls.neighbors();
-  for (Index i = 0; i < p.size(); ++i) {
-    if (!wall_row[i]) continue;
-    Eigen::Matrix2d M = 2 * bm[i], M0 = 2 * bm[i];
-    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
-      const Vec<2> r = p.x.col(nl.neighbor(k)) - p.x.col(i);
-      M += walls.area(k) * r.transpose();
-      M0 += fixed.area(k) * r.transpose();
-    }
-    worst =
-        std::max(worst, (2 * p.volume[i] * Eigen::Matrix2d::Identity() - M).norm() / p.volume[i]);
-    worst_plain = std::max(
-        worst_plain, (2 * p.volume[i] * Eigen::Matrix2d::Identity() - M0).norm() / p.volume[i]);
-  }
+  const Geometry<2> walls = w.geometry(AreaForm::consistent_walls);
+  const Real worst =
+      wall_first_moment_defect(walls, p, b, wall_row, [&](Index k) { return walls.area(k); });
+  const Real worst_plain =
+      wall_first_moment_defect(walls, p, b, wall_row, [&](Index k) { return fixed.area(k); });
   INFO("wall rows: defect " << worst_plain << " (consistent) -> " << worst << " (walls)");
   CHECK(worst_plain > 0.1);
   CHECK(worst < 1e-10);
@@ -171,17 +217,7 @@ TEST_CASE("closed areas: every row's zeroth moment closes with its boundary term
   // Checked here from the geometry's own areas and boundary weights, not from the closure's
   // statistics: sum_j A_ij + sum_q w_q N_i(x_q) n_q, relative to V_i^(1/2).
   auto zeroth = [](const Geometry<2>& g, const ParticleSet<2>& p, const Boundary<2>& b) {
-    std::vector<Vec<2>> s(static_cast<std::size_t>(p.size()), Vec<2>::Zero());
-    const auto& nl = g.neighbors();
-    for (Index i = 0; i < p.size(); ++i)
-      for (Index k = nl.begin(i); k < nl.end(i); ++k) s[i] += g.area(k);
-    for (Index q = 0; q < b.size(); ++q)
-      for (Index a = g.bq_begin(q); a < g.bq_end(q); ++a)
-        s[g.bq_particle(a)] += b.weight[q] * g.bq_value(a) * b.normal[q];
-    Real worst = 0;
-    for (Index i = 0; i < p.size(); ++i)
-      worst = std::max(worst, s[i].norm() / std::sqrt(p.volume[i]));
-    return worst;
+    return zeroth_moment_defect(g, p, b, std::vector<char>(static_cast<std::size_t>(p.size()), 1));
   };
   for (bool periodic : {true, false}) {
     auto p = testing::unit_cloud<2>(20, 0.25, periodic, 1.3);
@@ -265,5 +301,27 @@ TEST_CASE("closed areas on a cloud torn into two parts close each part", "[area]
   CHECK(st.components == 2);
   CHECK(st.defect_after < 0.15);
   CHECK(st.defect_after < st.defect_before / 10);
+  CHECK(antisymmetry_defect(closed) == 0.0);
+}
+
+TEST_CASE("consistent_walls_closed: every first moment exact and the wall rows closed", "[area]") {
+  const WalledCloud w = walled_cloud();
+  const auto& p = w.p;
+  const Boundary<2>& b = w.b;
+  const Geometry<2> walls = w.geometry(AreaForm::consistent_walls);
+  const Geometry<2> closed = w.geometry(AreaForm::consistent_walls_closed);
+  const std::vector<char> wall_row = wall_rows(closed, b, p.size());
+  const Real zeroth_walls = zeroth_moment_defect(walls, p, b, wall_row);
+  const Real zeroth_closed = zeroth_moment_defect(closed, p, b, wall_row);
+  const Real first_closed =
+      wall_first_moment_defect(closed, p, b, wall_row, [&](Index k) { return closed.area(k); });
+  INFO("wall rows: zeroth-moment defect "
+       << zeroth_walls << " (consistent_walls) -> " << zeroth_closed << "; first moment "
+       << first_closed << "; CG " << closed.area_correction().iterations << ", change "
+       << closed.area_correction().max_relative_change);
+  CHECK(zeroth_walls > 1e-3);
+  CHECK(zeroth_closed < 1e-10);
+  CHECK(first_closed < 1e-10);
+  CHECK(first_moment_defect(closed, p, wall_row) < 1e-10);  // interior rows
   CHECK(antisymmetry_defect(closed) == 0.0);
 }

@@ -414,3 +414,47 @@ TEST_CASE("viscous force on the Poiseuille parabola with degree-2 viscous gradie
     }
   }
 }
+
+TEST_CASE("energy input of a quadratic shear: the default areas conserve, wall-row moments leak",
+          "[viscous]") {
+  // u = y^2 between adiabatic walls, the upper one moving at 1 (u = 1 there), mu = 0.05:
+  // degree-2 gradients are exact, the wall stress is 2 mu, and a conservative diffusive part
+  // adds up to the wall work 2 mu L_x. The default areas nearly close every row (measured
+  // 5.8e-5). Making the wall rows' first moments exact opens those rows, and the -D_i of
+  // G_ij - F_i, which holds tau_i . u_i, then leaks: measured 6.8e-3 with consistent_walls and
+  // 4.7e-3 with consistent_walls_closed, whose wall rows close but whose next rows open
+  // (docs/viscous.md).
+  auto c = testing::channel_strip(20);
+  auto& p = c.particles;
+  IdealGas gas;
+  for (Index i = 0; i < p.size(); ++i)
+    p.U.col(i) = Model::to_conserved(
+        Model::primitive(1.0, Vec<2>(std::pow(p.x(1, i), 2), 0.0), 100.0 / gas.gamma), gas);
+  std::array<BoundaryCondition<2>, 4> sides{};
+  for (auto& b : sides) b.type = BoundaryType::no_slip_wall;
+  sides[3].velocity = Vec<2>(1.0, 0.0);
+  const auto walls = make_box_boundary(c.spec.box, 1.0 / 20, p.h[0], sides);
+  const FlowPhysics<2> ph = viscous_physics(false);
+  const Real expected = 2 * ph.mu * c.spec.box.length()[0];
+  auto input_error = [&](AreaForm va) {
+    SchemeSettings s;
+    s.viscous_area = va;
+    s.viscous_degree = 2;
+    SemiDiscreteOperator<2> op(p, c.spec.box, walls, s, ph);
+    auto y = op.initial_state();
+    std::vector<Real> f(y.size());
+    op.rhs_implicit(0, y.data(), f.data());
+    Real total = 0;
+    for (Index i = 0; i < p.size(); ++i) total += f[i * 4 + 3];
+    return std::abs(total / expected - 1);
+  };
+  const Real e_default = input_error(AreaForm::consistent);
+  const Real e_walls = input_error(AreaForm::consistent_walls);
+  const Real e_closed = input_error(AreaForm::consistent_walls_closed);
+  INFO("relative error of the energy input: consistent " << e_default << ", consistent_walls "
+                                                         << e_walls << ", consistent_walls_closed "
+                                                         << e_closed);
+  CHECK(e_default < 2e-4);
+  CHECK(e_walls > 10 * e_default);
+  CHECK(e_closed < e_walls);
+}

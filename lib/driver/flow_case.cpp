@@ -498,7 +498,8 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     return c;
   };
   auto corrected = [](AreaForm af) {
-    return af == AreaForm::consistent || af == AreaForm::consistent_walls || af == AreaForm::closed;
+    return af == AreaForm::consistent || af == AreaForm::consistent_walls ||
+           af == AreaForm::consistent_walls_closed || af == AreaForm::closed;
   };
   if (const AreaForm af = op.scheme().area; corrected(af))
     stats.set("area_correction", correction_json(af, op.geometry().area_correction()));

@@ -35,6 +35,7 @@ const Names<FluxForm> flux_names{{{FluxForm::g_minus_fi, "g_minus_fi"}, {FluxFor
 const Names<AreaForm> area_names{{{AreaForm::antisymmetric, "antisymmetric"},
                                   {AreaForm::consistent, "consistent"},
                                   {AreaForm::consistent_walls, "consistent_walls"},
+                                  {AreaForm::consistent_walls_closed, "consistent_walls_closed"},
                                   {AreaForm::closed, "closed"},
                                   {AreaForm::collocation, "collocation"}}};
 const Names<Transport> transport_names{{{Transport::eulerian, "eulerian"},
@@ -215,7 +216,8 @@ void declare_scheme_parameters(Params& p) {
                    "correction that makes its first moment exact away from boundaries (consistent; "
                    "the mls-sph-ale preset uses it on fixed clouds and closed on moving ones, "
                    "where the areas are re-solved at every position update), the same on the wall "
-                   "rows too (consistent_walls), Eq. 81 corrected so that every row's areas and "
+                   "rows too (consistent_walls), and those rows closed as well "
+                   "(consistent_walls_closed), Eq. 81 corrected so that every row's areas and "
                    "boundary term sum to zero (closed: exact conservation, the Eq. 20 volumes "
                    "keep their total), or FPM collocation 2 V_i grad N_ji (Eq. 113)",
                    area_names.all());

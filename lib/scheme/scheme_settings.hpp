@@ -22,11 +22,20 @@ enum class FluxForm { g_minus_fi, g };
 // plus the smallest antisymmetric correction that makes the first moment exact on rows without
 // boundary terms (semidiscrete/area_correction.hpp); `consistent_walls` also on the rows with
 // boundary terms, the wall term included (channel flows; the lid-driven cavity is unstable with
-// it, docs/schemes.md); `closed` Eq. 81 plus the smallest antisymmetric correction that closes
+// it, docs/schemes.md); `consistent_walls_closed` consistent_walls whose wall rows also close
+// their zeroth moment with the boundary term (no energy lost through adiabatic walls; meant for
+// scheme.viscous_area); `closed` Eq. 81 plus the smallest antisymmetric correction that closes
 // every row's zeroth moment with its boundary term (exact conservation; moving clouds keep their
 // total volume); `collocation` A_ij = 2 V_i g_ij, the Finite Point Method's strong form
 // (Eq. 113) multiplied by V_i.
-enum class AreaForm { antisymmetric, consistent, consistent_walls, closed, collocation };
+enum class AreaForm {
+  antisymmetric,
+  consistent,
+  consistent_walls,
+  consistent_walls_closed,
+  closed,
+  collocation
+};
 // Transport velocity w: 0, u, or u plus a particle-shifting velocity (ALE).
 enum class Transport { eulerian, lagrangian, ale };
 // Interface value of the diffusive flux (issue 4): arithmetic average of D_i and D_j, or the

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "linalg/pcg.hpp"
 
 namespace mlsale {
 
@@ -32,26 +33,77 @@ void AreaCorrection<Dim>::apply_operator(const Multipliers& lam, Multipliers& ou
 }
 
 template <int Dim>
+Vec<Dim> AreaCorrection<Dim>::pair_delta(const Eigen::MatrixXd& lam, Index i, Index j,
+                                         Index k) const {
+  // Summed so that row j gets exactly the negated bits: L r_ji = -(L r_ij), and the closure part
+  // is one difference, l_j - l_i = -(l_i - l_j).
+  Mat L = Mat::Zero();
+  if (on_[i]) L += Eigen::Map<const Mat>(lam.col(i).data());
+  if (on_[j]) L += Eigen::Map<const Mat>(lam.col(j).data());
+  Vec<Dim> d = L * r_.col(k);
+  if (closed_[i] || closed_[j]) {
+    const Vec<Dim> li =
+        closed_[i] ? Vec<Dim>(lam.col(i).template segment<Dim>(nm)) : Vec<Dim>::Zero();
+    const Vec<Dim> lj =
+        closed_[j] ? Vec<Dim>(lam.col(j).template segment<Dim>(nm)) : Vec<Dim>::Zero();
+    d += li - lj;
+  }
+  return 0.5 * d;
+}
+
+template <int Dim>
+void AreaCorrection<Dim>::apply_operator_closed(const Eigen::MatrixXd& lam,
+                                                Eigen::MatrixXd& out) const {
+  const NeighborList<Dim>& nl = *nl_;
+  const Index n = nl.size();
+  out.setZero(nm + Dim, n);
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    if (!on_[i] && !closed_[i]) continue;
+    Mat c = Mat::Zero();
+    Vec<Dim> z = Vec<Dim>::Zero();
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      const Index j = nl.neighbor(k);
+      if (j == i || !live_[k]) continue;
+      const Vec<Dim> d = pair_delta(lam, i, j, k);
+      c += d * r_.col(k).transpose();
+      z += d;
+    }
+    if (on_[i])
+      out.col(i).template head<nm>() = Eigen::Map<const Eigen::Matrix<Real, nm, 1>>(c.data());
+    if (closed_[i]) out.col(i).template segment<Dim>(nm) = z;
+  }
+}
+
+template <int Dim>
 void AreaCorrection<Dim>::apply(
     const NeighborList<Dim>& nl, const Box<Dim>& box,
     const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x, const Eigen::VectorXd& volume,
     const std::vector<char>& constrained,
     const Eigen::Matrix<Real, Dim * Dim, Eigen::Dynamic>& boundary_moment,
-    Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area) {
+    Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area, const std::vector<char>& closed,
+    const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& boundary_sum) {
   nl_ = &nl;
   on_ = constrained;
   const Index n = nl.size();
+  const bool closing = std::any_of(closed.begin(), closed.end(), [](char c) { return c != 0; });
+  closed_ = closing ? closed : std::vector<char>(static_cast<std::size_t>(n), 0);
+  const int nr = nm + (closing ? Dim : 0);
   r_.resize(Dim, nl.pairs());
   live_.assign(static_cast<std::size_t>(nl.pairs()), 0);
-  Multipliers b(nm, n);
-  // Block-Jacobi preconditioner: the row's own block, (1/2) sum_j r r^T acting on each row of
-  // L_i, so one Dim x Dim inverse per row.
-  Eigen::Matrix<Real, nm, Eigen::Dynamic> rr_inv(nm, n);
-  double defect = 0;
+  Eigen::MatrixXd b(nr, n);
+  // Block-Jacobi preconditioner: the row's own block. Without the closure it is
+  // (1/2) sum_j r r^T acting on each row of L_i, one Dim x Dim inverse per row; with it, the
+  // (nm + Dim)^2 block of L_i and l_i together, inverted densely.
+  Eigen::MatrixXd block_inv(nr * nr, n);
+  double defect = 0, zdefect = 0;
   Real amax = 0;
-#pragma omp parallel for schedule(static) reduction(max : defect, amax)
+  const Real d_exp = static_cast<Real>(Dim - 1) / Dim;
+#pragma omp parallel for schedule(static) reduction(max : defect, zdefect, amax)
   for (Index i = 0; i < n; ++i) {
     Mat M = Mat::Zero(), R = Mat::Zero();
+    Vec<Dim> S = Vec<Dim>::Zero(), rs = Vec<Dim>::Zero();
+    Real deg = 0;
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       const Index j = nl.neighbor(k);
       const Real an = area.col(k).norm();
@@ -61,67 +113,102 @@ void AreaCorrection<Dim>::apply(
       r_.col(k) = box.displacement(x.col(i), x.col(j));
       M += area.col(k) * r_.col(k).transpose();
       R += 0.5 * r_.col(k) * r_.col(k).transpose();
+      S += area.col(k);
+      rs += 0.5 * r_.col(k);
+      deg += 0.5;
     }
     Mat E = 2 * volume[i] * Mat::Identity() - M;
     if (boundary_moment.cols() == n) E -= 2 * Eigen::Map<const Mat>(boundary_moment.col(i).data());
+    if (boundary_sum.cols() == n) S += boundary_sum.col(i);
     Mat Ri = Mat::Identity();
     if (on_[i]) {
       defect = std::max(defect, E.norm() / volume[i]);
       Ri = R.ldlt().solve(Mat::Identity());
     }
-    b.col(i) =
-        on_[i] ? Eigen::Matrix<Real, nm, 1>(Eigen::Map<const Eigen::Matrix<Real, nm, 1>>(E.data()))
-               : Eigen::Matrix<Real, nm, 1>::Zero();
-    rr_inv.col(i) = Eigen::Map<const Eigen::Matrix<Real, nm, 1>>(Ri.data());
+    b.col(i).setZero();
+    if (on_[i])
+      b.col(i).template head<nm>() = Eigen::Map<const Eigen::Matrix<Real, nm, 1>>(E.data());
+    if (!closing) {
+      block_inv.col(i) = Eigen::Map<const Eigen::Matrix<Real, nm, 1>>(Ri.data());
+      continue;
+    }
+    if (closed_[i]) {
+      b.col(i).template segment<Dim>(nm) = -S;
+      zdefect = std::max(zdefect, S.norm() / std::pow(volume[i], d_exp));
+    }
+    // Own block: delta_ij = 1/2 (L_i r + l_i) for the row's own multipliers, so
+    // d(first moment)/dL_i = R (x) I, d(first moment)/dl_i = l (1/2 sum r)^T, d(sum)/dL_i = L rs,
+    // d(sum)/dl_i = deg I. Built column by column from unit multipliers.
+    Eigen::MatrixXd B = Eigen::MatrixXd::Identity(nr, nr);
+    for (int c = 0; c < nr; ++c) {
+      const bool active = c < nm ? on_[i] != 0 : closed_[i] != 0;
+      if (!active) continue;
+      Mat L = Mat::Zero();
+      Vec<Dim> l = Vec<Dim>::Zero();
+      if (c < nm)
+        L.data()[c] = 1;
+      else
+        l[c - nm] = 1;
+      const Mat first = L * (2 * R) * 0.5 + 0.5 * l * (2 * rs).transpose();
+      const Vec<Dim> zero = L * rs + deg * l;
+      Eigen::VectorXd col = Eigen::VectorXd::Zero(nr);
+      if (on_[i]) col.head(nm) = Eigen::Map<const Eigen::Matrix<Real, nm, 1>>(first.data());
+      if (closed_[i]) col.segment(nm, Dim) = zero;
+      B.col(c) = col;
+    }
+    const Eigen::MatrixXd Binv = B.ldlt().solve(Eigen::MatrixXd::Identity(nr, nr));
+    block_inv.col(i) = Eigen::Map<const Eigen::VectorXd>(Binv.data(), nr * nr);
   }
   ++stats_.solves;
   stats_.defect_before = defect;
   stats_.iterations = 0;
 
-  // Preconditioned conjugate gradients on the constrained rows, from the last multipliers.
-  // From zero, not from the last solve: the areas stay a function of the positions and volumes
-  // alone, so a restarted run repeats the bits of an uninterrupted one (cli_restart).
-  lam_.setZero(nm, n);
-  auto precondition = [&](const Multipliers& r, Multipliers& z) {
-    z.resize(nm, n);
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
-      const Mat Ri = Eigen::Map<const Mat>(rr_inv.col(i).data());
-      const Mat Ci = Eigen::Map<const Mat>(r.col(i).data());
-      const Mat Zi = Ci * Ri;  // the block maps L_i to L_i R
-      z.col(i) = Eigen::Map<const Eigen::Matrix<Real, nm, 1>>(Zi.data());
-    }
-  };
+  // Preconditioned conjugate gradients on the constrained rows, from zero, not from the last
+  // solve: the areas stay a function of the positions and volumes alone, so a restarted run
+  // repeats the bits of an uninterrupted one (cli_restart).
   const double bnorm = b.norm();
   const double bscale = 2 * volume.maxCoeff() * std::sqrt(static_cast<double>(n));
-  Multipliers Ap, res, zv, p;
   const bool solve = bnorm > 1e-13 * bscale;  // lattices: the defect is round-off
+  Eigen::MatrixXd lam = Eigen::MatrixXd::Zero(nr, n);
   if (solve) {
-    apply_operator(lam_, Ap);
-    res = b - Ap;
-    precondition(res, zv);
-    p = zv;
-    double rz = (res.cwiseProduct(zv)).sum();
-    while (res.norm() > tolerance * bnorm) {
-      if (stats_.iterations >= max_iterations || !(rz > 0)) {
-        std::ostringstream msg;
-        msg << "scheme.area = consistent or consistent_walls: the area-correction system did "
-               "not converge ("
-            << stats_.iterations << " CG iterations, residual " << res.norm() / bnorm
-            << " of the right-hand side; largest first-moment defect " << defect
-            << "); the cloud is too irregular for this correction, use scheme.area = "
-               "antisymmetric";
-        throw GeometryError(msg.str());
-      }
-      apply_operator(p, Ap);
-      const double alpha = rz / (p.cwiseProduct(Ap)).sum();
-      lam_ += alpha * p;
-      res -= alpha * Ap;
-      precondition(res, zv);
-      const double rz_new = (res.cwiseProduct(zv)).sum();
-      p = zv + (rz_new / rz) * p;
-      rz = rz_new;
-      ++stats_.iterations;
+    PcgResult cg;
+    if (!closing) {
+      Multipliers bm = b, lm = Multipliers::Zero(nm, n);
+      auto precondition = [&](const Multipliers& r, Multipliers& z) {
+        z.resize(nm, n);
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) {
+          const Mat Ri = Eigen::Map<const Mat>(block_inv.col(i).data());
+          const Mat Zi = Eigen::Map<const Mat>(r.col(i).data()) * Ri;  // L_i -> L_i R
+          z.col(i) = Eigen::Map<const Eigen::Matrix<Real, nm, 1>>(Zi.data());
+        }
+      };
+      auto op = [&](const Multipliers& l, Multipliers& out) { apply_operator(l, out); };
+      cg = pcg(op, precondition, bm, lm, tolerance, max_iterations);
+      lam = lm;
+    } else {
+      auto precondition = [&](const Eigen::MatrixXd& r, Eigen::MatrixXd& z) {
+        z.resize(nr, n);
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i)
+          z.col(i) = Eigen::Map<const Eigen::MatrixXd>(block_inv.col(i).data(), nr, nr) * r.col(i);
+      };
+      auto op = [&](const Eigen::MatrixXd& l, Eigen::MatrixXd& out) {
+        apply_operator_closed(l, out);
+      };
+      cg = pcg(op, precondition, b, lam, tolerance, max_iterations);
+    }
+    stats_.iterations = cg.iterations;
+    if (!cg.converged) {
+      std::ostringstream msg;
+      msg << "scheme.area = consistent, consistent_walls or consistent_walls_closed: the "
+             "area-correction system did not converge ("
+          << cg.iterations << " CG iterations, residual " << cg.relative_residual
+          << " of the right-hand side; largest first-moment defect " << defect;
+      if (closing) msg << ", largest zeroth-moment defect of the closed rows " << zdefect;
+      msg << "); the cloud is too irregular for this correction, use scheme.area = "
+             "antisymmetric";
+      throw GeometryError(msg.str());
     }
   }
 
@@ -135,10 +222,8 @@ void AreaCorrection<Dim>::apply(
       const Index j = nl.neighbor(k);
       if (j == i || !live_[k]) continue;
       if (area.col(k).dot(r_.col(k)) < 0) ++rev0;
-      if (solve && (on_[i] || on_[j])) {
-        Mat L = on_[i] ? Mat(Eigen::Map<const Mat>(lam_.col(i).data())) : Mat(Mat::Zero());
-        if (on_[j]) L += Eigen::Map<const Mat>(lam_.col(j).data());
-        const Vec<Dim> d = 0.5 * (L * r_.col(k));
+      if (solve && (on_[i] || on_[j] || closed_[i] || closed_[j])) {
+        const Vec<Dim> d = pair_delta(lam, i, j, k);
         area.col(k) += d;
         change = std::max(change, d.norm());
       }
@@ -243,30 +328,19 @@ void AreaClosure<Dim>::apply(const NeighborList<Dim>& nl, const Eigen::VectorXd&
   const double bscale = amax * std::sqrt(static_cast<double>(n));
   const bool solve = bnorm > 1e-13 * bscale;  // lattices: the defect is round-off
   if (solve) {
-    Field Ap, res, z, p;
-    laplacian(lam_, Ap);
-    res = b - Ap;
-    z = res.array().rowwise() / degree.transpose().array();
-    p = z;
-    double rz = res.cwiseProduct(z).sum();
-    while (res.norm() > tolerance * bnorm) {
-      if (stats_.iterations >= max_iterations || !(rz > 0)) {
-        std::ostringstream msg;
-        msg << "scheme.area = closed: the area-closure system did not converge ("
-            << stats_.iterations << " CG iterations, residual " << res.norm() / bnorm
-            << " of the right-hand side; largest zeroth-moment defect " << defect
-            << "); the neighbour graph may be disconnected, use scheme.area = antisymmetric";
-        throw GeometryError(msg.str());
-      }
-      laplacian(p, Ap);
-      const double alpha = rz / p.cwiseProduct(Ap).sum();
-      lam_ += alpha * p;
-      res -= alpha * Ap;
-      z = res.array().rowwise() / degree.transpose().array();
-      const double rz_new = res.cwiseProduct(z).sum();
-      p = z + (rz_new / rz) * p;
-      rz = rz_new;
-      ++stats_.iterations;
+    auto precondition = [&](const Field& r, Field& z) {
+      z = r.array().rowwise() / degree.transpose().array();
+    };
+    auto apply_laplacian = [&](const Field& l, Field& out) { laplacian(l, out); };
+    const PcgResult cg = pcg(apply_laplacian, precondition, b, lam_, tolerance, max_iterations);
+    stats_.iterations = cg.iterations;
+    if (!cg.converged) {
+      std::ostringstream msg;
+      msg << "scheme.area = closed: the area-closure system did not converge (" << cg.iterations
+          << " CG iterations, residual " << cg.relative_residual
+          << " of the right-hand side; largest zeroth-moment defect " << defect
+          << "); the neighbour graph may be disconnected, use scheme.area = antisymmetric";
+      throw GeometryError(msg.str());
     }
   }
 

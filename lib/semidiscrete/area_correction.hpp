@@ -17,7 +17,8 @@
 // positive definite sparse system: block-Jacobi conjugate gradients, matrix-free on the neighbour
 // graph, started from zero at every solve (so a restart repeats the bits).
 //
-// The zeroth moment sum_j A_ij = 0 is not imposed as well: on a periodic cloud both together
+// consistent_walls_closed also closes the wall rows (below). The zeroth moment sum_j A_ij = 0 is
+// not imposed on every row: on a periodic cloud both together
 // imply sum_i (sum_j delta_ij) x_i^T = 0 up to the pairs that wrap around the box, so the
 // wrapping pairs would have to carry a global correction (measured: CG stalls at 4e-3 relative
 // residual after 5000 iterations on a 40^2 jittered cloud).
@@ -48,11 +49,16 @@ class AreaCorrection {
   // GeometryError when the system cannot be solved to the tolerance (a degenerate cloud).
   // boundary_moment (Dim * Dim rows, column-major, one column per particle; may be empty): the
   // first moment sum_q w_q N_i(x_q) n_q (x_q - x_i)^T of row i's boundary term.
+  // closed (may be empty): rows whose zeroth moment must close as well,
+  // sum_j A_ij + boundary_sum_i = 0 (scheme.area = consistent_walls_closed: the wall rows). Each
+  // such row gets a vector multiplier l_i beside L_i, delta_ij = 1/2 ((L_i + L_j) r_ij + l_i -
+  // l_j).
   void apply(const NeighborList<Dim>& nl, const Box<Dim>& box,
              const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x, const Eigen::VectorXd& volume,
              const std::vector<char>& constrained,
              const Eigen::Matrix<Real, Dim * Dim, Eigen::Dynamic>& boundary_moment,
-             Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area);
+             Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area, const std::vector<char>& closed = {},
+             const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& boundary_sum = {});
   const AreaCorrectionStats& stats() const { return stats_; }
 
   static constexpr int nm = Dim * Dim;        // multipliers per row: vec(L_i)
@@ -62,14 +68,19 @@ class AreaCorrection {
  private:
   using Mat = Eigen::Matrix<Real, Dim, Dim>;
   using Multipliers = Eigen::Matrix<Real, nm, Eigen::Dynamic>;
+  using Field = Eigen::Matrix<Real, Dim, Eigen::Dynamic>;
   // First moments sum_j delta_ij r_ij^T of the correction that the multipliers lam define.
   void apply_operator(const Multipliers& lam, Multipliers& out) const;
+  // The same with the closure: rows 0..nm-1 of lam hold vec(L_i), rows nm.. hold l_i, and out
+  // gets the first moments and the zeroth moments sum_j delta_ij of the closed rows.
+  void apply_operator_closed(const Eigen::MatrixXd& lam, Eigen::MatrixXd& out) const;
+  Vec<Dim> pair_delta(const Eigen::MatrixXd& lam, Index i, Index j, Index k) const;
 
   const NeighborList<Dim>* nl_ = nullptr;
   std::vector<char> on_;
+  std::vector<char> closed_;
   std::vector<char> live_;                      // pair k has a nonzero area (and j != i)
   Eigen::Matrix<Real, Dim, Eigen::Dynamic> r_;  // x_j - x_i per stored pair
-  Multipliers lam_;                             // multipliers of the last solve
   AreaCorrectionStats stats_;
 };
 

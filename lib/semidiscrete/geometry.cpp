@@ -92,9 +92,12 @@ void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::
     }
   }
 
-  if (form == AreaForm::consistent || form == AreaForm::consistent_walls) {
+  if (form == AreaForm::consistent || form == AreaForm::consistent_walls ||
+      form == AreaForm::consistent_walls_closed) {
     std::vector<char> constrained(static_cast<std::size_t>(n), 1);
     Eigen::Matrix<Real, Dim * Dim, Eigen::Dynamic> bmom;
+    std::vector<char> closed;
+    Eigen::Matrix<Real, Dim, Eigen::Dynamic> bsum;
     if (form == AreaForm::consistent) {
       // Rows in the support of a boundary quadrature point stay free.
       for (Index i : bq_index_) constrained[static_cast<std::size_t>(i)] = 0;
@@ -112,7 +115,18 @@ void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::
           bmom.col(i) += Eigen::Map<const Eigen::Matrix<Real, Dim * Dim, 1>>(m.data());
         }
     }
-    correction.apply(nl_, box_, x, volume, constrained, bmom, area);
+    if (form == AreaForm::consistent_walls_closed && nq > 0) {
+      // The wall rows also close, sum_j A_ij + sum_q w_q N_i(x_q) n_q = 0, so that the -F_i of
+      // G_ij - F_i cancels against the boundary term there (conservation through the walls).
+      closed.assign(static_cast<std::size_t>(n), 0);
+      bsum.setZero(Dim, n);
+      for (Index q = 0; q < nq; ++q)
+        for (Index a = bq_offsets_[q]; a < bq_offsets_[q + 1]; ++a) {
+          closed[static_cast<std::size_t>(bq_index_[a])] = 1;
+          bsum.col(bq_index_[a]) += boundary_.weight[q] * bq_value_[a] * boundary_.normal[q];
+        }
+    }
+    correction.apply(nl_, box_, x, volume, constrained, bmom, area, closed, bsum);
   } else if (form == AreaForm::closed) {
     Eigen::Matrix<Real, Dim, Eigen::Dynamic> bsum;
     if (nq > 0) {
