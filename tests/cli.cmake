@@ -96,10 +96,14 @@ mlsale_cli_test(cli_viscous_gradient_degree2_jitter_quiet 0 "^viscous_degree = 2
 mlsale_cli_test(cli_viscous_degree_kernel 2 "scheme.viscous_degree = 2 needs scheme.gradient = mls" ""
   ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set t_end=0.001
   --scheme sph-ale --set scheme.viscous_degree=2)
-# Viscous flow on a moving cloud runs explicitly; IMEX is refused with the reason (exit 2).
-mlsale_cli_test(cli_viscous_moving_imex 2 "moving cloud.*integrator.method = explicit" "run:"
+# Viscous flow on a moving cloud: IMEX runs with GMRES (auto's linear solver there); a direct
+# solve, which needs the assembled Jacobian, is refused with the reason (exit 2).
+mlsale_cli_test(cli_viscous_moving_imex 0 "linear_solver=gmres" "warning"
   ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set scheme.transport=ale
   --set integrator.method=imex --set t_end=0.001)
+mlsale_cli_test(cli_viscous_moving_direct 2 "needs the assembled Jacobian.*moving cloud" "run:"
+  ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set scheme.transport=ale
+  --set integrator.method=imex --set integrator.linear_solver=direct --set t_end=0.001)
 
 # Cylinder machinery (coarse, short): forces, zero lift, wake measures, series in the output.
 add_test(NAME cli_cylinder COMMAND bash ${MLSALE_CLI}/cylinder.sh ${PROJECT_BINARY_DIR}

@@ -61,6 +61,10 @@ mlsale_driver_test(driver_taylor_green_jittered taylor_green ci --set jitter=0.2
 # docs/viscous.md)
 mlsale_driver_test(driver_taylor_green_ale taylor_green ci --set scheme.transport=ale
   --set check.velocity_rel=1e-2)
+# The same with IMEX on the moving cloud (GMRES, J v in the conserved unknowns): measured
+# 6.987e-3 against the explicit run's 6.990e-3.
+mlsale_driver_test(driver_taylor_green_ale_imex taylor_green ci --set scheme.transport=ale
+  --set integrator.method=imex --set check.velocity_rel=1e-2)
 mlsale_driver_test(driver_cavity cavity ci)  # measured 1.66e-2 at 16^2; ci.toml: check 2.5e-2
 # The cavity is stable with consistent wall rows in the diffusive sum only (measured 2.03e-2;
 # scheme.area = consistent_walls fails at t = 1.38 with a negative density at a lid corner).

@@ -144,20 +144,29 @@ TEST_CASE("inviscid operator builds no implicit part", "[viscous]") {
   CHECK(op.explicit_stable_dt(0, y.data()) == op.advective_stable_dt(y.data()));
 }
 
-TEST_CASE("viscous flow on moving particles: explicit diffusion, implicit refused", "[viscous]") {
-  // The Jacobian holds the geometry fixed, so a moving viscous cloud treats diffusion
-  // explicitly (the viscous limit enters its stable step) and refuses the implicit treatment.
+TEST_CASE("viscous flow on moving particles: either treatment, no assembled Jacobian",
+          "[viscous]") {
+  // A moving cloud has no assembled Jacobian (IMEX runs with GMRES and J v in the conserved
+  // unknowns only); the explicit treatment puts the viscous limit into the stable step.
   auto p = testing::unit_cloud<2>(8, 0.0, true, 1.3);
   random_smooth_state(p, IdealGas{}, 3);
   SchemeSettings s;
   s.transport = Transport::lagrangian;
   SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, s,
                              viscous_physics(false));
-  CHECK(op.diffusion_treatment() == DiffusionTreatment::explicit_);
+  CHECK(op.has_implicit());
+  CHECK_FALSE(op.has_jacobian());
+  CHECK(op.implicit_unknowns() == p.size() * 4);
+  CHECK(op.size() == p.size() * 7);
   const auto y = op.initial_state();
+  CHECK(op.explicit_stable_dt(0, y.data()) == op.advective_stable_dt(y.data()));
+  op.set_diffusion_treatment(DiffusionTreatment::explicit_);
   CHECK(op.explicit_stable_dt(0, y.data()) ==
         std::min(op.advective_stable_dt(y.data()), op.viscous_stable_dt(y.data())));
-  CHECK_THROWS_AS(op.set_diffusion_treatment(DiffusionTreatment::implicit), ConfigError);
+  // f_I has no position or volume part: those unknowns' stage values are explicit.
+  std::vector<Real> f(y.size());
+  op.rhs_implicit(0, y.data(), f.data());
+  for (Index k = op.implicit_unknowns(); k < op.size(); ++k) CHECK(f[k] == 0.0);
 }
 
 TEST_CASE("exact Jacobian of rhs_implicit matches central differences, periodic jittered clouds",

@@ -264,7 +264,7 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
     std::string linear_solver;
     if (method == "auto") {
       method = "explicit";
-      if (op.has_implicit() && !op.moving() && dt_visc < imex_pays_below * dt_adv) {
+      if (op.has_implicit() && dt_visc < imex_pays_below * dt_adv) {
         const IntegratorSettings probe = integrator_settings(P, "imex");
         linear_solver =
             probe.linear_solver == "auto" ? auto_linear_solver(op, probe) : probe.linear_solver;

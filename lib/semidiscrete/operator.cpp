@@ -46,10 +46,6 @@ SemiDiscreteOperator<Dim>::SemiDiscreteOperator(const ParticleSet<Dim>& initial,
   phys_.validate();
   viscous_ = phys_.viscous();
   if (viscous_) {
-    // The Jacobian of the diffusive part is exact only for a fixed geometry (moving clouds would
-    // need the derivatives of g_ij and A_ij with respect to the positions, and a pattern that
-    // follows the neighbour list), so a moving viscous cloud treats diffusion explicitly.
-    if (moving_) treatment_ = DiffusionTreatment::explicit_;
     wv_.setZero(Dim + 1, n_);
     wgrad_.setZero((Dim + 1) * Dim, n_);
     self_coef_.setZero(Dim, n_);
@@ -119,11 +115,6 @@ void SemiDiscreteOperator<Dim>::sync_geometry(const Real* y) {
 
 template <int Dim>
 void SemiDiscreteOperator<Dim>::set_diffusion_treatment(DiffusionTreatment t) {
-  if (moving_ && viscous_ && t == DiffusionTreatment::implicit)
-    throw ConfigError(
-        "viscous flow on a moving cloud (scheme.transport = " + to_string(scheme_.transport) +
-        ") runs with integrator.method = explicit (auto picks it): the implicit "
-        "Jacobian does not follow the moving geometry");
   treatment_ = t;
 }
 

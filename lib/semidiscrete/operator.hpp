@@ -89,6 +89,11 @@ class SemiDiscreteOperator : public OdeSystem {
   const CsrMatrix& jacobian_pattern() const override;
   double estimated_direct_lu_nnz() const override;
   std::uint64_t pattern_version() const override { return 0; }
+  // A moving cloud has no assembled Jacobian (its pattern would follow the neighbour list, and
+  // it would miss dg_ij/dx and dA_ij/dx); IMEX runs there with GMRES, the diffusion
+  // preconditioner and J v in the conserved unknowns (docs/viscous.md).
+  bool has_jacobian() const override { return viscous_ && !moving_; }
+  Index implicit_unknowns() const override { return n_ * nvar; }
   void jacobian_implicit(Real t, const Real* y, CsrMatrix& J) override;
 
   // Diffusion preconditioner (preconditioner.cpp, docs/viscous.md): I - gamma J approximated by

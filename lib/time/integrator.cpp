@@ -21,6 +21,7 @@
 #include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <utility>
@@ -234,6 +235,7 @@ std::string auto_linear_solver(const OdeSystem& sys, const IntegratorSettings& s
                                double* lu_per_row) {
   if (lu_per_row) *lu_per_row = 0;
   if (!sys.has_preconditioner() || set.preconditioner == "jacobian") return "direct";
+  if (!sys.has_jacobian()) return "gmres";
   if (sys.size() > kAutoDirectMaxUnknowns) return "gmres";
   const double per_row = sys.estimated_direct_lu_nnz() / static_cast<double>(sys.size());
   if (lu_per_row) *lu_per_row = per_row;
@@ -251,6 +253,8 @@ struct Integrator::Impl {
   bool gmres = false;
   bool own_prec = false;  // gmres with the system's preconditioner
   bool need_J = false;    // the assembled Jacobian is used (direct, jacobian prec, assembled J v)
+  bool partial_jtimes = false;  // J v perturbs the first implicit_unknowns() entries only
+  long jtimes_rhs_evals = 0;    // f_I evaluations of jtimes_partial_cb
   std::string erk_name, dirk_name;
 
   Real t = 0;
@@ -549,6 +553,37 @@ int own_prec_solve_cb(realtype, N_Vector, N_Vector, N_Vector r, N_Vector z, real
   });
 }
 
+// J v by a difference quotient in the first implicit_unknowns() entries of y only (the others,
+// positions and volumes of a moving cloud, have f_I = 0 and stay at their stage values, so the
+// geometry of f_I(y + sigma v) is the stage's own). fy = f_I(t, y), from ARKODE.
+int jtimes_partial_cb(N_Vector v, N_Vector Jv, realtype t, N_Vector y, N_Vector fy, void* data,
+                      N_Vector tmp) {
+  auto* d = static_cast<Impl*>(data);
+  return d->guarded([&] {
+    const Index m = d->sys.implicit_unknowns();
+    const Real* vv = NV_DATA_S(v);
+    const Real* yy = NV_DATA_S(y);
+    const Real* f0 = NV_DATA_S(fy);
+    Real* yp = NV_DATA_S(tmp);
+    Real* out = NV_DATA_S(Jv);
+    double vn = 0, yn = 0;
+    for (Index k = 0; k < m; ++k) {
+      vn += vv[k] * vv[k];
+      yn += yy[k] * yy[k];
+    }
+    if (!(vn > 0)) {
+      std::fill(out, out + d->n, 0.0);
+      return;
+    }
+    const double sigma = std::sqrt(std::numeric_limits<double>::epsilon()) *
+                         std::max(std::sqrt(yn), 1.0) / std::sqrt(vn);
+    for (Index k = 0; k < d->n; ++k) yp[k] = k < m ? yy[k] + sigma * vv[k] : yy[k];
+    d->sys.rhs_implicit(t, yp, out);
+    ++d->jtimes_rhs_evals;
+    for (Index k = 0; k < d->n; ++k) out[k] = k < m ? (out[k] - f0[k]) / sigma : 0.0;
+  });
+}
+
 // J v with the assembled Jacobian of the last evaluation (exact for f_I linear in y).
 int jtimes_cb(N_Vector v, N_Vector Jv, realtype t, N_Vector y, N_Vector, void* data, N_Vector) {
   auto* d = static_cast<Impl*>(data);
@@ -752,6 +787,14 @@ void Integrator::Impl::create() {
                         "' is unknown (use jacobian or diffusion)");
     }
     need_J = !own_prec || set.jtimes == "assembled";
+    if (need_J && !sys.has_jacobian())
+      throw ConfigError(
+          "integrator.method = imex with linear_solver = " + set.linear_solver +
+          ", preconditioner = " + set.preconditioner + ", jtimes = " + set.jtimes +
+          " needs the assembled Jacobian, which this system does not have (a moving cloud: its "
+          "pattern would follow the neighbour list); use linear_solver = gmres with the "
+          "diffusion preconditioner and jtimes = dq");
+    partial_jtimes = gmres && set.jtimes == "dq" && sys.implicit_unknowns() < n;
   } else if (set.method == "explicit") {
     erk_name = explicit_table(set);
     explicit_sum = sys.has_implicit();
@@ -807,6 +850,8 @@ void Integrator::Impl::create() {
                    "ARKStepSetPreconditioner");
       if (set.jtimes == "assembled")
         check_flag(ARKStepSetJacTimes(m, nullptr, jtimes_cb), "ARKStepSetJacTimes");
+      else if (partial_jtimes)
+        check_flag(ARKStepSetJacTimes(m, nullptr, jtimes_partial_cb), "ARKStepSetJacTimes");
     } else {
       ls.reset(make_timed_klu(klu.get(), this, context.ctx));
       if (!ls) throw NumericalError("SUNLinSolNewEmpty failed");
@@ -1011,7 +1056,7 @@ IntegratorStats Integrator::stats() const {
     ARKStepGetNumRhsEvals(m, &nfe, &nfi);
     ARKStepGetNumLinRhsEvals(m, &nfels);
     s.rhs_explicit_evals = nfe;
-    s.rhs_implicit_evals = nfi + nfels;
+    s.rhs_implicit_evals = nfi + nfels + d.jtimes_rhs_evals;
     ARKStepGetNumNonlinSolvIters(m, &s.newton_iters);
     ARKStepGetNumNonlinSolvConvFails(m, &s.newton_conv_fails);
     ARKStepGetNumLinSolvSetups(m, &s.linear_setups);

@@ -35,6 +35,15 @@ class OdeSystem {
   virtual bool has_implicit() const { return false; }
   virtual void rhs_implicit(Real t, const Real* y, Real* ydot);
 
+  // Whether jacobian_pattern() and jacobian_implicit() are available. Without them an implicit
+  // system runs with GMRES, its own preconditioner and difference-quotient J v only.
+  virtual bool has_jacobian() const { return has_implicit(); }
+  // f_I depends on all of y, but Newton only iterates on the first implicit_unknowns() entries:
+  // the others (positions and volumes of a moving cloud) have f_I = 0, so their stage values are
+  // explicit and fixed after the first Newton correction. J v then perturbs the first entries
+  // only, which keeps the geometry of the stage (lib/time/integrator.cpp, jtimes_partial_cb).
+  virtual Index implicit_unknowns() const { return size(); }
+
   // Pattern of d f_I / d y. pattern_version() changes whenever the pattern changes (neighbour
   // rebuild), which makes the integrator redo KLU's symbolic analysis and reset ARKStep.
   virtual const CsrMatrix& jacobian_pattern() const;
