@@ -74,6 +74,16 @@ void Geometry<Dim>::update(const Positions& x, const Eigen::VectorXd& volume,
 }
 
 template <int Dim>
+Eigen::Matrix<Real, Dim, Eigen::Dynamic> Geometry<Dim>::boundary_sum(Index n) const {
+  Eigen::Matrix<Real, Dim, Eigen::Dynamic> bsum =
+      Eigen::Matrix<Real, Dim, Eigen::Dynamic>::Zero(Dim, n);
+  for (Index q = 0; q < boundary_.size(); ++q)
+    for (Index a = bq_offsets_[q]; a < bq_offsets_[q + 1]; ++a)
+      bsum.col(bq_index_[a]) += boundary_.weight[q] * bq_value_[a] * boundary_.normal[q];
+  return bsum;
+}
+
+template <int Dim>
 void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::VectorXd& volume,
                                 Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area,
                                 AreaCorrection<Dim>& correction, AreaClosure<Dim>& closure) {
@@ -119,23 +129,13 @@ void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::
       // The wall rows also close, sum_j A_ij + sum_q w_q N_i(x_q) n_q = 0, so that the -F_i of
       // G_ij - F_i cancels against the boundary term there (conservation through the walls).
       closed.assign(static_cast<std::size_t>(n), 0);
-      bsum.setZero(Dim, n);
-      for (Index q = 0; q < nq; ++q)
-        for (Index a = bq_offsets_[q]; a < bq_offsets_[q + 1]; ++a) {
-          closed[static_cast<std::size_t>(bq_index_[a])] = 1;
-          bsum.col(bq_index_[a]) += boundary_.weight[q] * bq_value_[a] * boundary_.normal[q];
-        }
+      for (Index i : bq_index_) closed[static_cast<std::size_t>(i)] = 1;
+      bsum = boundary_sum(n);
     }
     correction.apply(nl_, box_, x, volume, constrained, bmom, area, closed, bsum);
   } else if (form == AreaForm::closed) {
-    Eigen::Matrix<Real, Dim, Eigen::Dynamic> bsum;
-    if (nq > 0) {
-      bsum.setZero(Dim, n);
-      for (Index q = 0; q < nq; ++q)
-        for (Index a = bq_offsets_[q]; a < bq_offsets_[q + 1]; ++a)
-          bsum.col(bq_index_[a]) += boundary_.weight[q] * bq_value_[a] * boundary_.normal[q];
-    }
-    closure.apply(nl_, volume, bsum, area);
+    closure.apply(nl_, volume,
+                  nq > 0 ? boundary_sum(n) : Eigen::Matrix<Real, Dim, Eigen::Dynamic>(), area);
   }
 }
 

@@ -53,7 +53,8 @@ class Geometry {
   long neighbor_builds() const { return nl_.builds(); }
   long shape_builds() const { return sf_.builds; }
   long boundary_builds() const { return boundary_builds_; }
-  // scheme.area = consistent, consistent_walls or closed: statistics of the last correction.
+  // scheme.area = consistent, consistent_walls(_closed) or closed: statistics of the last
+  // correction.
   const AreaCorrectionStats& area_correction() const {
     return scheme_.area == AreaForm::closed ? closure_.stats() : correction_.stats();
   }
@@ -65,6 +66,8 @@ class Geometry {
   }
 
  private:
+  // B_i = sum_q w_q N_i(x_q) n_q per particle: the zeroth moment of row i's boundary term.
+  Eigen::Matrix<Real, Dim, Eigen::Dynamic> boundary_sum(Index n) const;
   // Eq. 81 areas from the current shape functions, then the correction of `form`.
   void build_areas(AreaForm form, const Positions& x, const Eigen::VectorXd& volume,
                    Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area, AreaCorrection<Dim>& correction,
