@@ -13,7 +13,8 @@ endfunction()
 mlsale_long_test(long_isentropic_vortex_jittered_order isentropic_vortex --set t_end=10
   --set jitter=0.25 --ladder 40,80,160 --set check.min_order=1.8 --set check.density_l2=2.5e-2)
 # Issue 3: ALE vortex, 20 periods at 40^2, default scheme: no blow-up, density L2 <= 6e-2 at
-# t = 200 (measured 4.72e-2, conservation to 1.3e-14; 436 s in the last `ctest -L long -j2`, the machine shared).
+# t = 200 (measured 4.72e-2, conservation to 1.3e-14; 436 s in the last `ctest -L long -j2`,
+# the machine shared).
 mlsale_long_test(long_isentropic_vortex_ale_20_periods isentropic_vortex --set resolution=40
   --set t_end=200 --set scheme.transport=ale --set check.density_l2=6e-2)
 # Issue 4: Poiseuille start-up, 40 across, consistent_walls: relative L2 velocity error <= 1e-3
