@@ -95,7 +95,7 @@ void AreaCorrection<Dim>::apply(
   // Block-Jacobi preconditioner: the row's own block. Without the closure it is
   // (1/2) sum_j r r^T acting on each row of L_i, one Dim x Dim inverse per row; with it, the
   // (nm + Dim)^2 block of L_i and l_i together, inverted densely.
-  Eigen::MatrixXd block_inv(nr * nr, n);
+  Eigen::MatrixXd block_inv(closing ? nr * nr : nm, n);  // R^-1 (Dim x Dim = nm) or the block^-1
   double defect = 0, zdefect = 0;
   Real amax = 0;
   const Real d_exp = static_cast<Real>(Dim - 1) / Dim;
