@@ -62,8 +62,7 @@ void SemiDiscreteOperator<Dim>::add_advective_fluxes(Real* ydot) const {
   auto interface_velocity = [&](Index i, Index j, const Vec<Dim>& n) {
     Vec<Dim> wij = 0.5 * (w_.col(i) + w_.col(j));
     if (relax && volume_ratio_[i] > 0 && volume_ratio_[j] > 0) {
-      const Real c = 0.5 * (gas.sound_speed(prim_(0, i), prim_(nvar - 1, i)) +
-                            gas.sound_speed(prim_(0, j), prim_(nvar - 1, j)));
+      const Real c = 0.5 * (relax_sound_[i] + relax_sound_[j]);
       wij += kappa * c * (volume_ratio_[j] - volume_ratio_[i]) * n;
     }
     return wij;

@@ -149,7 +149,7 @@ void AreaCorrection<Dim>::apply(
         L.data()[c] = 1;
       else
         l[c - nm] = 1;
-      const Mat first = L * (2 * R) * 0.5 + 0.5 * l * (2 * rs).transpose();
+      const Mat first = L * R + l * rs.transpose();
       const Vec<Dim> zero = L * rs + deg * l;
       Eigen::VectorXd col = Eigen::VectorXd::Zero(nr);
       if (on_[i]) col.head(nm) = Eigen::Map<const Eigen::Matrix<Real, nm, 1>>(first.data());
@@ -323,7 +323,7 @@ void AreaClosure<Dim>::apply(const NeighborList<Dim>& nl, const Eigen::VectorXd&
   stats_.defect_before = defect;
   stats_.iterations = 0;
 
-  lam_.setZero(Dim, n);  // from zero, as AreaCorrection: restarts repeat the bits
+  Field lam = Field::Zero(Dim, n);  // from zero, as AreaCorrection: restarts repeat the bits
   const double bnorm = b.norm();
   const double bscale = amax * std::sqrt(static_cast<double>(n));
   const bool solve = bnorm > 1e-13 * bscale;  // lattices: the defect is round-off
@@ -332,7 +332,7 @@ void AreaClosure<Dim>::apply(const NeighborList<Dim>& nl, const Eigen::VectorXd&
       z = r.array().rowwise() / degree.transpose().array();
     };
     auto apply_laplacian = [&](const Field& l, Field& out) { laplacian(l, out); };
-    const PcgResult cg = pcg(apply_laplacian, precondition, b, lam_, tolerance, max_iterations);
+    const PcgResult cg = pcg(apply_laplacian, precondition, b, lam, tolerance, max_iterations);
     stats_.iterations = cg.iterations;
     if (!cg.converged) {
       std::ostringstream msg;
@@ -352,7 +352,7 @@ void AreaClosure<Dim>::apply(const NeighborList<Dim>& nl, const Eigen::VectorXd&
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       if (!live_[k]) continue;
       if (solve) {
-        const Vec<Dim> d = lam_.col(i) - lam_.col(nl.neighbor(k));
+        const Vec<Dim> d = lam.col(i) - lam.col(nl.neighbor(k));
         area.col(k) += d;
         change = std::max(change, d.norm());
       }

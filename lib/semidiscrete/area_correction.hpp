@@ -113,7 +113,6 @@ class AreaClosure {
 
   const NeighborList<Dim>* nl_ = nullptr;
   std::vector<char> live_;
-  Field lam_;
   AreaCorrectionStats stats_;
 };
 

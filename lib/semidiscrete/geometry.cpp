@@ -67,6 +67,8 @@ void Geometry<Dim>::update(const Positions& x, const Eigen::VectorXd& volume,
     }
   }
   if (nq > 0) ++boundary_builds_;
+  near_wall_.assign(static_cast<std::size_t>(x.cols()), 0);
+  for (Index i : bq_index_) near_wall_[static_cast<std::size_t>(i)] = 1;
 
   build_areas(scheme_.area, x, volume, area_, correction_, closure_);
   if (separate_viscous_area_)
@@ -105,13 +107,12 @@ void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::
   if (form == AreaForm::consistent || form == AreaForm::consistent_walls ||
       form == AreaForm::consistent_walls_closed) {
     std::vector<char> constrained(static_cast<std::size_t>(n), 1);
+    if (form == AreaForm::consistent)  // rows in the support of a boundary point stay free
+      for (Index i = 0; i < n; ++i) constrained[static_cast<std::size_t>(i)] = !near_wall_[i];
     Eigen::Matrix<Real, Dim * Dim, Eigen::Dynamic> bmom;
     std::vector<char> closed;
     Eigen::Matrix<Real, Dim, Eigen::Dynamic> bsum;
-    if (form == AreaForm::consistent) {
-      // Rows in the support of a boundary quadrature point stay free.
-      for (Index i : bq_index_) constrained[static_cast<std::size_t>(i)] = 0;
-    } else if (nq > 0) {
+    if (form != AreaForm::consistent && nq > 0) {
       // consistent_walls: those rows carry the boundary term of Eq. 13,
       // sum_q w_q N_i(x_q) (G_b - F_i) . n_q, in their first moment, and are made exact too:
       //   sum_j A_ij r_ij^T + 2 sum_q w_q N_i(x_q) n_q (x_q - x_i)^T = 2 V_i I.
@@ -128,8 +129,7 @@ void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::
     if (form == AreaForm::consistent_walls_closed && nq > 0) {
       // The wall rows also close, sum_j A_ij + sum_q w_q N_i(x_q) n_q = 0, so that the -F_i of
       // G_ij - F_i cancels against the boundary term there (conservation through the walls).
-      closed.assign(static_cast<std::size_t>(n), 0);
-      for (Index i : bq_index_) closed[static_cast<std::size_t>(i)] = 1;
+      closed = near_wall_;
       bsum = boundary_sum(n);
     }
     correction.apply(nl_, box_, x, volume, constrained, bmom, area, closed, bsum);

@@ -50,6 +50,10 @@ class Geometry {
     return separate_viscous_ ? vbq_grad_.col(a) : bq_grad_.col(a);
   }
 
+  // Particles in the support of a boundary quadrature point (their kernel sums and moments are
+  // truncated by the wall), recomputed with the boundary shape functions at each update.
+  const std::vector<char>& near_wall() const { return near_wall_; }
+
   long neighbor_builds() const { return nl_.builds(); }
   long shape_builds() const { return sf_.builds; }
   long boundary_builds() const { return boundary_builds_; }
@@ -86,6 +90,7 @@ class Geometry {
   Eigen::Matrix<Real, Dim, Eigen::Dynamic> vbq_grad_;
   Eigen::Matrix<Real, Dim, Eigen::Dynamic> area_;
   std::vector<Index> bq_offsets_, bq_index_;
+  std::vector<char> near_wall_;
   std::vector<Real> bq_value_;
   Eigen::Matrix<Real, Dim, Eigen::Dynamic> bq_grad_;
   long boundary_builds_ = 0;

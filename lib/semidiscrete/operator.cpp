@@ -41,7 +41,10 @@ SemiDiscreteOperator<Dim>::SemiDiscreteOperator(const ParticleSet<Dim>& initial,
   phi_.setOnes(nvar, n_);
   geom_.update(p_.x, p_.volume, p_.h);
   ++counters_.geometry_updates;
-  if (moving_ && scheme_.volume_relaxation > 0) volume_ratio_.setZero(n_);
+  if (moving_ && scheme_.volume_relaxation > 0) {
+    volume_ratio_.setZero(n_);
+    relax_sound_.setZero(n_);
+  }
 
   phys_.validate();
   viscous_ = phys_.viscous();
@@ -114,11 +117,6 @@ void SemiDiscreteOperator<Dim>::sync_geometry(const Real* y) {
 }
 
 template <int Dim>
-void SemiDiscreteOperator<Dim>::set_diffusion_treatment(DiffusionTreatment t) {
-  treatment_ = t;
-}
-
-template <int Dim>
 void SemiDiscreteOperator<Dim>::fail_state(Real t, Index i, const std::string& what) const {
   std::ostringstream m;
   m << what << " at particle " << i << " (position";
@@ -142,9 +140,8 @@ void SemiDiscreteOperator<Dim>::prepare_states(Real t, const Real* y) {
     prim_.col(i) = q;
   }
   if (moving_) {
-    const std::vector<char> wall = near_wall();
-    transport_velocity(wall);
-    if (volume_ratio_.size() > 0) relax_volumes(wall);
+    transport_velocity();
+    if (volume_ratio_.size() > 0) relax_volumes();
   }
   if (scheme_.reconstruction == Reconstruction::first_order) return;
 
@@ -199,7 +196,7 @@ void SemiDiscreteOperator<Dim>::prepare_states(Real t, const Real* y) {
 }
 
 template <int Dim>
-void SemiDiscreteOperator<Dim>::transport_velocity(const std::vector<char>& wall) {
+void SemiDiscreteOperator<Dim>::transport_velocity() {
   // Moving clouds only (prepare_states); on fixed clouds w_ stays zero.
   for (Index i = 0; i < n_; ++i) w_.col(i) = prim_.col(i).template segment<Dim>(1);
   if (scheme_.transport != Transport::ale || scheme_.shifting <= 0) return;
@@ -210,6 +207,7 @@ void SemiDiscreteOperator<Dim>::transport_velocity(const std::vector<char>& wall
   const auto& nl = geom_.neighbors();
   const auto& W = geom_.kernel();
   const Box<Dim>& box = geom_.box();
+  const std::vector<char>& wall = geom_.near_wall();
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n_; ++i) {
     if (wall[i]) continue;
@@ -226,15 +224,7 @@ void SemiDiscreteOperator<Dim>::transport_velocity(const std::vector<char>& wall
 }
 
 template <int Dim>
-std::vector<char> SemiDiscreteOperator<Dim>::near_wall() const {
-  std::vector<char> wall(static_cast<std::size_t>(n_), 0);
-  for (Index q = 0; q < geom_.boundary().size(); ++q)
-    for (Index a = geom_.bq_begin(q); a < geom_.bq_end(q); ++a) wall[geom_.bq_particle(a)] = 1;
-  return wall;
-}
-
-template <int Dim>
-void SemiDiscreteOperator<Dim>::relax_volumes(const std::vector<char>& wall) {
+void SemiDiscreteOperator<Dim>::relax_volumes() {
   // Eq. 20 keeps V_i consistent with the motion (a uniform state stays uniform) but nothing ties
   // V_i to the positions: any w changes V_i and the space around i alike, so a mismatch, once
   // made by the discretisation, never decays. On the ALE vortex the ratio of V_i to the
@@ -247,8 +237,11 @@ void SemiDiscreteOperator<Dim>::relax_volumes(const std::vector<char>& wall) {
   const auto& nl = geom_.neighbors();
   const auto& W = geom_.kernel();
   const Box<Dim>& box = geom_.box();
+  const std::vector<char>& wall = geom_.near_wall();
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n_; ++i) {
+    // c_i once per particle: every pair's relaxation velocity reads it (add_advective_fluxes).
+    relax_sound_[i] = phys_.gas.sound_speed(prim_(0, i), prim_(nvar - 1, i));
     if (wall[i]) {
       volume_ratio_[i] = 0;
       continue;

@@ -111,9 +111,7 @@ class SemiDiscreteOperator : public OdeSystem {
     return prec_use_lu_ ? "LU (KLU)" : "Cholesky (CHOLMOD)";
   }
 
-  // Throws ConfigError for implicit diffusion on a moving cloud (its Jacobian would miss the
-  // motion of the geometry).
-  void set_diffusion_treatment(DiffusionTreatment t);
+  void set_diffusion_treatment(DiffusionTreatment t) { treatment_ = t; }
   DiffusionTreatment diffusion_treatment() const { return treatment_; }
   // Advective/acoustic limit V_i^(1/d) / (|u - w| + c), minimised over particles.
   Real advective_stable_dt(const Real* y) const;
@@ -147,12 +145,11 @@ class SemiDiscreteOperator : public OdeSystem {
   void sync_geometry(const Real* y);
   // Primitive variables, gradients, Hessians and limiter factors from V U.
   void prepare_states(Real t, const Real* y);
-  // wall: near_wall() of the current geometry, computed once per right-hand side.
-  void transport_velocity(const std::vector<char>& wall);
-  // scheme.volume_relaxation: fills volume_ratio_ from the current positions and volumes.
-  void relax_volumes(const std::vector<char>& wall);
-  // Particles in the support of a boundary quadrature point (their kernel sums are truncated).
-  std::vector<char> near_wall() const;
+  // Moving clouds: w_ from prim_ (shifting off near walls, Geometry::near_wall).
+  void transport_velocity();
+  // scheme.volume_relaxation: volume_ratio_ from the current positions and volumes, and the
+  // sound speeds its interface velocities read.
+  void relax_volumes();
   void add_advective_fluxes(Real* ydot) const;
   void add_boundary_fluxes(Real* ydot) const;
   void add_motion(Real* ydot) const;
@@ -209,6 +206,7 @@ class SemiDiscreteOperator : public OdeSystem {
   Positions w_;                                    // transport velocities
   std::vector<Real> synced_;      // positions and volumes of the last sync_geometry
   Eigen::VectorXd volume_ratio_;  // scheme.volume_relaxation: V_i sum_j W_ij (0 near walls)
+  Eigen::VectorXd relax_sound_;   // scheme.volume_relaxation: c_i of the current state
 };
 
 }  // namespace mlsale

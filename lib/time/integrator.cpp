@@ -253,8 +253,7 @@ struct Integrator::Impl {
   bool gmres = false;
   bool own_prec = false;  // gmres with the system's preconditioner
   bool need_J = false;    // the assembled Jacobian is used (direct, jacobian prec, assembled J v)
-  bool partial_jtimes = false;  // J v perturbs the first implicit_unknowns() entries only
-  long jtimes_rhs_evals = 0;    // f_I evaluations of jtimes_partial_cb
+  long jtimes_rhs_evals = 0;  // f_I evaluations of jtimes_partial_cb
   std::string erk_name, dirk_name;
 
   Real t = 0;
@@ -794,7 +793,6 @@ void Integrator::Impl::create() {
           " needs the assembled Jacobian, which this system does not have (a moving cloud: its "
           "pattern would follow the neighbour list); use linear_solver = gmres with the "
           "diffusion preconditioner and jtimes = dq");
-    partial_jtimes = gmres && set.jtimes == "dq" && sys.implicit_unknowns() < n;
   } else if (set.method == "explicit") {
     erk_name = explicit_table(set);
     explicit_sum = sys.has_implicit();
@@ -850,7 +848,7 @@ void Integrator::Impl::create() {
                    "ARKStepSetPreconditioner");
       if (set.jtimes == "assembled")
         check_flag(ARKStepSetJacTimes(m, nullptr, jtimes_cb), "ARKStepSetJacTimes");
-      else if (partial_jtimes)
+      else if (set.jtimes == "dq" && sys.implicit_unknowns() < n)  // perturb those only
         check_flag(ARKStepSetJacTimes(m, nullptr, jtimes_partial_cb), "ARKStepSetJacTimes");
     } else {
       ls.reset(make_timed_klu(klu.get(), this, context.ctx));
