@@ -192,7 +192,7 @@ TEST_CASE("consistent areas: G_ij - F_i is exact for a linear flux on a jittered
         Model::to_conserved(Model::primitive(1.0, Vec<2>::Zero(), 1 + 0.3 * p.x(0, i)), gas);
   for (AreaForm a : {AreaForm::antisymmetric, AreaForm::consistent}) {
     SchemeSettings s = with_area(a);
-    s.riemann = "central";
+    s.riemann = RiemannSolver::central;
     s.reconstruction = Reconstruction::first_order;
     s.low_mach = LowMachFix::none;
     SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, s, {gas});

@@ -397,7 +397,7 @@ Eigen::Matrix<Real, 4, Eigen::Dynamic> per_volume(const Rhs& r, const ParticleSe
 
 SchemeSettings paper_form(const std::string& preset, const std::string& riemann) {
   SchemeSettings s = scheme_preset(preset);
-  s.riemann = riemann;
+  s.riemann = riemann_solver_from_string(riemann);
   s.reconstruction = Reconstruction::first_order;  // the paper's single state per particle
   s.limiter = Limiter::none;
   s.low_mach = LowMachFix::none;  // the paper's plain Riemann flux, no low-Mach correction

@@ -1,61 +1,28 @@
 #include "scheme/scheme_settings.hpp"
 
-#include <sstream>
-
 #include "core/errors.hpp"
 #include "params/params.hpp"
+#include "params/settings_table.hpp"
 
 namespace mlsale {
 
 namespace {
 
-template <class E>
-struct Names {
-  std::vector<std::pair<E, const char*>> table;
-  E parse(const std::string& key, const std::string& s) const {
-    for (auto& [e, n] : table)
-      if (s == n) return e;
-    std::string all;
-    for (auto& [e, n] : table) all += (all.empty() ? "" : ", ") + std::string(n);
-    throw ConfigError("scheme." + key + " = '" + s + "' is not one of: " + all);
-  }
-  std::string name(E e) const {
-    for (auto& [v, n] : table)
-      if (v == e) return n;
-    return "?";
-  }
-  std::vector<std::string> all() const {
-    std::vector<std::string> v;
-    for (auto& [e, n] : table) v.push_back(n);
-    return v;
-  }
-};
-
-const Names<FluxForm> flux_names{{{FluxForm::g_minus_fi, "g_minus_fi"}, {FluxForm::g, "g"}}};
-const Names<AreaForm> area_names{{{AreaForm::antisymmetric, "antisymmetric"},
-                                  {AreaForm::consistent, "consistent"},
-                                  {AreaForm::consistent_walls, "consistent_walls"},
-                                  {AreaForm::consistent_walls_closed, "consistent_walls_closed"},
-                                  {AreaForm::closed, "closed"},
-                                  {AreaForm::collocation, "collocation"}}};
-const Names<Transport> transport_names{{{Transport::eulerian, "eulerian"},
-                                        {Transport::lagrangian, "lagrangian"},
-                                        {Transport::ale, "ale"}}};
-const Names<Reconstruction> recon_names{{{Reconstruction::first_order, "first_order"},
-                                         {Reconstruction::linear, "linear"},
-                                         {Reconstruction::quadratic, "quadratic"}}};
-const Names<Limiter> limiter_names{{{Limiter::none, "none"},
-                                    {Limiter::barth_jespersen, "barth_jespersen"},
-                                    {Limiter::venkatakrishnan, "venkatakrishnan"}}};
-const Names<ViscousFlux> viscous_names{
-    {{ViscousFlux::average, "average"}, {ViscousFlux::compact, "compact"}}};
-const Names<LowMachFix> low_mach_names{{{LowMachFix::none, "none"},
-                                        {LowMachFix::thornber, "thornber"},
-                                        {LowMachFix::thornber_pairs, "thornber_pairs"}}};
-const std::vector<std::string> gradient_names = {"mls", "shepard", "kernel", "renormalized_kernel"};
-const std::vector<std::string> kernel_names = {"wendland_c2", "wendland_c4", "quintic_spline",
-                                               "gaussian"};
-const std::vector<std::string> riemann_names = {"central", "rusanov", "hllc", "roe"};
+const EnumNames<FluxForm> flux_names{{FluxForm::g_minus_fi, "g_minus_fi"}, {FluxForm::g, "g"}};
+const EnumNames<AreaForm> area_names{{AreaForm::antisymmetric, "antisymmetric"},
+                                     {AreaForm::consistent, "consistent"},
+                                     {AreaForm::consistent_walls, "consistent_walls"},
+                                     {AreaForm::consistent_walls_closed, "consistent_walls_closed"},
+                                     {AreaForm::closed, "closed"},
+                                     {AreaForm::collocation, "collocation"}};
+const EnumNames<Transport> transport_names{{Transport::eulerian, "eulerian"},
+                                           {Transport::lagrangian, "lagrangian"},
+                                           {Transport::ale, "ale"}};
+const EnumNames<ViscousFlux> viscous_names{{ViscousFlux::average, "average"},
+                                           {ViscousFlux::compact, "compact"}};
+const EnumNames<LowMachFix> low_mach_names{{LowMachFix::none, "none"},
+                                           {LowMachFix::thornber, "thornber"},
+                                           {LowMachFix::thornber_pairs, "thornber_pairs"}};
 
 }  // namespace
 
@@ -64,6 +31,83 @@ std::string to_string(AreaForm v) { return area_names.name(v); }
 std::string to_string(Transport v) { return transport_names.name(v); }
 std::string to_string(ViscousFlux v) { return viscous_names.name(v); }
 std::string to_string(LowMachFix v) { return low_mach_names.name(v); }
+
+namespace {
+
+SettingsTable<SchemeSettings> make_scheme_table() {
+  using S = SchemeSettings;
+  // The enums of other modules keep their one name table there (their to_string).
+  const auto kernels =
+      EnumNames<KernelType>::from({KernelType::wendland_c2, KernelType::wendland_c4,
+                                   KernelType::quintic_spline, KernelType::gaussian},
+                                  [](KernelType k) { return to_string(k); });
+  const auto gradients = EnumNames<GradientStrategy>::from(
+      {GradientStrategy::mls, GradientStrategy::shepard, GradientStrategy::kernel,
+       GradientStrategy::renormalized_kernel},
+      [](GradientStrategy g) { return to_string(g); });
+  const auto riemanns = EnumNames<RiemannSolver>::from(
+      {RiemannSolver::central, RiemannSolver::rusanov, RiemannSolver::hllc, RiemannSolver::roe},
+      [](RiemannSolver r) { return to_string(r); });
+  const auto reconstructions = EnumNames<Reconstruction>::from(
+      {Reconstruction::first_order, Reconstruction::linear, Reconstruction::quadratic},
+      [](Reconstruction r) { return to_string(r); });
+  const auto limiters =
+      EnumNames<Limiter>::from({Limiter::none, Limiter::barth_jespersen, Limiter::venkatakrishnan},
+                               [](Limiter l) { return to_string(l); });
+  // The order is the order of SchemeSettings::to_toml, stored in every output file.
+  return SettingsTable<S>("scheme")
+      .text("preset", &S::preset, "named setting of the operator; fields below override it",
+            scheme_preset_names())
+      .choice(
+          "kernel", [](auto& s) -> auto& { return s.approx.kernel; }, kernels, "smoothing kernel")
+      .integer(
+          "degree", [](auto& s) -> auto& { return s.approx.degree; }, "MLS polynomial degree", 0, 3)
+      .choice(
+          "gradient", [](auto& s) -> auto& { return s.approx.gradient; }, gradients,
+          "shape-function gradient strategy (Eq. 81, 84, 102)")
+      .real("h_over_dx", &S::h_over_dx,
+            "smoothing length / particle spacing (0: 1.3, 1.6, 2.0 for degree <=1, 2, 3)", 0.0, 6.0)
+      .written_as(&S::effective_h_over_dx)
+      .choice("flux", &S::flux, flux_names, "pair flux: G_ij - F_i (Eq. 15) or G_ij")
+      .choice("area", &S::area, area_names,
+              "effective area: Eq. 81 (antisymmetric), Eq. 81 with the smallest antisymmetric "
+              "correction that makes its first moment exact away from boundaries (consistent; "
+              "the mls-sph-ale preset uses it on fixed clouds and closed on moving ones, "
+              "where the areas are re-solved at every position update), the same on the wall "
+              "rows too (consistent_walls), and those rows closed as well "
+              "(consistent_walls_closed), Eq. 81 corrected so that every row's areas and "
+              "boundary term sum to zero (closed: exact conservation, the Eq. 20 volumes "
+              "keep their total), or FPM collocation 2 V_i grad N_ji (Eq. 113)")
+      .choice("transport", &S::transport, transport_names,
+              "transport velocity w: 0, u, or u + shifting")
+      .real("shifting", &S::shifting, "ALE particle-shifting coefficient", 0.0, 1.0)
+      .boolean("evolve_volume", &S::evolve_volume, "evolve V_i by Eq. 20")
+      .real("volume_relaxation", &S::volume_relaxation,
+            "moving clouds: interface velocity kappa c_ij (r_j - r_i) n_ij that evens out "
+            "r_i = V_i sum_j W_ij between neighbours (0: Eq. 20 alone)",
+            0.0, 10.0)
+      .choice("riemann", &S::riemann, riemanns, "Riemann solver for the advective flux")
+      .choice("reconstruction", &S::reconstruction, reconstructions,
+              "left/right states at the pair midpoint")
+      .choice("limiter", &S::limiter, limiters, "slope limiter for shocked scenes")
+      .real("venkat_k", &S::venkat_k, "Venkatakrishnan limiter constant K", 0.0, 1e6)
+      .choice("viscous_flux", &S::viscous_flux, viscous_names,
+              "interface value of the diffusive flux")
+      .integer("viscous_degree", &S::viscous_degree,
+               "MLS degree of the gradients in the diffusive flux (0: scheme.degree)", 0, 3)
+      .choice("viscous_area", &S::viscous_area, area_names.with_none("same"),
+              "effective areas of the diffusive pair sum (same: scheme.area)")
+      .choice("low_mach", &S::low_mach, low_mach_names,
+              "low-Mach correction of the advective flux (Thornber et al. 2008)")
+      .real("skin_factor", &S::skin_factor, "Verlet skin / h for moving clouds", 0.0, 2.0);
+}
+
+}  // namespace
+
+const SettingsTable<SchemeSettings>& scheme_settings_table() {
+  static const SettingsTable<SchemeSettings> table = make_scheme_table();
+  return table;
+}
 
 Real SchemeSettings::effective_h_over_dx() const {
   if (h_over_dx > 0) return h_over_dx;
@@ -122,32 +166,7 @@ void SchemeSettings::validate() const {
   if (volume_relaxation < 0) fail("scheme.volume_relaxation must be >= 0");
 }
 
-std::string SchemeSettings::to_toml() const {
-  std::ostringstream o;
-  o.precision(17);
-  o << "[scheme]\n"
-    << "preset = \"" << preset << "\"\n"
-    << "kernel = \"" << to_string(approx.kernel) << "\"\n"
-    << "degree = " << approx.degree << "\n"
-    << "gradient = \"" << to_string(approx.gradient) << "\"\n"
-    << "h_over_dx = " << effective_h_over_dx() << "\n"
-    << "flux = \"" << to_string(flux) << "\"\n"
-    << "area = \"" << to_string(area) << "\"\n"
-    << "transport = \"" << to_string(transport) << "\"\n"
-    << "shifting = " << shifting << "\n"
-    << "evolve_volume = " << (evolve_volume ? "true" : "false") << "\n"
-    << "volume_relaxation = " << volume_relaxation << "\n"
-    << "riemann = \"" << riemann << "\"\n"
-    << "reconstruction = \"" << to_string(reconstruction) << "\"\n"
-    << "limiter = \"" << to_string(limiter) << "\"\n"
-    << "venkat_k = " << venkat_k << "\n"
-    << "viscous_flux = \"" << to_string(viscous_flux) << "\"\n"
-    << "viscous_degree = " << viscous_degree << "\n"
-    << "viscous_area = \"" << (viscous_area ? to_string(*viscous_area) : "same") << "\"\n"
-    << "low_mach = \"" << to_string(low_mach) << "\"\n"
-    << "skin_factor = " << skin_factor << "\n";
-  return o.str();
-}
+std::string SchemeSettings::to_toml() const { return scheme_settings_table().to_toml(*this); }
 
 std::vector<std::string> scheme_preset_names() {
   return {"mls-sph-ale", "fvpm", "sph-ale", "gizmo-mfv", "fpm"};
@@ -197,116 +216,36 @@ SchemeSettings scheme_preset(const std::string& name) {
   throw ConfigError("scheme.preset = '" + name + "' is not one of: " + all);
 }
 
+// Declared with the default preset's values, so `--help` shows what a run without
+// scheme.preset gets (its closed areas on moving clouds aside, scheme_from_parameters).
 void declare_scheme_parameters(Params& p) {
-  const SchemeSettings d = scheme_preset("mls-sph-ale");
-  p.declare_string("scheme.preset", d.preset,
-                   "named setting of the operator; fields below override it",
-                   scheme_preset_names());
-  p.declare_string("scheme.kernel", to_string(d.approx.kernel), "smoothing kernel", kernel_names);
-  p.declare_int("scheme.degree", d.approx.degree, "MLS polynomial degree", 0, 3);
-  p.declare_string("scheme.gradient", to_string(d.approx.gradient),
-                   "shape-function gradient strategy (Eq. 81, 84, 102)", gradient_names);
-  p.declare_real("scheme.h_over_dx", 0.0,
-                 "smoothing length / particle spacing (0: 1.3, 1.6, 2.0 for degree <=1, 2, 3)", 0.0,
-                 6.0);
-  p.declare_string("scheme.flux", to_string(d.flux), "pair flux: G_ij - F_i (Eq. 15) or G_ij",
-                   flux_names.all());
-  p.declare_string("scheme.area", to_string(d.area),
-                   "effective area: Eq. 81 (antisymmetric), Eq. 81 with the smallest antisymmetric "
-                   "correction that makes its first moment exact away from boundaries (consistent; "
-                   "the mls-sph-ale preset uses it on fixed clouds and closed on moving ones, "
-                   "where the areas are re-solved at every position update), the same on the wall "
-                   "rows too (consistent_walls), and those rows closed as well "
-                   "(consistent_walls_closed), Eq. 81 corrected so that every row's areas and "
-                   "boundary term sum to zero (closed: exact conservation, the Eq. 20 volumes "
-                   "keep their total), or FPM collocation 2 V_i grad N_ji (Eq. 113)",
-                   area_names.all());
-  p.declare_string("scheme.transport", to_string(d.transport),
-                   "transport velocity w: 0, u, or u + shifting", transport_names.all());
-  p.declare_real("scheme.shifting", d.shifting, "ALE particle-shifting coefficient", 0.0, 1.0);
-  p.declare_bool("scheme.evolve_volume", d.evolve_volume, "evolve V_i by Eq. 20");
-  p.declare_real("scheme.volume_relaxation", d.volume_relaxation,
-                 "moving clouds: interface velocity kappa c_ij (r_j - r_i) n_ij that evens out "
-                 "r_i = V_i sum_j W_ij between neighbours (0: Eq. 20 alone)",
-                 0.0, 10.0);
-  p.declare_string("scheme.riemann", d.riemann, "Riemann solver for the advective flux",
-                   riemann_names);
-  p.declare_string("scheme.reconstruction", to_string(d.reconstruction),
-                   "left/right states at the pair midpoint", recon_names.all());
-  p.declare_string("scheme.limiter", to_string(d.limiter), "slope limiter for shocked scenes",
-                   limiter_names.all());
-  p.declare_real("scheme.venkat_k", d.venkat_k, "Venkatakrishnan limiter constant K", 0.0, 1e6);
-  p.declare_string("scheme.low_mach", to_string(d.low_mach),
-                   "low-Mach correction of the advective flux (Thornber et al. 2008)",
-                   low_mach_names.all());
-  p.declare_string("scheme.viscous_flux", to_string(d.viscous_flux),
-                   "interface value of the diffusive flux", viscous_names.all());
-  p.declare_int("scheme.viscous_degree", d.viscous_degree,
-                "MLS degree of the gradients in the diffusive flux (0: scheme.degree)", 0, 3);
-  std::vector<std::string> vareas{"same"};
-  for (const auto& a : area_names.all()) vareas.push_back(a);
-  p.declare_string("scheme.viscous_area", "same",
-                   "effective areas of the diffusive pair sum (same: scheme.area)", vareas);
-  p.declare_real("scheme.skin_factor", d.skin_factor, "Verlet skin / h for moving clouds", 0.0,
-                 2.0);
+  scheme_settings_table().declare(p, scheme_preset("mls-sph-ale"));
 }
 
 void store_scheme_parameters(const SchemeSettings& s, Params& p) {
-  // to_toml() lists every [scheme] key with its resolved value (tests/test_scheme.cpp).
-  p.load_string(s.to_toml(), "resolved scheme");
+  scheme_settings_table().store(s, p);
 }
 
 // The preset fills every field; only keys given in a case file or with --set override it (a
 // driver's set_default on a scheme key would be silently ignored, so drivers leave them alone).
 SchemeSettings scheme_from_parameters(const Params& p) {
   SchemeSettings s = scheme_preset(p.get_string("scheme.preset"));
+  scheme_settings_table().read_set(p, s);
   auto set = [&](const char* k) { return p.is_set(std::string("scheme.") + k); };
-  if (set("kernel")) s.approx.kernel = kernel_type_from_string(p.get_string("scheme.kernel"));
-  if (set("degree")) s.approx.degree = static_cast<int>(p.get_int("scheme.degree"));
-  if (set("gradient")) {
-    s.approx.gradient = gradient_strategy_from_string(p.get_string("scheme.gradient"));
-    // A gradient strategy chosen without a degree brings its own: 0 for the kernel and Shepard
-    // strategies, the default degree for MLS when the preset had none. An explicit degree stays
-    // and validate() rejects a contradiction, naming both fields.
-    if (!set("degree")) {
-      if (s.approx.gradient != GradientStrategy::mls)
-        s.approx.degree = 0;
-      else if (s.approx.degree < 1)
-        s.approx.degree = ApproxSettings{}.degree;
-    }
+  // A gradient strategy chosen without a degree brings its own: 0 for the kernel and Shepard
+  // strategies, the default degree for MLS when the preset had none. An explicit degree stays
+  // and validate() rejects a contradiction, naming both fields.
+  if (set("gradient") && !set("degree")) {
+    if (s.approx.gradient != GradientStrategy::mls)
+      s.approx.degree = 0;
+    else if (s.approx.degree < 1)
+      s.approx.degree = ApproxSettings{}.degree;
   }
-  if (set("h_over_dx")) s.h_over_dx = p.get_real("scheme.h_over_dx");
-  if (set("flux")) s.flux = flux_names.parse("flux", p.get_string("scheme.flux"));
-  if (set("area")) s.area = area_names.parse("area", p.get_string("scheme.area"));
-  if (set("transport"))
-    s.transport = transport_names.parse("transport", p.get_string("scheme.transport"));
   // On moving clouds the preset's areas are the closed ones unless asked for: with Eq. 81 the
   // G_ij - F_i totals drift with the disorder the motion brings (mass +61 % on the 40^2 ALE
   // vortex over 20 periods), and the consistent areas failed sooner there (docs/schemes.md).
   if (!set("area") && s.area == AreaForm::consistent && s.transport != Transport::eulerian)
     s.area = AreaForm::closed;
-  if (set("shifting")) s.shifting = p.get_real("scheme.shifting");
-  if (set("evolve_volume")) s.evolve_volume = p.get_bool("scheme.evolve_volume");
-  if (set("volume_relaxation")) s.volume_relaxation = p.get_real("scheme.volume_relaxation");
-  if (set("riemann")) s.riemann = p.get_string("scheme.riemann");
-  if (set("reconstruction"))
-    s.reconstruction = recon_names.parse("reconstruction", p.get_string("scheme.reconstruction"));
-  if (set("limiter")) s.limiter = limiter_names.parse("limiter", p.get_string("scheme.limiter"));
-  if (set("venkat_k")) s.venkat_k = p.get_real("scheme.venkat_k");
-  if (set("low_mach"))
-    s.low_mach = low_mach_names.parse("low_mach", p.get_string("scheme.low_mach"));
-  if (set("viscous_flux"))
-    s.viscous_flux = viscous_names.parse("viscous_flux", p.get_string("scheme.viscous_flux"));
-  if (set("viscous_degree"))
-    s.viscous_degree = static_cast<int>(p.get_int("scheme.viscous_degree"));
-  if (set("viscous_area")) {
-    const std::string v = p.get_string("scheme.viscous_area");
-    if (v == "same")
-      s.viscous_area.reset();
-    else
-      s.viscous_area = area_names.parse("viscous_area", v);
-  }
-  if (set("skin_factor")) s.skin_factor = p.get_real("scheme.skin_factor");
   s.approx.hessian = s.reconstruction == Reconstruction::quadratic;
   s.validate();
   return s;

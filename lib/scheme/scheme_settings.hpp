@@ -10,10 +10,13 @@
 #include "approx/mls.hpp"
 #include "core/types.hpp"
 #include "riemann/reconstruction.hpp"  // Reconstruction, Limiter
+#include "riemann/riemann.hpp"         // RiemannSolver
 
 namespace mlsale {
 
 class Params;
+template <class T>
+class SettingsTable;
 
 // Flux in the pair sum: `g_minus_fi` is [G_ij - F_i] (Eq. 15; exact for uniform states on any
 // cloud), `g` is plain G_ij (Eq. 73/82/91; conservative to round-off).
@@ -60,7 +63,7 @@ struct SchemeSettings {
   // V_i sum_j W_ij (Eq. 31's partition with one-point quadrature) is even; 0 = Eq. 20 alone
   // (advective_flux.cpp, docs/schemes.md). Unused on fixed clouds.
   Real volume_relaxation = 0;
-  std::string riemann = "hllc";
+  RiemannSolver riemann = RiemannSolver::hllc;
   Reconstruction reconstruction = Reconstruction::linear;
   Limiter limiter = Limiter::none;
   Real venkat_k = 5.0;
@@ -85,6 +88,10 @@ struct SchemeSettings {
 
 std::vector<std::string> scheme_preset_names();
 SchemeSettings scheme_preset(const std::string& name);
+
+// Every [scheme] key, its field, type, range and help, written once (params/settings_table.hpp):
+// the functions below and SchemeSettings::to_toml all come from it.
+const SettingsTable<SchemeSettings>& scheme_settings_table();
 
 // [scheme] keys: declared with the defaults of the default preset, read back after the case file
 // and overrides; fields the user did not set come from the chosen preset.

@@ -28,7 +28,7 @@ SemiDiscreteOperator<Dim>::SemiDiscreteOperator(const ParticleSet<Dim>& initial,
       moving_(scheme.transport != Transport::eulerian),
       scheme_(scheme),
       phys_(physics),
-      riemann_(riemann_solver_from_string(scheme.riemann)),
+      riemann_(scheme.riemann),
       p_(initial),
       geom_(box, boundary, geometry_settings(scheme, physics.viscous())) {
   scheme_.validate();
