@@ -3,10 +3,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include "core/errors.hpp"
 #include "params/params.hpp"
+#include "params/settings_table.hpp"
 #include "support/tmp_dir.hpp"
 
 using namespace mlsale;
@@ -296,4 +298,168 @@ TEST_CASE("help lists every key with type, default, range and doc", "[params]") 
   CHECK_THAT(h, Contains("central|rusanov|hllc|roe"));
   CHECK_THAT(h, Contains("ratio of specific heats"));
   CHECK_THAT(h, Contains("string"));
+}
+
+// ---- SettingsTable: a settings struct declared once -------------------------------------------
+
+namespace {
+
+enum class Law { ideal, stiffened };
+struct Gas {
+  double gamma = 1.4;
+};
+struct Physics {
+  Gas gas;
+  Law law = Law::ideal;
+  std::optional<Law> wall_law;
+  int layers = 3;
+  long steps = 10;
+  bool heat = true;
+  std::string name = "air";
+  double cv = 0;  // 0: resolved from gamma
+  double resolved_cv() const { return cv > 0 ? cv : 1 / (gas.gamma - 1); }
+};
+
+const EnumNames<Law> law_names{{Law::ideal, "ideal"}, {Law::stiffened, "stiffened"}};
+
+SettingsTable<Physics> physics_table(const std::string& section = "physics") {
+  return SettingsTable<Physics>(section)
+      .real(
+          "gamma", [](auto& s) -> auto& { return s.gas.gamma; }, "ratio of specific heats", 1.0,
+          5.0 / 3.0)
+      .choice("law", &Physics::law, law_names, "equation of state")
+      .choice("wall_law", &Physics::wall_law, law_names.with_none("same"), "at walls")
+      .integer("layers", &Physics::layers, "boundary layers", 1, 8)
+      .integer("steps", &Physics::steps, "steps", 1)
+      .boolean("heat", &Physics::heat, "heat conduction")
+      .text("name", &Physics::name, "gas name")
+      .real("cv", &Physics::cv, "specific heat (0: from gamma)", 0.0)
+      .written_as(&Physics::resolved_cv);
+}
+
+}  // namespace
+
+TEST_CASE("a settings table declares its keys with the struct's defaults", "[params][table]") {
+  const auto table = physics_table();
+  Params p;
+  table.declare(p, Physics{}, {{"layers", "layers of this case"}});
+  CHECK(p.keys().size() == table.entries().size());
+  CHECK(p.get_real("physics.gamma") == 1.4);
+  CHECK(p.get_string("physics.law") == "ideal");
+  CHECK(p.get_string("physics.wall_law") == "same");
+  CHECK(p.get_int("physics.layers") == 3);
+  CHECK(p.get_bool("physics.heat"));
+  CHECK(p.get_string("physics.name") == "air");
+  const std::string h = p.help();
+  CHECK_THAT(h, Contains("ideal|stiffened"));
+  CHECK_THAT(h, Contains("same|ideal|stiffened"));
+  CHECK_THAT(h, Contains("[1, 8]"));
+  CHECK_THAT(h, Contains("layers of this case"));
+  CHECK_THAT(h, Contains("ratio of specific heats"));
+
+  // Other defaults (a driver's own) are declared as given.
+  Physics d;
+  d.law = Law::stiffened;
+  d.gas.gamma = 1.2;
+  Params q;
+  table.declare(q, d);
+  CHECK(q.get_string("physics.law") == "stiffened");
+  CHECK(q.get_real("physics.gamma") == 1.2);
+
+  CHECK_THROWS_AS(SettingsTable<Physics>("x")
+                      .integer("a", &Physics::layers, "")
+                      .boolean("a", &Physics::heat, ""),
+                  Error);
+}
+
+TEST_CASE("a settings table reads set keys or all keys back into the struct", "[params][table]") {
+  const auto table = physics_table();
+  Params p;
+  table.declare(p, Physics{});
+  p.apply_override("physics.law=stiffened");
+  p.apply_override("physics.wall_law=ideal");
+  p.apply_override("physics.layers=5");
+
+  Physics base;
+  base.gas.gamma = 1.3;  // a preset's value: kept where no key was set
+  base.name = "argon";
+  Physics s = base;
+  table.read_set(p, s);
+  CHECK(s.law == Law::stiffened);
+  REQUIRE(s.wall_law.has_value());
+  CHECK(*s.wall_law == Law::ideal);
+  CHECK(s.layers == 5);
+  CHECK(s.gas.gamma == 1.3);
+  CHECK(s.name == "argon");
+  CHECK(table.differences(s, base) ==
+        std::vector<std::string>{"physics.law", "physics.wall_law", "physics.layers"});
+
+  Physics all = base;
+  table.read_all(p, all);
+  CHECK(all.gas.gamma == 1.4);  // the declared default
+  CHECK(all.name == "air");
+  CHECK(all.layers == 5);
+}
+
+TEST_CASE("a settings table writes TOML that reads back to the same struct", "[params][table]") {
+  const auto table = physics_table();
+  Physics s;
+  s.gas.gamma = 1.0 + 1.0 / 3.0;
+  s.law = Law::stiffened;
+  s.layers = 7;
+  s.steps = 123456789012;
+  s.heat = false;
+  s.name = "quote \" and \\ backslash";
+  s.cv = 0.1;
+  const std::string toml = table.to_toml(s);
+  CHECK_THAT(toml, Contains("[physics]\ngamma = 1.3333333333333333\nlaw = \"stiffened\"\n"));
+  CHECK_THAT(toml, Contains("wall_law = \"same\"\n"));
+  CHECK_THAT(toml, Contains("heat = false\n"));
+  CHECK_THAT(toml, Contains("cv = 0.10000000000000001\n"));  // %.17g, like std::ostream's 17
+
+  Params p;
+  table.declare(p, Physics{});
+  table.store(s, p);
+  for (const auto& key : p.keys()) CHECK(p.is_set(key));
+  Physics back;
+  table.read_all(p, back);
+  CHECK(table.differences(back, s).empty());
+  CHECK(back.name == s.name);
+
+  // A field written as its resolved value reads back as that value.
+  s.cv = 0;
+  s.gas.gamma = 1.5;
+  CHECK_THAT(table.to_toml(s), Contains("cv = 2\n"));
+
+  // Top-level keys: no section header.
+  const auto top = physics_table("");
+  CHECK(top.to_toml(Physics{}).rfind("gamma = 1.3999999999999999\n", 0) == 0);
+  Params t;
+  top.declare(t, Physics{});
+  CHECK(t.is_declared("gamma"));
+}
+
+TEST_CASE("a settings table rejects unknown names and values out of range by key",
+          "[params][table]") {
+  const auto table = physics_table();
+  Params p;
+  table.declare(p, Physics{});
+  std::string msg = message_of([&] { p.apply_override("physics.law=perfect"); });
+  CHECK_THAT(msg, Contains("physics.law"));
+  CHECK_THAT(msg, Contains("ideal, stiffened"));
+  msg = message_of([&] { p.load_string("[physics]\nlayers = 9\n", "case.toml"); });
+  CHECK_THAT(msg, Contains("physics.layers"));
+  CHECK_THAT(msg, Contains("[1, 8]"));
+  CHECK_THROWS_AS(p.apply_override("physics.gamma=2"), ConfigError);
+
+  // A name that reaches the struct without Params' check still names the key.
+  Physics s;
+  const auto& law = table.entries()[1];
+  REQUIRE(law.key == "physics.law");
+  try {
+    law.set(s, std::string("perfect"));
+    FAIL("no exception");
+  } catch (const ConfigError& e) {
+    CHECK(std::string(e.what()) == "physics.law = 'perfect' is not one of: ideal, stiffened");
+  }
 }

@@ -10,9 +10,12 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include "core/errors.hpp"
 #include "params/params.hpp"
+#include "params/settings_table.hpp"
 #include "scheme/scheme_settings.hpp"
 #include "support/tmp_dir.hpp"
 
@@ -41,6 +44,79 @@ std::string error_of(const std::vector<std::string>& sets) {
 }
 
 fs::path tmp_dir() { return testing::test_tmp_dir(); }
+
+// Every data member of SchemeSettings, its ApproxSettings expanded. The structured bindings stop
+// compiling when a member is added or removed, so a new field cannot be forgotten here, and the
+// field-coverage test below then fails until the table lists it.
+auto members(const SchemeSettings& s) {
+  const auto& [preset, approx, h_over_dx, flux, area, transport, shifting, evolve_volume,
+               volume_relaxation, riemann, reconstruction, limiter, venkat_k, viscous_flux,
+               viscous_degree, viscous_area, low_mach, skin_factor] = s;
+  const auto& [kernel, degree, gradient, hessian, min_rcond] = approx;
+  return std::make_tuple(preset, kernel, degree, gradient, hessian, min_rcond, h_over_dx, flux,
+                         area, transport, shifting, evolve_volume, volume_relaxation, riemann,
+                         reconstruction, limiter, venkat_k, viscous_flux, viscous_degree,
+                         viscous_area, low_mach, skin_factor);
+}
+const std::vector<std::string> member_names = {"preset",
+                                               "approx.kernel",
+                                               "approx.degree",
+                                               "approx.gradient",
+                                               "approx.hessian",
+                                               "approx.min_rcond",
+                                               "h_over_dx",
+                                               "flux",
+                                               "area",
+                                               "transport",
+                                               "shifting",
+                                               "evolve_volume",
+                                               "volume_relaxation",
+                                               "riemann",
+                                               "reconstruction",
+                                               "limiter",
+                                               "venkat_k",
+                                               "viscous_flux",
+                                               "viscous_degree",
+                                               "viscous_area",
+                                               "low_mach",
+                                               "skin_factor"};
+
+template <class Tuple, std::size_t... I>
+std::vector<bool> differing(const Tuple& a, const Tuple& b, std::index_sequence<I...>) {
+  return {(std::get<I>(a) != std::get<I>(b))...};
+}
+
+std::vector<std::string> changed_members(const SchemeSettings& a, const SchemeSettings& b) {
+  const auto ta = members(a), tb = members(b);
+  const auto d = differing(ta, tb, std::make_index_sequence<std::tuple_size_v<decltype(ta)>>{});
+  REQUIRE(d.size() == member_names.size());
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < d.size(); ++k)
+    if (d[k]) out.push_back(member_names[k]);
+  return out;
+}
+
+// A value of the entry other than the one it has in s, inside the entry's range.
+SettingValue other_value(const SettingsTable<SchemeSettings>::Entry& e, const SchemeSettings& s) {
+  const SettingValue now = e.get(s);
+  switch (e.type) {
+    case Params::Type::Real: {
+      const double v = std::get<double>(now);
+      return v != e.hi ? e.hi : e.lo;
+    }
+    case Params::Type::Int: {
+      const std::int64_t v = std::get<std::int64_t>(now);
+      return v != e.ihi ? e.ihi : e.ilo;
+    }
+    case Params::Type::Bool:
+      return !std::get<bool>(now);
+    case Params::Type::String:
+      for (const auto& c : e.choices)
+        if (c != std::get<std::string>(now)) return c;
+      return std::get<std::string>(now) + "x";
+  }
+  return now;
+}
 
 }  // namespace
 
@@ -96,7 +172,7 @@ TEST_CASE("individual keys override the preset; the others come from the preset"
                "scheme.transport=ale", "scheme.shifting=0.05"});
   CHECK(s.preset == "fvpm");
   CHECK(s.reconstruction == Reconstruction::linear);
-  CHECK(s.riemann == "roe");
+  CHECK(s.riemann == RiemannSolver::roe);
   CHECK(s.transport == Transport::ale);
   CHECK(s.shifting == 0.05);
   CHECK(s.approx.gradient == GradientStrategy::shepard);  // from the preset
@@ -133,7 +209,7 @@ TEST_CASE("individual keys override the preset; the others come from the preset"
   s = resolve({"scheme.preset=gizmo-mfv", "scheme.transport=eulerian", "scheme.riemann=rusanov",
                "scheme.kernel=gaussian", "scheme.h_over_dx=1.5"});
   CHECK(s.transport == Transport::eulerian);
-  CHECK(s.riemann == "rusanov");
+  CHECK(s.riemann == RiemannSolver::rusanov);
   CHECK(s.approx.kernel == KernelType::gaussian);
   CHECK(s.effective_h_over_dx() == 1.5);
   CHECK(s.approx.gradient == GradientStrategy::renormalized_kernel);
@@ -229,4 +305,114 @@ TEST_CASE("viscous gradient degree and viscous areas: unset means the scheme's o
   REQUIRE(s.viscous_area.has_value());
   CHECK(*s.viscous_area == AreaForm::consistent_walls);
   CHECK(s.area == AreaForm::consistent);  // the advective areas stay the preset's
+}
+
+TEST_CASE("the scheme table: every preset round-trips through to_toml and Params", "[scheme]") {
+  const auto& table = scheme_settings_table();
+  for (const auto& name : scheme_preset_names()) {
+    INFO(name);
+    SchemeSettings s = scheme_preset(name);
+    Params p;
+    declare_scheme_parameters(p);
+    p.load_string(s.to_toml(), "preset.toml");
+    const SchemeSettings back = scheme_from_parameters(p);
+    // h_over_dx = 0 ("by the degree") is written as the value it resolves to.
+    s.h_over_dx = s.effective_h_over_dx();
+    CHECK(table.differences(back, s).empty());
+    CHECK(changed_members(back, s).empty());
+    CHECK(back.to_toml() == s.to_toml());
+
+    // store_scheme_parameters: every key set, to the resolved value.
+    Params stored;
+    declare_scheme_parameters(stored);
+    store_scheme_parameters(s, stored);
+    for (const auto& e : table.entries()) CHECK(stored.is_set(e.key));
+    CHECK(scheme_from_parameters(stored).to_toml() == s.to_toml());
+  }
+}
+
+TEST_CASE("the scheme table lists every field of SchemeSettings once", "[scheme]") {
+  const auto& table = scheme_settings_table();
+  Params declared;
+  declare_scheme_parameters(declared);
+  CHECK(declared.keys().size() == table.entries().size());
+
+  // Each entry moves exactly one member, and a non-default value of it survives to_toml and
+  // parsing; together the entries move every member but the two that are no case keys.
+  const SchemeSettings d = scheme_preset("mls-sph-ale");
+  std::set<std::string> covered;
+  for (const auto& e : table.entries()) {
+    INFO(e.key);
+    SchemeSettings s = d;
+    e.set(s, other_value(e, d));
+    const auto changed = changed_members(s, d);
+    REQUIRE(changed.size() == 1);
+    CHECK(covered.insert(changed.front()).second);
+    CHECK(table.differences(s, d) == std::vector<std::string>{e.key});
+
+    Params p;
+    declare_scheme_parameters(p);
+    p.load_string(table.to_toml(s), "one_field.toml");
+    SchemeSettings back = d;
+    table.read_all(p, back);
+    SchemeSettings expect = s;  // h_over_dx = 0 reads back as what it resolves to
+    expect.h_over_dx = expect.effective_h_over_dx();
+    CHECK(changed_members(back, expect).empty());
+  }
+  // Derived (scheme_from_parameters sets it from the reconstruction) and a numerical guard.
+  covered.insert("approx.hessian");
+  covered.insert("approx.min_rcond");
+  CHECK(covered == std::set<std::string>(member_names.begin(), member_names.end()));
+}
+
+TEST_CASE("every enum name of the scheme parses and prints", "[scheme]") {
+  const auto& table = scheme_settings_table();
+  int enums = 0;
+  for (const auto& e : table.entries()) {
+    if (e.type != Params::Type::String) continue;
+    ++enums;
+    REQUIRE_FALSE(e.choices.empty());
+    for (const auto& name : e.choices) {
+      INFO(e.key << " = " << name);
+      Params p;
+      declare_scheme_parameters(p);
+      p.apply_override(e.key + "=" + name);
+      SchemeSettings s;
+      table.read_set(p, s);
+      CHECK(std::get<std::string>(e.get(s)) == name);
+      CHECK_THAT(table.to_toml(s), Contains(e.leaf + " = \"" + name + "\"\n"));
+    }
+  }
+  CHECK(enums == 12);  // the preset and eleven enums
+  CHECK(to_string(FluxForm::g) == "g");
+  CHECK(to_string(AreaForm::consistent_walls_closed) == "consistent_walls_closed");
+  CHECK(to_string(Transport::ale) == "ale");
+  CHECK(to_string(ViscousFlux::average) == "average");
+  CHECK(to_string(LowMachFix::thornber_pairs) == "thornber_pairs");
+}
+
+TEST_CASE("unknown names and values out of range are ConfigErrors naming the key", "[scheme]") {
+  CHECK_THAT(error_of({"scheme.area=closd"}), Contains("scheme.area"));
+  CHECK_THAT(error_of({"scheme.area=closd"}), Contains("consistent_walls_closed"));
+  CHECK_THAT(error_of({"scheme.riemann=exact"}), Contains("scheme.riemann"));
+  CHECK_THAT(error_of({"scheme.riemann=exact"}), Contains("central, rusanov, hllc, roe"));
+  CHECK_THAT(error_of({"scheme.shifting=1.5"}), Contains("scheme.shifting"));
+  CHECK_THAT(error_of({"scheme.shifting=1.5"}), Contains("[0, 1]"));
+  CHECK_THAT(error_of({"scheme.degree=4"}), Contains("scheme.degree"));
+  CHECK_THAT(error_of({"scheme.degree=4"}), Contains("[0, 3]"));
+  Params p;
+  declare_scheme_parameters(p);
+  CHECK_THROWS_AS(p.load_string("[scheme]\nviscous_area = \"never\"\n", "case.toml"), ConfigError);
+  // A name reaching the table without Params' check still names the key.
+  for (const auto& e : scheme_settings_table().entries()) {
+    if (e.key != "scheme.low_mach") continue;
+    SchemeSettings s;
+    try {
+      e.set(s, std::string("thornbr"));
+      FAIL("no exception");
+    } catch (const ConfigError& err) {
+      CHECK(std::string(err.what()) ==
+            "scheme.low_mach = 'thornbr' is not one of: none, thornber, thornber_pairs");
+    }
+  }
 }
