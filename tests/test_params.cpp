@@ -342,7 +342,8 @@ SettingsTable<Physics> physics_table(const std::string& section = "physics") {
 TEST_CASE("a settings table declares its keys with the struct's defaults", "[params][table]") {
   const auto table = physics_table();
   Params p;
-  table.declare(p, Physics{}, {{"layers", "layers of this case"}});
+  table.declare(p, Physics{},
+                {{"layers", {"layers of this case", std::nullopt, 4.0}}, {"gamma", {{}, 1.2, {}}}});
   CHECK(p.keys().size() == table.entries().size());
   CHECK(p.get_real("physics.gamma") == 1.4);
   CHECK(p.get_string("physics.law") == "ideal");
@@ -353,8 +354,10 @@ TEST_CASE("a settings table declares its keys with the struct's defaults", "[par
   const std::string h = p.help();
   CHECK_THAT(h, Contains("ideal|stiffened"));
   CHECK_THAT(h, Contains("same|ideal|stiffened"));
-  CHECK_THAT(h, Contains("[1, 8]"));
+  CHECK_THAT(h, Contains("[1, 4]"));  // the override's upper end, the table's lower one
+  CHECK_THAT(h, Contains("[1.2, 1.6666666666666667]"));
   CHECK_THAT(h, Contains("layers of this case"));
+  CHECK_THROWS_AS(p.apply_override("physics.layers=5"), ConfigError);
   CHECK_THAT(h, Contains("ratio of specific heats"));
 
   // Other defaults (a driver's own) are declared as given.

@@ -201,14 +201,28 @@ class SettingsTable {
     return *this;
   }
 
-  // Declares every key with the value of its field in `defaults` as default. `help` replaces
-  // the help text of some leaves (a case-specific meaning, e.g. what `re` is measured on).
+  // What one driver declares differently for a leaf: its own help text (what `re` is measured
+  // on) or range (a low-Mach case's Mach number); unset members keep the table's.
+  struct Override {
+    std::optional<std::string> help;
+    std::optional<double> lo, hi;  // Int keys take them as integers
+  };
+
+  // Declares every key with the value of its field in `defaults` as default, so the struct's
+  // defaults and the declared ones cannot disagree.
   void declare(Params& p, const T& defaults,
-               const std::map<std::string, std::string>& help = {}) const {
+               const std::map<std::string, Override>& overrides = {}) const {
     for (const Entry& e : entries_) {
-      auto it = help.find(e.leaf);
-      declare_param(p, e.key, e.type, e.get(defaults), it == help.end() ? e.help : it->second, e.lo,
-                    e.hi, e.ilo, e.ihi, e.choices);
+      auto it = overrides.find(e.leaf);
+      if (it == overrides.end()) {
+        declare_param(p, e.key, e.type, e.get(defaults), e.help, e.lo, e.hi, e.ilo, e.ihi,
+                      e.choices);
+        continue;
+      }
+      const Override& o = it->second;
+      declare_param(p, e.key, e.type, e.get(defaults), o.help.value_or(e.help), o.lo.value_or(e.lo),
+                    o.hi.value_or(e.hi), o.lo ? static_cast<std::int64_t>(*o.lo) : e.ilo,
+                    o.hi ? static_cast<std::int64_t>(*o.hi) : e.ihi, e.choices);
     }
   }
 
