@@ -23,6 +23,7 @@
 #include "analysis/probe.hpp"
 #include "core/errors.hpp"
 #include "driver/flow_case.hpp"
+#include "driver/flow_physics_params.hpp"
 #include "io/snapshot.hpp"
 #include "scheme/scheme_settings.hpp"
 
@@ -91,9 +92,8 @@ int main(int argc, char** argv) {
   spec.description = "lid-driven square cavity to steady state, against Ghia, Ghia & Shin (1982)";
   spec.declare = [](Params& p) {
     declare_common_parameters(p, 64, 200.0);
-    p.declare_real("re", 100.0, "Reynolds number U L / nu (lid speed, side)", 1e-3, 1e5);
-    p.declare_real("mach", 0.1, "Mach number of the lid speed", 1e-3, 0.3);
-    p.declare_real("prandtl", 0.72, "Prandtl number", 1e-3, 1e3);
+    declare_flow_physics_parameters(p, {100.0, "Reynolds number U L / nu (lid speed, side)", 1e-3,
+                                        1e5, 0.1, "Mach number of the lid speed", 1e-3, 0.3});
     p.declare_string("lid", "uniform", "lid velocity: uniform (Ghia's) or regularized 16x^2(1-x)^2",
                      {"uniform", "regularized"});
     p.declare_string("reference_dir", MLSALE_SOURCE_DIR "/cases/cavity/reference",
@@ -105,8 +105,9 @@ int main(int argc, char** argv) {
   };
   spec.run = [](DriverContext& ctx) {
     Params& p = ctx.params;
-    const Real gamma = 1.4, L = 1, U = 1, re = p.get_real("re"), nu = U * L / re;
-    const Real p0 = 1.0 / (gamma * std::pow(p.get_real("mach"), 2));
+    const Real L = 1, U = 1;
+    const ReferenceFlow flow = reference_flow_from_parameters(p, U, L);
+    const Real re = flow.re, p0 = flow.pressure();
     const bool regularized = p.get_string("lid") == "regularized";
     const std::string ref = p.get_string("reference_dir");
     const GhiaProfile gu = read_ghia(ref + "/ghia1982_u_vertical_centerline.csv", re);
@@ -131,10 +132,8 @@ int main(int argc, char** argv) {
     fc.box.hi = Vec<2>(L, L);
     fc.box.periodic = {false, false};
     fc.reference_length = L;
-    fc.physics.gas = IdealGas(gamma);
-    fc.physics.mu = nu;  // rho0 = 1
-    fc.physics.prandtl = p.get_real("prandtl");
-    const Real T0 = fc.physics.gas.temperature(1.0, p0);
+    fc.physics = flow.physics<2>();  // rho0 = 1
+    const Real T0 = flow.temperature();
     for (auto& s : fc.sides) {
       s.type = BoundaryType::no_slip_wall;
       s.temperature = T0;

@@ -1,12 +1,13 @@
 // couette: start-up plane Couette flow between no-slip walls at y = 0 (at rest) and y = H = 1
-// (moving with U = 1), periodic in x, from rest. Exact (incompressible) solution:
+// (moving with U = 1), periodic in x, from rest. Exact (incompressible) solution
+// (lib/analysis/couette_startup.hpp):
 //   u(y, t) = y + sum_n 2 (-1)^n / (n pi) sin(n pi y) e^{-n^2 pi^2 nu t}
 // Walls adiabatic unless wall_temperature > 0 (isothermal). Re = U H / nu (key `re`), Mach `mach`.
 // t_end is given in diffusion times H^2 / nu (key `t_diffusion`).
 // --check: velocity L2 error relative to the L2 norm of the exact profile below check.velocity_rel.
-#include <cmath>
-
+#include "analysis/couette_startup.hpp"
 #include "driver/flow_case.hpp"
+#include "driver/flow_physics_params.hpp"
 
 using namespace mlsale;
 
@@ -22,35 +23,23 @@ int main(int argc, char** argv) {
   };
   spec.run = [](DriverContext& ctx) {
     Params& p = ctx.params;
-    const Real gamma = 1.4, nu = 1.0 / p.get_real("re");
-    resolve_diffusion_time(p, 1.0 / nu);  // H = 1
-    const Real p0 = 1.0 / (gamma * std::pow(p.get_real("mach"), 2));
+    const ReferenceFlow flow = reference_flow_from_parameters(p);  // U = H = 1
+    CouetteStartup<2> exact;
+    exact.nu = flow.viscosity();
+    exact.p0 = flow.pressure();
+    resolve_diffusion_time(p, exact.diffusion_time());
     const Real dx = 1.0 / static_cast<Real>(p.get_int("resolution"));
     FlowCase<2> fc;
-    fc.box.hi = Vec<2>(dx * static_cast<Real>(p.get_int("strip_width")), 1.0);
+    fc.box.hi = Vec<2>(dx * static_cast<Real>(p.get_int("strip_width")), exact.height);
     fc.box.periodic = {true, false};
-    fc.physics.gas = IdealGas(gamma);
-    fc.physics.mu = nu;
-    fc.physics.prandtl = p.get_real("prandtl");
+    fc.physics = flow.physics<2>();
     for (auto& s : fc.sides) {
       s.type = BoundaryType::no_slip_wall;
       s.temperature = p.get_real("wall_temperature");
     }
-    fc.sides[3].velocity = Vec<2>(1.0, 0.0);
-    auto field = [=](const Vec<2>& x, Real t) {
-      Real u = x[1];
-      if (t <= 0)
-        u = 0;
-      else
-        for (int n = 1; n < 400; ++n) {
-          const Real e = std::exp(-n * n * M_PI * M_PI * nu * t);
-          if (e < 1e-17) break;
-          u += 2 * (n % 2 ? -1.0 : 1.0) / (n * M_PI) * std::sin(n * M_PI * x[1]) * e;
-        }
-      return Euler<2>::primitive(1.0, Vec<2>(u, 0.0), p0);
-    };
-    fc.initial = [=](const Vec<2>& x) { return field(x, 0.0); };
-    fc.exact = field;
+    fc.sides[3].velocity = Vec<2>(exact.wall_speed, 0.0);
+    fc.initial = [exact](const Vec<2>& x) { return exact.primitive(x, 0.0); };
+    fc.exact = [exact](const Vec<2>& x, Real t) { return exact.primitive(x, t); };
     const FlowResult<2> r = run_flow_case<2>(ctx, fc);
     return check_relative_velocity_error<2>(ctx, fc, r);
   };

@@ -23,6 +23,7 @@
 #include "analysis/probe.hpp"
 #include "core/errors.hpp"
 #include "driver/flow_case.hpp"
+#include "driver/flow_physics_params.hpp"
 #include "io/snapshot.hpp"
 
 using namespace mlsale;
@@ -72,9 +73,8 @@ int main(int argc, char** argv) {
   spec.description = "flow past a circular cylinder: drag, lift, recirculation, Strouhal number";
   spec.declare = [](Params& p) {
     declare_common_parameters(p, 20, 60.0);
-    p.declare_real("re", 20.0, "Reynolds number U D / nu", 1e-3, 1e5);
-    p.declare_real("mach", 0.2, "free-stream Mach number", 1e-3, 0.3);
-    p.declare_real("prandtl", 0.72, "Prandtl number", 1e-3, 1e3);
+    declare_flow_physics_parameters(p, {20.0, "Reynolds number U D / nu", 1e-3, 1e5, 0.2,
+                                        "free-stream Mach number", 1e-3, 0.3});
     p.declare_real("far_field_radius", 20.0, "radius of the far-field boundary, in D", 2.0, 1e3);
     p.declare_real("perturbation", 0.0,
                    "initial transverse velocity blob behind the body, in U (starts shedding)", 0.0,
@@ -87,8 +87,9 @@ int main(int argc, char** argv) {
   };
   spec.run = [](DriverContext& ctx) {
     Params& p = ctx.params;
-    const Real gamma = 1.4, D = 1, R = 0.5 * D, U = 1, re = p.get_real("re"), nu = U * D / re;
-    const Real p0 = 1.0 / (gamma * std::pow(p.get_real("mach"), 2));
+    const Real D = 1, R = 0.5 * D, U = 1;
+    const ReferenceFlow flow = reference_flow_from_parameters(p, U, D);
+    const Real re = flow.re, nu = flow.viscosity(), p0 = flow.pressure();
     const int n_theta = std::max(
         16, static_cast<int>(std::lround(M_PI * D * static_cast<Real>(p.get_int("resolution")))));
     const RingCloud rc = ring_layout(R, p.get_real("far_field_radius") * D, n_theta);
@@ -99,10 +100,8 @@ int main(int argc, char** argv) {
     fc.box.hi = Vec<2>(r_out + 1, r_out + 1);
     fc.box.periodic = {false, false};
     fc.reference_length = D;
-    fc.physics.gas = IdealGas(gamma);
-    fc.physics.mu = nu;
-    fc.physics.prandtl = p.get_real("prandtl");
-    const Real T0 = fc.physics.gas.temperature(1.0, p0);
+    fc.physics = flow.physics<2>();
+    const Real T0 = flow.temperature();
     const auto free_stream = Euler<2>::primitive(1.0, Vec<2>(U, 0.0), p0);
     // A symmetric cloud keeps a symmetric wake for a long time: `perturbation` adds a transverse
     // velocity blob eps U exp(-|x - (D, 0)|^2 / (D/2)^2) behind the body to start the shedding.

@@ -13,6 +13,7 @@
 #include <iostream>
 
 #include "analysis/convergence_table.hpp"
+#include "analysis/mls_test_function.hpp"
 #include "approx/mls.hpp"
 #include "driver/driver.hpp"
 #include "particles/generators.hpp"
@@ -22,31 +23,13 @@ using namespace mlsale;
 
 namespace {
 
-struct TestFunction {
-  bool periodic;
-  Real value(const Vec<2>& x) const {
-    if (periodic) return std::sin(2 * M_PI * x[0] + 0.3) * std::cos(2 * M_PI * x[1] - 0.2);
-    return std::sin(2.1 * x[0] + 0.3) * std::cos(1.7 * x[1] - 0.2) + 0.3 * x[0] * x[1] * x[1];
-  }
-  Vec<2> gradient(const Vec<2>& x) const {
-    if (periodic) {
-      const Real k = 2 * M_PI;
-      return Vec<2>(k * std::cos(k * x[0] + 0.3) * std::cos(k * x[1] - 0.2),
-                    -k * std::sin(k * x[0] + 0.3) * std::sin(k * x[1] - 0.2));
-    }
-    return Vec<2>(
-        2.1 * std::cos(2.1 * x[0] + 0.3) * std::cos(1.7 * x[1] - 0.2) + 0.3 * x[1] * x[1],
-        -1.7 * std::sin(2.1 * x[0] + 0.3) * std::sin(1.7 * x[1] - 0.2) + 0.6 * x[0] * x[1]);
-  }
-};
-
 bool run(DriverContext& ctx) {
   const Params& p = ctx.params;
   const int degree_max = static_cast<int>(p.get_int("degree_max"));
   const Index n0 = p.get_int("resolution");
   const int levels = static_cast<int>(p.get_int("levels"));
   const bool periodic = p.get_bool("periodic");
-  const TestFunction f{periodic};
+  const MlsTestFunction f{periodic};
   const Kernel W(kernel_type_from_string(p.get_string("kernel")), 2);
 
   ConvergenceTable table({"degree"}, {"L2(value)", "L2(grad)", "Linf(grad)"});

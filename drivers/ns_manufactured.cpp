@@ -12,6 +12,7 @@
 
 #include "analysis/manufactured.hpp"
 #include "driver/flow_case.hpp"
+#include "driver/flow_physics_params.hpp"
 
 using namespace mlsale;
 
@@ -27,14 +28,13 @@ int main(int argc, char** argv) {
   };
   spec.run = [](DriverContext& ctx) {
     Params& p = ctx.params;
-    const Real gamma = 1.4, mach = p.get_real("mach");
+    const ReferenceFlow flow = reference_flow_from_parameters(p);  // U = L = 1
     FlowCase<2> fc;
     fc.box.periodic = {true, true};
-    fc.physics.gas = IdealGas(gamma);
-    fc.physics.mu = 1.0 / p.get_real("re");  // rho ~ 1
-    fc.physics.prandtl = p.get_real("prandtl");
+    fc.physics = flow.physics<2>();  // rho ~ 1
     fc.physics.bulk_ratio = p.get_real("bulk_ratio");
-    const Real T0 = 1.0 / (gamma * fc.physics.gas.R * mach * mach);  // c(T0) = U / mach
+    // c(T0) = U / mach: flow.temperature() up to rounding, kept in this order (bitwise runs).
+    const Real T0 = 1.0 / (flow.gamma * fc.physics.gas.R * flow.mach * flow.mach);
     const auto ms = std::make_shared<ManufacturedNS2>(fc.physics.gas, T0, fc.physics.mu,
                                                       fc.physics.bulk_ratio, fc.physics.prandtl);
     fc.physics.source = [ms](const Vec<2>& x, Real t, Real* S) { ms->source(x, t, S); };

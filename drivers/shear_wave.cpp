@@ -1,15 +1,16 @@
 // shear_wave: decaying transverse shear wave v = V sin(2 pi x) e^{-nu (2 pi)^2 t}, u = 0, on the
-// periodic unit square. Pressure and density are uniform, so only the viscous term acts on v:
-// the case isolates the implicit (diffusive) part. nu = V L / Re with V = `amplitude`, L = 1;
-// the background pressure p0 = rho0 V^2 / (gamma Ma^2). Viscous heating changes the pressure at
-// O((gamma - 1) Ma^2) relative, the model floor of the comparison with the incompressible decay.
+// periodic unit square (lib/analysis/shear_wave.hpp). Pressure and density are uniform, so only
+// the viscous term acts on v: the case isolates the implicit (diffusive) part.
+// nu = V L / Re with V = `amplitude`, L = 1; the background pressure p0 = rho0 V^2 / (gamma Ma^2).
+// Viscous heating changes the pressure at O((gamma - 1) Ma^2) relative, the model floor of the
+// comparison with the incompressible decay.
 //
 // --check: velocity L2 error relative to the exact amplitude's L2 norm below check.velocity_rel.
 //   shear_wave --case cases/shear_wave/default.toml
 //   temporal order: --set integrator.fixed_dt=...,integrator.order=3|4|5
-#include <cmath>
-
+#include "analysis/shear_wave.hpp"
 #include "driver/flow_case.hpp"
+#include "driver/flow_physics_params.hpp"
 
 using namespace mlsale;
 
@@ -26,23 +27,18 @@ int main(int argc, char** argv) {
 
   spec.run = [](DriverContext& ctx) {
     const Params& p = ctx.params;
-    const Real V = p.get_real("amplitude"), gamma = 1.4;
-    const Real nu = V / p.get_real("re");
-    const Real p0 = V * V / (gamma * std::pow(p.get_real("mach"), 2));
+    const ReferenceFlow flow = reference_flow_from_parameters(p, p.get_real("amplitude"));
     FlowCase<2> fc;
     fc.box.periodic = {true, true};
-    fc.physics.gas = IdealGas(gamma);
-    fc.physics.mu = nu;  // rho0 = 1
-    fc.physics.prandtl = p.get_real("prandtl");
-    const Real k = 2 * M_PI;
-    auto field = [=](const Vec<2>& x, Real t) {
-      return Euler<2>::primitive(
-          1.0, Vec<2>(0.0, V * std::sin(k * x[0]) * std::exp(-nu * k * k * t)), p0);
-    };
-    fc.initial = [=](const Vec<2>& x) { return field(x, 0.0); };
-    fc.exact = field;
+    fc.physics = flow.physics<2>();  // rho0 = 1
+    ShearWave<2> wave;
+    wave.amplitude = flow.speed;
+    wave.nu = flow.viscosity();
+    wave.p0 = flow.pressure();
+    fc.initial = [wave](const Vec<2>& x) { return wave.primitive(x, 0.0); };
+    fc.exact = [wave](const Vec<2>& x, Real t) { return wave.primitive(x, t); };
     const FlowResult<2> r = run_flow_case<2>(ctx, fc);
-    const Real norm = V * std::exp(-nu * k * k * r.t_end) / std::sqrt(2.0);
+    const Real norm = wave.velocity_rms(r.t_end);
     const Real rel = r.errors->velocity.l2 / norm, tol = p.get_real("check.velocity_rel");
     ctx.summary.set("velocity_rel_l2", rel);
     ctx.metrics.push_back({"velocity_rel_l2", rel});

@@ -8,7 +8,7 @@
 // --check: density L1 error (volume-weighted over the tube) below check.density_l1.
 //
 //   sod --case cases/sod/default.toml
-#include "analysis/exact_riemann.hpp"
+#include "analysis/shock_tube.hpp"
 #include "driver/flow_case.hpp"
 
 using namespace mlsale;
@@ -24,27 +24,16 @@ int main(int argc, char** argv) {
   };
   spec.run = [](DriverContext& ctx) {
     const Params& p = ctx.params;
-    const Real gamma = 1.4;
     const Real dx = 1.0 / static_cast<Real>(p.get_int("resolution"));
+    const ShockTube<2> tube = ShockTube<2>::sod();
     FlowCase<2> fc;
     fc.box.hi = Vec<2>(1.0, dx * static_cast<Real>(p.get_int("strip_width")));
     fc.box.periodic = {false, true};
-    fc.physics.gas = IdealGas(gamma);
+    fc.physics.gas = IdealGas(tube.gamma());
     fc.reference_length = 1.0;
     for (auto& s : fc.sides) s.type = BoundaryType::slip_wall;
-    using Model = Euler<2>;
-    fc.initial = [](const Vec<2>& x) {
-      return x[0] < 0.5 ? Model::primitive(1.0, Vec<2>::Zero(), 1.0)
-                        : Model::primitive(0.125, Vec<2>::Zero(), 0.1);
-    };
-    const ExactRiemann exact(ExactRiemann::Primitive(1.0, 0.0, 1.0),
-                             ExactRiemann::Primitive(0.125, 0.0, 0.1), gamma);
-    fc.exact = [exact](const Vec<2>& x, Real t) {
-      const auto q = t > 0 ? exact.sample((x[0] - 0.5) / t)
-                           : (x[0] < 0.5 ? ExactRiemann::Primitive(1.0, 0.0, 1.0)
-                                         : ExactRiemann::Primitive(0.125, 0.0, 0.1));
-      return Model::primitive(q[0], Vec<2>(q[1], 0.0), q[2]);
-    };
+    fc.initial = [tube](const Vec<2>& x) { return tube.primitive(x, 0.0); };
+    fc.exact = [tube](const Vec<2>& x, Real t) { return tube.primitive(x, t); };
     const FlowResult<2> r = run_flow_case<2>(ctx, fc);
     const Real l1 = r.errors->density.l1, tol = p.get_real("check.density_l1");
     ctx.report() << "check: density L1 " << l1 << (l1 <= tol ? " <= " : " > ") << tol << "\n";

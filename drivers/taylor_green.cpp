@@ -2,16 +2,17 @@
 //   u =  U sin(2 pi x) cos(2 pi y) e^{-8 pi^2 t / Re},  v = -U cos(2 pi x) sin(2 pi y) e^{-8 pi^2 t
 //   / Re} p = p0 + rho0 U^2 / 4 (cos 4 pi x + cos 4 pi y) e^{-16 pi^2 t / Re},  p0 = rho0 U^2 /
 //   (gamma Ma^2)
-// the exact incompressible solution; the compressible run carries an O(Ma^2) modelling floor.
+// the exact incompressible solution (lib/analysis/taylor_green.hpp); the compressible run carries
+// an O(Ma^2) modelling floor.
 // Keys: re (Re = U L / nu), mach (default 0.1), prandtl.
 //
 // Reported: relative L2 velocity error ||u - u_exact|| / ||u_exact||.
 // --check: that relative error below check.velocity_rel.
 //   taylor_green --case cases/taylor_green/default.toml
 //   taylor_green --case cases/taylor_green/ci.toml --ladder 16,24,32
-#include <cmath>
-
+#include "analysis/taylor_green.hpp"
 #include "driver/flow_case.hpp"
+#include "driver/flow_physics_params.hpp"
 
 using namespace mlsale;
 
@@ -26,25 +27,17 @@ int main(int argc, char** argv) {
 
   spec.run = [](DriverContext& ctx) {
     const Params& p = ctx.params;
-    const Real gamma = 1.4, re = p.get_real("re");
-    const Real p0 = 1.0 / (gamma * std::pow(p.get_real("mach"), 2));
+    const ReferenceFlow flow = reference_flow_from_parameters(p);  // rho0 = U = L = 1
     FlowCase<2> fc;
     fc.box.periodic = {true, true};
-    fc.physics.gas = IdealGas(gamma);
-    fc.physics.mu = 1.0 / re;  // rho0 = U = L = 1
-    fc.physics.prandtl = p.get_real("prandtl");
-    const Real k = 2 * M_PI;
-    auto field = [=](const Vec<2>& x, Real t) {
-      const Real F = std::exp(-2 * k * k * t / re);
-      const Vec<2> u(std::sin(k * x[0]) * std::cos(k * x[1]) * F,
-                     -std::cos(k * x[0]) * std::sin(k * x[1]) * F);
-      const Real pr = p0 + 0.25 * (std::cos(2 * k * x[0]) + std::cos(2 * k * x[1])) * F * F;
-      return Euler<2>::primitive(1.0, u, pr);
-    };
-    fc.initial = [=](const Vec<2>& x) { return field(x, 0.0); };
-    fc.exact = field;
+    fc.physics = flow.physics<2>();
+    TaylorGreenVortex<2> tg;
+    tg.re = flow.re;
+    tg.p0 = flow.pressure();
+    fc.initial = [tg](const Vec<2>& x) { return tg.primitive(x, 0.0); };
+    fc.exact = [tg](const Vec<2>& x, Real t) { return tg.primitive(x, t); };
     const FlowResult<2> r = run_flow_case<2>(ctx, fc);
-    const Real norm = std::exp(-2 * k * k * r.t_end / re) * std::sqrt(0.5);
+    const Real norm = tg.velocity_rms(r.t_end);
     const Real rel = r.errors->velocity.l2 / norm, tol = p.get_real("check.velocity_rel");
     ctx.summary.set("velocity_rel_l2", rel);
     ctx.metrics.push_back({"velocity_rel_l2", rel});
