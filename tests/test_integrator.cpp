@@ -483,3 +483,114 @@ TEST_CASE("after_step and check_state run after every step; resets keep accuracy
   CHECK(again.time() == 2.0);
   CHECK(std::abs(again.state()[0] - 2.0 * std::exp(-1.0)) < 1e-6);
 }
+
+TEST_CASE("both steppers: soft stops do not cut steps, hard stops land exactly; reset()",
+          "[integrator]") {
+  // The stop-time logic lives once in the shared ARKODE stepper base; run it through both.
+  for (std::string method : {"explicit", "imex"}) {
+    Heat sys(50, 0.1, 1.0);
+    sys.viscous_explicit = method == "explicit";
+    IntegratorSettings s;
+    s.method = method;
+    s.order = 3;
+    s.rtol = 1e-6;
+    s.atol = 1e-9;
+    Integrator integ(sys, 0.0, sys.initial(), s);
+    INFO(method << ": " << integ.describe());
+    const Real soft = 0.0123, hard = 0.05;
+    const Real t1 = integ.advance_until(soft, hard);
+    CHECK(t1 >= soft);
+    CHECK(t1 < hard);
+    CHECK(integ.time() == t1);
+    // The step that passed soft was not shortened to land on it.
+    CHECK(t1 > soft);
+    CHECK(integ.advance_until(hard, hard) == hard);
+    CHECK(integ.time() == hard);
+    CHECK(max_error(integ.state(), sys.exact(hard)) < 1e-5);
+    CHECK(integ.stats().resets == 0);
+
+    // reset() counts once for either stepper and restarts from the given state.
+    std::vector<Real> y0 = sys.initial();
+    integ.reset(0.0, y0.data());
+    CHECK(integ.stats().resets == 1);
+    CHECK(integ.time() == 0.0);
+    CHECK(integ.advance_to(hard) == hard);
+    CHECK(max_error(integ.state(), sys.exact(hard)) < 1e-5);
+    CHECK_THROWS_AS(integ.advance_until(0.01, 0.01), Error);  // before the current time
+  }
+}
+
+namespace {
+
+// Heat with a Jacobi preconditioner of its own: diag(I - gamma J) = 1 + 2 gamma nu / dx^2.
+class HeatOwnPrec : public Heat {
+ public:
+  HeatOwnPrec(Index n, Real nu, Real a) : Heat(n, nu, a), c_(nu * n * n) {}
+  bool has_preconditioner() const override { return true; }
+  void preconditioner_setup(Real, const Real*, Real gamma) override {
+    diag_ = 1 + 2 * gamma * c_;
+    ++setups;
+  }
+  void preconditioner_solve(const Real* r, Real* z) override {
+    for (Index i = 0; i < size(); ++i) z[i] = r[i] / diag_;
+  }
+  long setups = 0;
+
+ private:
+  Real c_, diag_ = 1;
+};
+
+}  // namespace
+
+TEST_CASE("imex: the setup policy's defaults and given values reach ARKODE", "[integrator]") {
+  const Real T = 0.05;
+  IntegratorSettings s;
+  s.method = "imex";
+  s.order = 3;
+  s.rtol = 1e-6;
+  s.atol = 1e-9;
+
+  Heat d(60, 1.0, 1.0);
+  Integrator direct(d, 0.0, d.initial(), s);
+  const std::string dd = direct.describe();
+  CHECK_THAT(dd, Catch::Contains("lsetup_frequency=20 max_steps_between_jac=50"));
+  CHECK_THAT(dd, Catch::Contains("delta_gamma_max=0.2 "));
+  direct.advance_to(T);
+  const IntegratorStats ds = direct.stats();
+  CHECK(ds.linear_setups < ds.steps);
+
+  // A setup every step: as many setups as steps (or more, after Newton failures).
+  IntegratorSettings every = s;
+  every.lsetup_frequency = 1;
+  every.max_steps_between_jac = 3;
+  every.delta_gamma_max = 0.3;
+  Heat e(60, 1.0, 1.0);
+  Integrator each(e, 0.0, e.initial(), every);
+  const std::string de = each.describe();
+  CHECK_THAT(de, Catch::Contains("lsetup_frequency=1 max_steps_between_jac=3"));
+  CHECK_THAT(de, Catch::Contains("delta_gamma_max=0.3 "));
+  each.advance_to(T);
+  const IntegratorStats es = each.stats();
+  CHECK(es.linear_setups >= es.steps);
+  CHECK(es.jac_evals >= es.steps / 3);
+  CHECK(max_error(each.state(), e.exact(T)) < 1e-5);
+
+  // The system's own preconditioner: auto picks gmres with it, assembles no Jacobian, keeps a
+  // gamma off by a factor 2 (delta_gamma_max 1) and adapts the setup frequency.
+  HeatOwnPrec p(60, 1.0, 1.0);
+  IntegratorSettings g = s;
+  g.linear_solver = "gmres";
+  Integrator own(p, 0.0, p.initial(), g);
+  const std::string dp = own.describe();
+  CHECK_THAT(dp, Catch::Contains("prec=diffusion"));
+  CHECK_THAT(dp, Catch::Contains("lsetup_frequency=auto(20 now"));
+  CHECK_THAT(dp, Catch::Contains("delta_gamma_max=1 "));
+  own.advance_to(T);
+  const IntegratorStats ps = own.stats();
+  CHECK(ps.jac_evals == 0);
+  CHECK(ps.jacobian_nnz == 0);
+  CHECK(ps.prec_solves > 0);
+  CHECK(p.setups >= 1);
+  CHECK(ps.linear_setups == p.setups);
+  CHECK(max_error(own.state(), p.exact(T)) < 1e-5);
+}

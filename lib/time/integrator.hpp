@@ -1,7 +1,8 @@
 #pragma once
 // Time integration of an OdeSystem with ARKODE (SUNDIALS 6.4): ERKStep for explicit runs,
 // ARKStep (additive ERK/DIRK pairs) for IMEX runs with KLU or preconditioned GMRES.
-// SUNDIALS stays behind the pimpl: only integrator.cpp includes its headers.
+// Integrator is a facade over one stepper (lib/time/stepper.hpp, which also says where new
+// steppers go); SUNDIALS stays behind it: only the private files of lib/time include it.
 #include <csignal>
 #include <memory>
 #include <string>
@@ -30,7 +31,7 @@ struct IntegratorSettings {
   long max_steps = 10000000;  // total over the Integrator's life, not per advance_to
   // "direct": KLU (AMD ordering) on I - gamma J. "gmres": SPGMR with a left preconditioner,
   // refreshed only at linear-solver setups. "auto": direct while AMD's estimate of the factors
-  // stays small (integrator.cpp, choose_linear_solver), gmres with the diffusion
+  // stays small (linear_solver.cpp, auto_linear_solver), gmres with the diffusion
   // preconditioner otherwise.
   std::string linear_solver = "auto";
   // gmres only. "jacobian": KLU factors of I - gamma J (the assembled Jacobian). "diffusion":

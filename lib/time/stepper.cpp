@@ -1,0 +1,41 @@
+#include "time/stepper.hpp"
+
+#include "core/errors.hpp"
+#include "time/ark_stepper.hpp"
+#include "time/arkode_stepper.hpp"
+#include "time/erk_stepper.hpp"
+
+namespace mlsale::stepping {
+namespace {
+
+// What every stepper needs of the system, the initial state and the shared settings.
+void check_common(const OdeSystem& sys, const std::vector<Real>& y0,
+                  const IntegratorSettings& set) {
+  const Index n = sys.size();
+  if (n <= 0) throw ConfigError("integrator: the ODE system is empty");
+  if (static_cast<Index>(y0.size()) != n)
+    throw ConfigError("integrator: initial state has " + std::to_string(y0.size()) +
+                      " entries, the system has " + std::to_string(n));
+  if (!(set.rtol > 0) || !(set.atol >= 0))
+    throw ConfigError("integrator: rtol must be > 0 and atol >= 0 (rtol = " + fmt(set.rtol) +
+                      ", atol = " + fmt(set.atol) + ")");
+  if (set.fixed_dt < 0 || set.initial_dt < 0 || !(set.cfl_safety > 0) || set.max_steps <= 0)
+    throw ConfigError(
+        "integrator: fixed_dt and initial_dt must be >= 0, cfl_safety and "
+        "max_steps > 0");
+}
+
+}  // namespace
+
+// The one place a method name becomes a stepper. The next issues add theirs here, each a
+// Stepper (stepper.hpp): "steady" (pseudo-transient Newton-Krylov to a steady state) and an
+// acoustic-split IMEX method, with their names accepted in the error text below.
+std::unique_ptr<Stepper> make_stepper(OdeSystem& sys, Real t0, std::vector<Real> y0,
+                                      const IntegratorSettings& set) {
+  check_common(sys, y0, set);
+  if (set.method == "imex") return std::make_unique<ArkStepper>(sys, t0, std::move(y0), set);
+  if (set.method == "explicit") return std::make_unique<ErkStepper>(sys, t0, std::move(y0), set);
+  throw ConfigError("integrator.method = '" + set.method + "' is unknown (use explicit or imex)");
+}
+
+}  // namespace mlsale::stepping
