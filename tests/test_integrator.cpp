@@ -193,7 +193,7 @@ TEST_CASE("explicit: fixed steps show the temporal order of each ERK table", "[i
 }
 
 TEST_CASE("imex: fixed steps show the temporal order of each ARK pair", "[integrator]") {
-  for (int order : {2, 3, 4, 5}) {  // 2: the GKC21 tables built in integrator.cpp
+  for (int order : {2, 3, 4, 5}) {  // 2: the GKC21 tables built in butcher_tables.cpp
     std::vector<Real> errors;
     for (int nsteps : {10, 20, 40}) {
       Heat sys(100, 1.0, 1.0);
