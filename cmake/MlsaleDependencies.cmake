@@ -16,8 +16,10 @@ find_library(AMD_LIBRARY amd REQUIRED)
 find_library(COLAMD_LIBRARY colamd REQUIRED)
 find_library(BTF_LIBRARY btf REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
-# CHOLMOD (supernodal Cholesky, METIS nested dissection) factors the symmetric diffusion
-# preconditioner of large clouds (lib/linalg/sparse_cholesky.cpp).
+# CHOLMOD factors the symmetric diffusion preconditioner of large clouds
+# (lib/linalg/sparse_cholesky.cpp): a simplicial LL' factor (common.supernodal =
+# CHOLMOD_SIMPLICIAL, measured faster than supernodal there) with CHOLMOD's default ordering
+# (AMD; METIS nested dissection only where AMD fills badly).
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 add_library(mlsale_sundials INTERFACE)
 target_include_directories(mlsale_sundials SYSTEM INTERFACE ${SUNDIALS_INCLUDE_DIR} ${KLU_INCLUDE_DIR})
