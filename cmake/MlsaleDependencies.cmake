@@ -3,6 +3,9 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus REQUIRED)
+# nlohmann::json (header only, 3.9 for ordered_json) writes the summary line; only
+# lib/io/json.cpp includes it (docs/design-notes.md).
+find_package(nlohmann_json 3.9 REQUIRED)
 
 # SUNDIALS' own CMake package lists static targets Debian does not ship, so find the pieces directly.
 find_path(SUNDIALS_INCLUDE_DIR arkode/arkode_arkstep.h REQUIRED)

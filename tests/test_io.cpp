@@ -313,11 +313,16 @@ TEST_CASE("JSON escaping and number formatting", "[io][json]") {
   CHECK(json_quote("line\nnext\ttab\r\b\f") == "\"line\\nnext\\ttab\\r\\b\\f\"");
   CHECK(json_quote(std::string("\x01\x1f", 2)) == "\"\\u0001\\u001f\"");
   CHECK(json_quote("π ≈ 3.14") == "\"π ≈ 3.14\"");
-  CHECK(json_number(0.1) == "0.10000000000000001");
-  CHECK(std::strtod(json_number(1.0 / 3.0).c_str(), nullptr) == 1.0 / 3.0);
-  CHECK(json_number(1.0) == "1");
+  // Shortest text that reads back as the same double: the summary's readers (bench/, tools/)
+  // parse it with Python's json, which must get every bit back.
+  CHECK(json_number(0.1) == "0.1");
+  CHECK(json_number(1.0) == "1.0");
   CHECK(json_number(-2.5e-300) == "-2.5e-300");
   CHECK(json_number(1e21) == "1e+21");
+  for (double v : {1.0 / 3.0, 0.1 + 0.2, 1.5e-4, 2.0 / 3.0 * 1e-17, 6.02214076e23,
+                   std::numeric_limits<double>::max(), std::numeric_limits<double>::min(),
+                   std::numeric_limits<double>::denorm_min(), -std::nextafter(1.0, 2.0)})
+    CHECK(std::strtod(json_number(v).c_str(), nullptr) == v);
   CHECK(json_number(std::numeric_limits<double>::quiet_NaN()) == "null");
   CHECK(json_number(std::numeric_limits<double>::infinity()) == "null");
   CHECK(json_number(-std::numeric_limits<double>::infinity()) == "null");
@@ -337,8 +342,18 @@ TEST_CASE("JSON escaping and number formatting", "[io][json]") {
   root.set("ok", false);  // replaces in place
   CHECK(root.dump() ==
         "{\"case\":\"tgv \\\"2d\\\"\",\"steps\":120,\"ok\":false,"
-        "\"errors\":{\"L2\":0.00014999999999999999,\"Linf\":null},"
-        "\"orders\":[2,null,\"x\"],\"empty\":{},\"none\":[]}");
+        "\"errors\":{\"L2\":0.00015,\"Linf\":null},"
+        "\"orders\":[2.0,null,\"x\"],\"empty\":{},\"none\":[]}");
   CHECK_THROWS_AS(JsonValue(1.0).set("a", 1), Error);
   CHECK_THROWS_AS(JsonValue::object().push(1), Error);
+  CHECK_THROWS_AS(JsonValue().set("a", 1), Error);  // a null does not become an object
+  CHECK_THROWS_AS(JsonValue().push(1), Error);
+  // Invalid UTF-8 is replaced, so the line stays valid JSON; copies are deep.
+  CHECK(json_quote("a\xff!") == "\"a\xef\xbf\xbd!\"");
+  JsonValue copy = root;
+  copy.set("ok", true);
+  CHECK(root.dump().find("\"ok\":false") != std::string::npos);
+  CHECK(copy.dump().find("\"ok\":true") != std::string::npos);
+  JsonValue moved = std::move(copy);
+  CHECK(moved.dump() != "null");
 }

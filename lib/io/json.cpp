@@ -1,129 +1,83 @@
 #include "io/json.hpp"
 
 #include <cmath>
-#include <cstdio>
+#include <nlohmann/json.hpp>
 
 #include "core/errors.hpp"
 
 namespace mlsale {
 
+using Json = nlohmann::ordered_json;  // insertion order, linear lookup: a summary has ~50 keys
+
+struct JsonValue::Node {
+  Json j;
+};
+
+namespace {
+
+// NaN and infinities are written as null by the library too; mapping them here keeps dump()
+// independent of that choice.
+Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+std::string to_text(const Json& j) {
+  return j.dump(-1, ' ', /*ensure_ascii=*/false, Json::error_handler_t::replace);
+}
+
+}  // namespace
+
+JsonValue::JsonValue() : node_(std::make_unique<Node>()) {}
+JsonValue::JsonValue(bool v) : node_(std::make_unique<Node>(Node{Json(v)})) {}
+JsonValue::JsonValue(double v) : node_(std::make_unique<Node>(Node{number(v)})) {}
+JsonValue::JsonValue(Integer v) : node_(std::make_unique<Node>(Node{Json(v.v)})) {}
+JsonValue::JsonValue(const char* v) : node_(std::make_unique<Node>(Node{Json(v)})) {}
+JsonValue::JsonValue(std::string v) : node_(std::make_unique<Node>(Node{Json(std::move(v))})) {}
+JsonValue::JsonValue(const JsonValue& o)
+    : node_(o.node_ ? std::make_unique<Node>(*o.node_) : nullptr) {}
+JsonValue::JsonValue(JsonValue&& o) noexcept = default;
+JsonValue& JsonValue::operator=(const JsonValue& o) {
+  if (this != &o) node_ = o.node_ ? std::make_unique<Node>(*o.node_) : nullptr;
+  return *this;
+}
+JsonValue& JsonValue::operator=(JsonValue&& o) noexcept = default;
+JsonValue::~JsonValue() = default;
+
+JsonValue::Node& JsonValue::node() {
+  if (!node_) node_ = std::make_unique<Node>();
+  return *node_;
+}
+
 JsonValue JsonValue::object() {
   JsonValue v;
-  v.kind_ = Kind::Object;
+  v.node_->j = Json::object();
   return v;
 }
 
 JsonValue JsonValue::array() {
   JsonValue v;
-  v.kind_ = Kind::Array;
+  v.node_->j = Json::array();
   return v;
 }
 
+// The library would turn a null into an object or array on first use; the summary code relies
+// on a wrong call being an error instead.
 JsonValue& JsonValue::set(const std::string& key, JsonValue value) {
-  if (kind_ != Kind::Object) throw Error("JsonValue::set on a non-object");
-  for (std::size_t i = 0; i < keys_.size(); ++i)
-    if (keys_[i] == key) {
-      items_[i] = std::move(value);
-      return *this;
-    }
-  keys_.push_back(key);
-  items_.push_back(std::move(value));
+  Json& j = node().j;
+  if (!j.is_object()) throw Error("JsonValue::set on a non-object");
+  j[key] = std::move(value.node().j);
   return *this;
 }
 
 JsonValue& JsonValue::push(JsonValue value) {
-  if (kind_ != Kind::Array) throw Error("JsonValue::push on a non-array");
-  items_.push_back(std::move(value));
+  Json& j = node().j;
+  if (!j.is_array()) throw Error("JsonValue::push on a non-array");
+  j.push_back(std::move(value.node().j));
   return *this;
 }
 
-std::string JsonValue::dump() const {
-  std::string out;
-  dump_to(out);
-  return out;
-}
+std::string JsonValue::dump() const { return node_ ? to_text(node_->j) : "null"; }
 
-void JsonValue::dump_to(std::string& out) const {
-  switch (kind_) {
-    case Kind::Null:
-      out += "null";
-      break;
-    case Kind::Bool:
-      out += bool_ ? "true" : "false";
-      break;
-    case Kind::Real:
-      out += json_number(real_);
-      break;
-    case Kind::Int:
-      out += std::to_string(int_);
-      break;
-    case Kind::String:
-      out += json_quote(str_);
-      break;
-    case Kind::Array:
-      out += '[';
-      for (std::size_t i = 0; i < items_.size(); ++i) {
-        if (i) out += ',';
-        items_[i].dump_to(out);
-      }
-      out += ']';
-      break;
-    case Kind::Object:
-      out += '{';
-      for (std::size_t i = 0; i < items_.size(); ++i) {
-        if (i) out += ',';
-        out += json_quote(keys_[i]);
-        out += ':';
-        items_[i].dump_to(out);
-      }
-      out += '}';
-      break;
-  }
-}
+std::string json_quote(const std::string& s) { return to_text(Json(s)); }
 
-std::string json_quote(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\b':
-        out += "\\b";
-        break;
-      case '\f':
-        out += "\\f";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (c < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += static_cast<char>(c);
-        }
-    }
-  }
-  return out + "\"";
-}
-
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string json_number(double v) { return to_text(number(v)); }
 
 }  // namespace mlsale

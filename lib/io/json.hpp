@@ -1,49 +1,57 @@
 #pragma once
-// Minimal JSON value for the one-line run summary (`--summary-json`). Objects keep insertion
-// order so the line reads the way the driver built it.
+// JSON value for the one-line run summary (`--summary-json`), written by nlohmann::json (Debian's
+// nlohmann-json3-dev; docs/design-notes.md). Objects keep insertion order so the line reads the
+// way the driver built it. The library stays behind this pimpl: only json.cpp includes its
+// 24k-line header (1.6 CPU s per translation unit), not the drivers that include driver.hpp.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <type_traits>
-#include <vector>
+#include <vector>  // kept: includers of driver.hpp have long had it from here
 
 namespace mlsale {
 
 class JsonValue {
  public:
-  JsonValue() = default;  // null
-  JsonValue(bool v) : kind_(Kind::Bool), bool_(v) {}
-  JsonValue(double v) : kind_(Kind::Real), real_(v) {}
+  JsonValue();  // null
+  JsonValue(bool v);
+  JsonValue(double v);
   template <class T, std::enable_if_t<std::is_integral_v<T> && !std::is_same_v<T, bool>, int> = 0>
-  JsonValue(T v) : kind_(Kind::Int), int_(static_cast<std::int64_t>(v)) {}
-  JsonValue(const char* v) : kind_(Kind::String), str_(v) {}
-  JsonValue(std::string v) : kind_(Kind::String), str_(std::move(v)) {}
+  JsonValue(T v) : JsonValue(Integer{static_cast<std::int64_t>(v)}) {}
+  JsonValue(const char* v);
+  JsonValue(std::string v);
+  JsonValue(const JsonValue& o);
+  JsonValue(JsonValue&& o) noexcept;
+  JsonValue& operator=(const JsonValue& o);
+  JsonValue& operator=(JsonValue&& o) noexcept;
+  ~JsonValue();
 
   static JsonValue object();
   static JsonValue array();
 
-  // Object member (replaces an existing key); throws Error on a non-object.
+  // Object member (replaces an existing key in place); throws Error on a non-object.
   JsonValue& set(const std::string& key, JsonValue value);
   // Array element; throws Error on a non-array.
   JsonValue& push(JsonValue value);
 
+  // Compact, one line. Numbers are the shortest text that reads back as the same double;
+  // NaN and infinities have no JSON spelling and become null; invalid UTF-8 bytes in strings
+  // become U+FFFD, so the line is always valid JSON.
   std::string dump() const;
 
  private:
-  enum class Kind { Null, Bool, Real, Int, String, Array, Object };
-  void dump_to(std::string& out) const;
-
-  Kind kind_ = Kind::Null;
-  bool bool_ = false;
-  double real_ = 0;
-  std::int64_t int_ = 0;
-  std::string str_;
-  std::vector<std::string> keys_;  // objects: parallel to items_
-  std::vector<JsonValue> items_;
+  struct Integer {
+    std::int64_t v;
+  };
+  explicit JsonValue(Integer v);
+  struct Node;
+  Node& node();
+  std::unique_ptr<Node> node_;  // null after a move; reads as JSON null
 };
 
-// "..." with JSON escapes; bytes >= 0x80 pass through (UTF-8 stays UTF-8).
+// "..." with JSON escapes; valid UTF-8 passes through, invalid bytes become U+FFFD.
 std::string json_quote(const std::string& s);
-// %.17g so the value round-trips; NaN and infinities have no JSON spelling and become null.
+// The shortest text that round-trips (e.g. 0.1, 1.0, 1e+21); NaN and infinities become null.
 std::string json_number(double v);
 
 }  // namespace mlsale
