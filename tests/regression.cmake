@@ -1,5 +1,8 @@
 # Regression tests: every driver's CI variant run with --check (exit 0 only when its accuracy
-# criteria hold against exact solutions). Labelled "regression".
+# criteria hold against exact solutions). Labelled "regression". Each bound sits about 1.3x above
+# the value measured on 17 Dec 2026 (given next to it, or in the case's ci.toml), a margin for
+# compiler and library differences: where a test sits closer than that, the bound was kept and
+# the comment says so. The order checks are lower bounds from the issues' targets.
 function(mlsale_driver_test name driver case)
   add_test(NAME ${name} COMMAND ${PROJECT_BINARY_DIR}/bin/${driver}
     --case ${PROJECT_SOURCE_DIR}/cases/${driver}/${case}.toml --check --force
@@ -9,16 +12,18 @@ endfunction()
 
 mlsale_driver_test(driver_mls_convergence mls_convergence ci)
 mlsale_driver_test(driver_mls_convergence_periodic mls_convergence ci --set periodic=true)
-mlsale_driver_test(driver_sod sod ci)
+mlsale_driver_test(driver_sod sod ci)  # measured 5.70e-3; ci.toml: check 7.5e-3
 # ALE through a shock, limited (the default closed areas): measured density L1 6.54e-3. Before
 # the closure projected each connected component of the pair graph, its CG diverged here.
-mlsale_driver_test(driver_sod_ale sod ci --set scheme.transport=ale)
-mlsale_driver_test(driver_isentropic_vortex isentropic_vortex ci)
+mlsale_driver_test(driver_sod_ale sod ci --set scheme.transport=ale --set check.density_l1=8.5e-3)
+mlsale_driver_test(driver_isentropic_vortex isentropic_vortex ci)  # measured 1.68e-2; check 2e-2
+# measured 1.92e-2 against the ci.toml's 2e-2 (1.04x): already tight, kept
 mlsale_driver_test(driver_isentropic_vortex_jittered isentropic_vortex ci --set jitter=0.25)
 # Second order on a jittered cloud with the consistent areas (the default on fixed clouds):
 # measured 2.13-2.25 in every measure over 40 -> 80; the plain Eq. 81 areas give 1.75-1.84.
+# Density L2 measured 7.56e-3 at 40 and 1.67e-3 at 80 (bound at every rung).
 mlsale_driver_test(driver_isentropic_vortex_jittered_order isentropic_vortex ci --set jitter=0.25
-  --ladder 40,80 --set check.min_order=2.0)
+  --ladder 40,80 --set check.min_order=2.0 --set check.density_l2=1e-2)
 # Moving clouds, two periods at 20^2 with the default scheme (closed areas, volume relaxation
 # 0.05): measured density L2 4.49e-2 (Lagrangian) and 4.12e-2 (ALE), mass, momentum and energy
 # to 1e-14. Without the relaxation and with Eq. 81 areas the Lagrangian run failed at t = 8.6.
@@ -26,32 +31,36 @@ mlsale_driver_test(driver_isentropic_vortex_lagrangian isentropic_vortex ci --se
   --set t_end=20 --set scheme.transport=lagrangian --set check.density_l2=6e-2)
 mlsale_driver_test(driver_isentropic_vortex_ale isentropic_vortex ci --set resolution=20
   --set t_end=20 --set scheme.transport=ale --set check.density_l2=6e-2)
+# measured 1.68e-2 against the ci.toml's 2e-2 (1.19x), as the adaptive run
 mlsale_driver_test(driver_isentropic_vortex_fixed_step isentropic_vortex ci
   --set integrator.table=ARKODE_DORMAND_PRINCE_7_4_5 --set integrator.fixed_dt=0.05)
-mlsale_driver_test(driver_isentropic_vortex_quadratic isentropic_vortex ci
-  --set scheme.degree=2 --set scheme.reconstruction=quadratic)
-mlsale_driver_test(driver_shear_wave shear_wave ci)
-mlsale_driver_test(driver_taylor_green taylor_green ci)
-mlsale_driver_test(driver_couette couette ci)
+mlsale_driver_test(driver_isentropic_vortex_quadratic isentropic_vortex ci  # measured 3.41e-3
+  --set scheme.degree=2 --set scheme.reconstruction=quadratic --set check.density_l2=4.5e-3)
+mlsale_driver_test(driver_shear_wave shear_wave ci)  # measured 9.23e-3; ci.toml: check 1.2e-2
+mlsale_driver_test(driver_taylor_green taylor_green ci)  # measured 1.07e-3; ci.toml: check 1.4e-3
+mlsale_driver_test(driver_couette couette ci)  # measured 7.30e-3; ci.toml: check 9.5e-3
 # Wall rows first-moment exact and closed in the diffusive sum: measured 3.82e-3 (the default
 # areas 7.30e-3, which fail this bound).
 mlsale_driver_test(driver_couette_viscous_area_closed couette ci
   --set scheme.viscous_area=consistent_walls_closed --set check.velocity_rel=5e-3)
-mlsale_driver_test(driver_poiseuille poiseuille ci)  # measured 1.86e-2; ci.toml sets check.velocity_rel = 4e-2
+mlsale_driver_test(driver_poiseuille poiseuille ci)  # measured 1.86e-2; ci.toml: check 2.4e-2
 # The wall rows made consistent too: measured 9.6e-4 (the default consistent areas: 1.86e-2)
 mlsale_driver_test(driver_poiseuille_consistent_walls poiseuille ci
-  --set scheme.area=consistent_walls --set check.velocity_rel=2e-3)
+  --set scheme.area=consistent_walls --set check.velocity_rel=1.25e-3)
 # Consistent wall rows in the diffusive pair sum only (the advective areas stay the default):
 # measured 9.5e-4, as with consistent_walls everywhere.
 mlsale_driver_test(driver_poiseuille_viscous_area poiseuille ci
-  --set scheme.viscous_area=consistent_walls --set check.velocity_rel=2e-3)
-# The issue's channel target, 40 across, with viscous_area = consistent_walls and degree-2
-# viscous gradients: measured 5.84e-4, 1.30e-4, 1.54e-4 at t = 0.1, 0.5, 2 H^2/nu (about 4 s
-# each). The default scheme gives 3.45e-3 to 3.52e-3 (docs/viscous.md).
-foreach(t 0.1 0.5 2)
+  --set scheme.viscous_area=consistent_walls --set check.velocity_rel=1.25e-3)
+# The issue's channel target (1e-3), 40 across, with viscous_area = consistent_walls and degree-2
+# viscous gradients: measured 5.82e-4, 1.30e-4, 1.53e-4 at t = 0.1, 0.5, 2 H^2/nu, so each time
+# gets its own bound. The default scheme gives 3.45e-3 to 3.52e-3 (docs/viscous.md).
+foreach(t_bound 0.1:7.5e-4 0.5:1.7e-4 2:2e-4)
+  string(REPLACE ":" ";" pair ${t_bound})
+  list(GET pair 0 t)
+  list(GET pair 1 bound)
   mlsale_driver_test(driver_poiseuille_target_t${t} poiseuille default
     --set t_diffusion=${t} --set scheme.viscous_area=consistent_walls
-    --set scheme.viscous_degree=2 --set check.velocity_rel=1e-3)
+    --set scheme.viscous_degree=2 --set check.velocity_rel=${bound})
 endforeach()
 # measured 7.26e-3 with the consistent areas, 1.45e-2 with the plain Eq. 81 areas, 3.64e-3 with
 # MLS degree 2 (docs/viscous.md)
@@ -69,17 +78,29 @@ mlsale_driver_test(driver_cavity cavity ci)  # measured 1.66e-2 at 16^2; ci.toml
 # The cavity is stable with consistent wall rows in the diffusive sum only (measured 2.03e-2;
 # scheme.area = consistent_walls fails at t = 1.38 with a negative density at a lid corner).
 mlsale_driver_test(driver_cavity_viscous_area cavity ci --set scheme.viscous_area=consistent_walls)
-mlsale_driver_test(driver_ns_manufactured ns_manufactured ci)  # measured 3.48e-2; check 4e-2
+# measured 3.70e-2 against the ci.toml's 4e-2 (1.08x; 3.48e-2 with the Eq. 81 areas): kept
+mlsale_driver_test(driver_ns_manufactured ns_manufactured ci)
+# The cylinder's CI variant run to steady state (tests/cli/cylinder.sh checks the format of the
+# t = 2 run): Re 20, 10 across, 20 D far field, steady tolerance 1e-3. Measured cd 2.0450 at
+# t = 26.1 (1.3018 pressure + 0.7432 viscous; 3578 steps, 19 CPU s) against the reference 2.05
+# (docs/cases/cylinder.md). The 0.005 is partly a cancellation: resolution 20 on the same far
+# field gives 2.075, so the bound is 1.2x that spread of the measured cd, 0.03, not 1.3x the
+# 0.005. The code before the low-Mach wall correction gave cd 0.077 higher at resolution 20.
+mlsale_driver_test(driver_cylinder_steady cylinder ci --set t_end=60 --set steady.tolerance=1e-3
+  --set check.cd_expected=2.05 --set check.cd_tolerance=0.03)
 # Observed order on a lattice over 24 -> 32 (measured: density 1.93, velocity 2.74, pressure 1.92
-# in L2): every error measure at least 1.8, the issue's target for MLS degree 1.
+# in L2): every error measure at least 1.8, the issue's target for MLS degree 1. Velocity error
+# measured 9.55e-3 at 24, 4.34e-3 at 32 (bound at every rung).
 mlsale_driver_test(driver_ns_manufactured_order ns_manufactured ci --set jitter=0
-  --ladder 24,32 --set check.min_order=1.8)
+  --ladder 24,32 --set check.min_order=1.8 --set check.velocity_rel=1.25e-2)
 # Jittered cloud (0.25), MLS degree 2, consistent areas, 32 -> 48: measured 2.47-2.98 in every
-# measure; the plain Eq. 81 areas give 1.69-2.21.
+# measure; the plain Eq. 81 areas give 1.69-2.21. Velocity error 7.03e-3 at 32, 2.10e-3 at 48.
 mlsale_driver_test(driver_ns_manufactured_order_jittered ns_manufactured ci --set jitter=0.25
-  --set scheme.degree=2 --ladder 32,48 --set check.min_order=2.2)
+  --set scheme.degree=2 --ladder 32,48 --set check.min_order=2.2 --set check.velocity_rel=9e-3)
 # The same cloud with MLS degree 1 everywhere except the gradients inside the viscous flux
 # (scheme.viscous_degree = 2), 32 -> 48: measured 2.03-2.79 in every measure (the issue's 1.8 for
 # degree 1); with degree-1 viscous gradients the velocity stalls (2.07e-3 at 48^2, 2.08e-3 at 64^2).
+# Velocity error 6.07e-3 at 32, 1.96e-3 at 48.
 mlsale_driver_test(driver_ns_manufactured_order_jittered_viscous_degree2 ns_manufactured ci
-  --set jitter=0.25 --set scheme.viscous_degree=2 --ladder 32,48 --set check.min_order=1.8)
+  --set jitter=0.25 --set scheme.viscous_degree=2 --ladder 32,48 --set check.min_order=1.8
+  --set check.velocity_rel=8e-3)
