@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "analysis/probe.hpp"
@@ -81,6 +82,182 @@ GridMin refined_min(const Eigen::MatrixXd& f, Real d) {
   if (im > 0 && im + 1 < f.rows()) m.x += d * shift(f(im - 1, jm), fmin, f(im + 1, jm));
   if (jm > 0 && jm + 1 < f.cols()) m.y += d * shift(f(im, jm - 1), fmin, f(im, jm + 1));
   return m;
+}
+
+// The velocity of the final state at arbitrary points, with the run's MLS shape functions.
+struct VelocitySampler {
+  const ParticleSet<2>& ps;
+  Box<2> box;
+  Kernel W;
+  int degree;
+  Eigen::MatrixXd vel;
+  VelocitySampler(const ParticleSet<2>& ps, const Box<2>& box, const SchemeSettings& scheme)
+      : ps(ps), box(box), W(scheme.approx.kernel, 2), degree(std::max(1, scheme.approx.degree)) {
+    vel.resize(2, ps.size());
+    for (Index i = 0; i < ps.size(); ++i) vel.col(i) = ps.U.col(i).segment<2>(1) / ps.U(0, i);
+  }
+  Eigen::MatrixXd operator()(const std::vector<Vec<2>>& pts) const {
+    return interpolate_at<2>(ps.x, ps.h, box, W, degree, vel, pts);
+  }
+};
+
+// One centreline against Ghia's interior points (walls excluded: there the value is the boundary
+// condition): rows (coordinate, Ghia, numerical) and the largest deviation, in units of U.
+struct GhiaComparison {
+  std::vector<std::vector<double>> rows;
+  Real deviation = 0;
+  std::string at;  // "u(0.5, y = ...)" or "v(x = ..., 0.5)"
+};
+
+GhiaComparison compare_ghia(const VelocitySampler& sample, const GhiaProfile& g, bool vertical,
+                            Real L, Real U) {
+  GhiaComparison c;
+  std::vector<Vec<2>> pts;
+  std::vector<Real> ref_values;
+  for (std::size_t k = 0; k < g.s.size(); ++k) {
+    if (g.s[k] <= 0 || g.s[k] >= 1) continue;
+    pts.push_back(vertical ? Vec<2>(0.5 * L, g.s[k] * L) : Vec<2>(g.s[k] * L, 0.5 * L));
+    ref_values.push_back(g.value[k]);
+  }
+  const Eigen::MatrixXd v = sample(pts);
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const Real num = v(vertical ? 0 : 1, static_cast<Index>(k)) / U;
+    c.rows.push_back({vertical ? pts[k][1] : pts[k][0], ref_values[k], num});
+    if (std::abs(num - ref_values[k]) > c.deviation) {
+      c.deviation = std::abs(num - ref_values[k]);
+      char where[64];
+      std::snprintf(where, sizeof where, vertical ? "u(0.5, y = %.4f)" : "v(x = %.4f, 0.5)",
+                    vertical ? pts[k][1] : pts[k][0]);
+      c.at = where;
+    }
+  }
+  return c;
+}
+
+// The primary vortex centre: the minimum of the stream function psi = int_0^y u dy' (trapezoid)
+// on a 129^2 grid (clockwise vortex under a lid moving in +x).
+GridMin primary_vortex(const VelocitySampler& sample, Real L) {
+  const int ng = 129;
+  const Real d = L / (ng - 1);
+  std::vector<Vec<2>> grid;
+  for (int i = 0; i < ng; ++i)
+    for (int j = 0; j < ng; ++j) grid.emplace_back(i * d, j * d);
+  const Eigen::MatrixXd ug = sample(grid);
+  Eigen::MatrixXd psi = Eigen::MatrixXd::Zero(ng, ng);
+  for (int i = 0; i < ng; ++i)
+    for (int j = 1; j < ng; ++j)
+      psi(i, j) = psi(i, j - 1) + 0.5 * d * (ug(0, i * ng + j - 1) + ug(0, i * ng + j));
+  return refined_min(psi, d);
+}
+
+// The cavity's results from the final state (see the top of this file): centrelines, the
+// comparison with Ghia et al., the primary vortex; report, summary and series.
+class CavityResults : public Observer<2> {
+ public:
+  struct Setup {
+    Box<2> box;
+    Real L = 1, U = 1, re = 100;
+    bool regularized = false;
+    SchemeSettings scheme;
+    GhiaProfile gu, gv;  // empty: no Ghia data at this Re
+  };
+  explicit CavityResults(Setup s) : s_(std::move(s)) {}
+  void observe(const RunView<2>&) override {}
+  void write_results(const RunView<2>& end, RunOutputs& out) override;
+  bool have_ghia() const { return !s_.gu.s.empty() && !s_.gv.s.empty(); }
+  // Largest centreline deviation from Ghia (in U) after the run; -1 before or without Ghia.
+  Real deviation() const { return deviation_; }
+
+ private:
+  void report_vortex(std::ostream& out, const GridMin& vc, Index particles) const;
+  Setup s_;
+  Real deviation_ = -1;
+};
+
+void CavityResults::report_vortex(std::ostream& out, const GridMin& vc, Index particles) const {
+  char line[200];
+  out << "\ncavity at Re " << s_.re << ", " << (s_.regularized ? "regularized" : "uniform")
+      << " lid, " << particles << " particles\n";
+  std::snprintf(line, sizeof line, "primary vortex: psi_min %.6f at (%.4f, %.4f)", vc.value, vc.x,
+                vc.y);
+  out << line;
+  // Ghia et al.'s primary vortex (their Table V) at the Reynolds numbers they tabulate.
+  struct GhiaVortex {
+    Real re, psi, x, y;
+  };
+  for (const GhiaVortex& g :
+       {GhiaVortex{100, -0.103423, 0.6172, 0.7344}, GhiaVortex{400, -0.113909, 0.5547, 0.6055},
+        GhiaVortex{1000, -0.117929, 0.5313, 0.5625}})
+    if (std::abs(s_.re - g.re) < 1e-9 * g.re) {
+      std::snprintf(line, sizeof line, "  [Ghia Re %g: %.6f at (%.4f, %.4f)]", g.re, g.psi, g.x,
+                    g.y);
+      out << line;
+    }
+  out << "\n";
+}
+
+void CavityResults::write_results(const RunView<2>& end, RunOutputs& out) {
+  const ParticleSet<2>& ps = end.particles();
+  const VelocitySampler sample(ps, s_.box, s_.scheme);
+  const Real L = s_.L, U = s_.U;
+  // Centrelines on 129 points (Ghia's grid) for the plots.
+  const int nc = 129;
+  std::vector<Vec<2>> vert, horiz;
+  for (int k = 0; k < nc; ++k) {
+    const Real s = L * k / (nc - 1);
+    vert.emplace_back(0.5 * L, s);
+    horiz.emplace_back(s, 0.5 * L);
+  }
+  const Eigen::MatrixXd uv = sample(vert), uh = sample(horiz);
+  std::vector<std::vector<double>> cu, cv;
+  for (int k = 0; k < nc; ++k) {
+    cu.push_back({vert[k][1], uv(0, k) / U});
+    cv.push_back({horiz[k][0], uh(1, k) / U});
+  }
+  GhiaComparison ghia_u, ghia_v;
+  std::string deviation_at;
+  if (have_ghia()) {
+    ghia_u = compare_ghia(sample, s_.gu, true, L, U);
+    ghia_v = compare_ghia(sample, s_.gv, false, L, U);
+    const bool v_larger = ghia_v.deviation > ghia_u.deviation;
+    deviation_ = v_larger ? ghia_v.deviation : ghia_u.deviation;
+    deviation_at = v_larger ? ghia_v.at : ghia_u.at;
+  }
+  const GridMin vc = primary_vortex(sample, L);
+
+  report_vortex(out.report, vc, ps.size());
+  JsonValue centre = JsonValue::array();
+  centre.push(vc.x);
+  centre.push(vc.y);
+  out.summary.set("vortex_center", centre);
+  out.summary.set("psi_min", vc.value);
+  if (have_ghia()) {
+    char line[200];
+    out.report << "centreline   coordinate      Ghia  numerical  deviation\n";
+    for (auto [name, rows] : {std::pair<const char*, const GhiaComparison*>{"u(0.5,y)", &ghia_u},
+                              {"v(x,0.5)", &ghia_v}})
+      for (const auto& r : rows->rows) {
+        std::snprintf(line, sizeof line, "%-10s %12.4f %9.5f %10.5f %10.5f\n", name, r[0], r[1],
+                      r[2], r[2] - r[1]);
+        out.report << line;
+      }
+    out.report << "ghia_max_deviation " << deviation_ << " U at " << deviation_at << "\n";
+    out.summary.set("ghia_max_deviation", deviation_);
+    out.summary.set("ghia_max_deviation_at", deviation_at);
+    out.metrics.push_back({"ghia_max_deviation", deviation_});
+  }
+  if (out.writer) {
+    out.writer->write_series("centreline_u", {"y", "u"}, cu);
+    out.writer->write_series("centreline_v", {"x", "v"}, cv);
+    if (have_ghia()) {
+      out.writer->write_series("ghia_u", {"y", "u_ghia", "u"}, ghia_u.rows);
+      out.writer->write_series("ghia_v", {"x", "v_ghia", "v"}, ghia_v.rows);
+    }
+    std::map<std::string, double> numbers = {
+        {"re", s_.re}, {"psi_min", vc.value}, {"vortex_x", vc.x}, {"vortex_y", vc.y}};
+    if (have_ghia()) numbers["ghia_max_deviation"] = deviation_;
+    out.writer->write_summary(numbers);
+  }
 }
 
 }  // namespace
@@ -147,132 +324,15 @@ int main(int argc, char** argv) {
       };
     fc.initial = [=](const Vec<2>&) { return Euler<2>::primitive(1.0, Vec<2>::Zero(), p0); };
 
-    Real deviation = -1;
-    std::string deviation_at;  // "u(0.5, y = ...)" or "v(x = ..., 0.5)"
-    fc.finish = [&](const ParticleSet<2>& ps, SnapshotWriter* writer) {
-      const SchemeSettings scheme = scheme_from_parameters(p);
-      const Kernel W(scheme.approx.kernel, 2);
-      const int degree = std::max(1, scheme.approx.degree);
-      Eigen::MatrixXd vel(2, ps.size());
-      for (Index i = 0; i < ps.size(); ++i) vel.col(i) = ps.U.col(i).segment<2>(1) / ps.U(0, i);
-      auto sample = [&](const std::vector<Vec<2>>& pts) {
-        return interpolate_at<2>(ps.x, ps.h, fc.box, W, degree, vel, pts);
-      };
-      // Centrelines on 129 points (Ghia's grid) for the plots.
-      const int nc = 129;
-      std::vector<Vec<2>> vert, horiz;
-      for (int k = 0; k < nc; ++k) {
-        const Real s = L * k / (nc - 1);
-        vert.emplace_back(0.5 * L, s);
-        horiz.emplace_back(s, 0.5 * L);
-      }
-      const Eigen::MatrixXd uv = sample(vert), uh = sample(horiz);
-      std::vector<std::vector<double>> cu, cv;
-      for (int k = 0; k < nc; ++k) {
-        cu.push_back({vert[k][1], uv(0, k) / U});
-        cv.push_back({horiz[k][0], uh(1, k) / U});
-      }
-      // Ghia's interior points (walls excluded: there the value is the boundary condition).
-      std::vector<std::vector<double>> ghia_u, ghia_v;
-      if (have_ghia) {
-        deviation = 0;
-        auto compare = [&](const GhiaProfile& g, bool vertical,
-                           std::vector<std::vector<double>>& rows) {
-          std::vector<Vec<2>> pts;
-          std::vector<Real> ref_values;
-          for (std::size_t k = 0; k < g.s.size(); ++k) {
-            if (g.s[k] <= 0 || g.s[k] >= 1) continue;
-            pts.push_back(vertical ? Vec<2>(0.5 * L, g.s[k] * L) : Vec<2>(g.s[k] * L, 0.5 * L));
-            ref_values.push_back(g.value[k]);
-          }
-          const Eigen::MatrixXd v = sample(pts);
-          for (std::size_t k = 0; k < pts.size(); ++k) {
-            const Real num = v(vertical ? 0 : 1, static_cast<Index>(k)) / U;
-            rows.push_back({vertical ? pts[k][1] : pts[k][0], ref_values[k], num});
-            if (std::abs(num - ref_values[k]) > deviation) {
-              deviation = std::abs(num - ref_values[k]);
-              char where[64];
-              std::snprintf(where, sizeof where, vertical ? "u(0.5, y = %.4f)" : "v(x = %.4f, 0.5)",
-                            vertical ? pts[k][1] : pts[k][0]);
-              deviation_at = where;
-            }
-          }
-        };
-        compare(gu, true, ghia_u);
-        compare(gv, false, ghia_v);
-      }
-      // Stream function psi = int_0^y u dy' (trapezoid) on a 129^2 grid; its minimum is the
-      // primary vortex centre (clockwise vortex under a lid moving in +x).
-      const int ng = 129;
-      const Real d = L / (ng - 1);
-      std::vector<Vec<2>> grid;
-      for (int i = 0; i < ng; ++i)
-        for (int j = 0; j < ng; ++j) grid.emplace_back(i * d, j * d);
-      const Eigen::MatrixXd ug = sample(grid);
-      Eigen::MatrixXd psi = Eigen::MatrixXd::Zero(ng, ng);
-      for (int i = 0; i < ng; ++i)
-        for (int j = 1; j < ng; ++j)
-          psi(i, j) = psi(i, j - 1) + 0.5 * d * (ug(0, i * ng + j - 1) + ug(0, i * ng + j));
-      const GridMin vc = refined_min(psi, d);
-
-      char line[200];
-      ctx.report() << "\ncavity at Re " << re << ", " << (regularized ? "regularized" : "uniform")
-                   << " lid, " << ps.size() << " particles\n";
-      std::snprintf(line, sizeof line, "primary vortex: psi_min %.6f at (%.4f, %.4f)", vc.value,
-                    vc.x, vc.y);
-      ctx.report() << line;
-      // Ghia et al.'s primary vortex (their Table V) at the Reynolds numbers they tabulate.
-      struct GhiaVortex {
-        Real re, psi, x, y;
-      };
-      for (const GhiaVortex& g :
-           {GhiaVortex{100, -0.103423, 0.6172, 0.7344}, GhiaVortex{400, -0.113909, 0.5547, 0.6055},
-            GhiaVortex{1000, -0.117929, 0.5313, 0.5625}})
-        if (std::abs(re - g.re) < 1e-9 * g.re) {
-          std::snprintf(line, sizeof line, "  [Ghia Re %g: %.6f at (%.4f, %.4f)]", g.re, g.psi, g.x,
-                        g.y);
-          ctx.report() << line;
-        }
-      ctx.report() << "\n";
-      JsonValue centre = JsonValue::array();
-      centre.push(vc.x);
-      centre.push(vc.y);
-      ctx.summary.set("vortex_center", centre);
-      ctx.summary.set("psi_min", vc.value);
-      if (have_ghia) {
-        ctx.report() << "centreline   coordinate      Ghia  numerical  deviation\n";
-        for (auto [name, rows] :
-             {std::pair<const char*, const std::vector<std::vector<double>>*>{"u(0.5,y)", &ghia_u},
-              {"v(x,0.5)", &ghia_v}})
-          for (const auto& r : *rows) {
-            std::snprintf(line, sizeof line, "%-10s %12.4f %9.5f %10.5f %10.5f\n", name, r[0], r[1],
-                          r[2], r[2] - r[1]);
-            ctx.report() << line;
-          }
-        ctx.report() << "ghia_max_deviation " << deviation << " U at " << deviation_at << "\n";
-        ctx.summary.set("ghia_max_deviation", deviation);
-        ctx.summary.set("ghia_max_deviation_at", deviation_at);
-        ctx.metrics.push_back({"ghia_max_deviation", deviation});
-      }
-      if (writer) {
-        writer->write_series("centreline_u", {"y", "u"}, cu);
-        writer->write_series("centreline_v", {"x", "v"}, cv);
-        if (have_ghia) {
-          writer->write_series("ghia_u", {"y", "u_ghia", "u"}, ghia_u);
-          writer->write_series("ghia_v", {"x", "v_ghia", "v"}, ghia_v);
-        }
-        std::map<std::string, double> numbers = {
-            {"re", re}, {"psi_min", vc.value}, {"vortex_x", vc.x}, {"vortex_y", vc.y}};
-        if (have_ghia) numbers["ghia_max_deviation"] = deviation;
-        writer->write_summary(numbers);
-      }
-    };
+    const auto results = std::make_shared<CavityResults>(
+        CavityResults::Setup{fc.box, L, U, re, regularized, scheme_from_parameters(p), gu, gv});
+    fc.observers.push_back(results);
     const FlowResult<2> r = run_flow_case<2>(ctx, fc);
     if (!r.steady)
       ctx.report() << "check: steady state not reached by t_end = " << r.t_end
                    << " (raise t_end or steady.tolerance)\n";
     if (!have_ghia) return r.steady;
-    const Real tol = p.get_real("check.ghia_max_deviation");
+    const Real tol = p.get_real("check.ghia_max_deviation"), deviation = results->deviation();
     ctx.report() << "check: ghia_max_deviation " << deviation << (deviation <= tol ? " <= " : " > ")
                  << tol << "\n";
     return r.steady && deviation <= tol;

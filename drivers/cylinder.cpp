@@ -19,11 +19,14 @@
 // and cl_amplitude over the same window.
 // --check: cd within check.cd_tolerance of check.cd_expected (when expected > 0).
 #include <cmath>
+#include <cstdio>
+#include <memory>
 
 #include "analysis/probe.hpp"
 #include "core/errors.hpp"
 #include "driver/flow_case.hpp"
 #include "io/snapshot.hpp"
+#include "scheme/scheme_settings.hpp"
 
 using namespace mlsale;
 
@@ -63,6 +66,207 @@ void add_circle(Boundary<2>& b, const RingCloud& rc, Real r, bool body, int cond
 struct Forces {
   Vec<2> pressure = Vec<2>::Zero(), viscous = Vec<2>::Zero();
 };
+
+// Pressure and viscous forces on the body, and the wall shear tau_t = t . tau . n at every body
+// point, with the run's MLS shape functions at the body's quadrature points.
+class BodyForces {
+ public:
+  BodyForces(const RingCloud& rc, Real R, const Box<2>& box, const SchemeSettings& scheme,
+             const IdealGas& gas, Real mu)
+      : box_(box),
+        W_(scheme.approx.kernel, 2),
+        degree_(std::max(1, scheme.approx.degree)),
+        h_over_dx_(scheme.effective_h_over_dx()),
+        gas_(gas),
+        mu_(mu) {
+    add_circle(body_, rc, R, true, 0, 0.0);  // the same points as the body in make_boundary
+  }
+  const Boundary<2>& body() const { return body_; }
+  const Box<2>& box() const { return box_; }
+  const Kernel& kernel() const { return W_; }
+  int degree() const { return degree_; }
+
+  Forces operator()(const ParticleSet<2>& s, std::vector<Real>* shear) const {
+    const std::vector<Vec<2>>&bp = body_.point, &bn = body_.normal;
+    const std::vector<Real>& bw = body_.weight;
+    const Real lambda = -2.0 / 3.0 * mu_;
+    Eigen::MatrixXd vals(3, s.size());
+    for (Index i = 0; i < s.size(); ++i) {
+      const auto q = Euler<2>::to_primitive(Euler<2>::State(s.U.col(i)), gas_);
+      vals.col(i) << q[1], q[2], q[3];
+    }
+    Eigen::MatrixXd v, gr;
+    interpolate_with_gradient_at<2>(s.x, s.h, box_, W_, degree_, vals, bp,
+                                    std::vector<Real>(bp.size(), s.h[0]), v, gr);
+    Forces f;
+    const Real pen = 2 * h_over_dx_ / s.h[0];  // 2 / dx at the wall
+    for (std::size_t q = 0; q < bp.size(); ++q) {
+      const Index c = static_cast<Index>(q);
+      const Vec<2> n = bn[q];
+      Eigen::Matrix2d G;  // G(a, d) = d u_a / d x_d, with the wall value u = 0 imposed
+      for (int a = 0; a < 2; ++a)
+        for (int d = 0; d < 2; ++d) G(a, d) = gr(a * 2 + d, c) + pen * (0.0 - v(a, c)) * n[d];
+      const Eigen::Matrix2d tau =
+          mu_ * (G + G.transpose()) + lambda * G.trace() * Eigen::Matrix2d::Identity();
+      f.pressure += bw[q] * v(2, c) * n;
+      f.viscous -= bw[q] * tau * n;
+      if (shear) shear->push_back(Vec<2>(-n[1], n[0]).dot(tau * n));
+    }
+    return f;
+  }
+
+ private:
+  Boundary<2> body_;
+  Box<2> box_;
+  Kernel W_;
+  int degree_;
+  Real h_over_dx_;
+  IdealGas gas_;
+  Real mu_;
+};
+
+// Recirculation length behind the body (in D): u on the axis, first sign change from negative
+// to positive. Right behind the body u is ~0 (no slip) and its sign there is noise: the bubble
+// starts at the first reversed point within 0.5 D and ends where u turns positive again.
+Real recirculation_length(const BodyForces& bf, const ParticleSet<2>& s, Real R, Real D,
+                          Real r_out) {
+  std::vector<Vec<2>> axis;
+  for (Real x = R + 0.005 * D; x < std::min(R + 10 * D, r_out); x += 0.005 * D)
+    axis.emplace_back(x, 0.0);
+  Eigen::MatrixXd vel(2, s.size());
+  for (Index i = 0; i < s.size(); ++i) vel.col(i) = s.U.col(i).segment<2>(1) / s.U(0, i);
+  Eigen::MatrixXd ua, ga;
+  std::vector<Real> ha;
+  for (const auto& x : axis) ha.push_back(s.h[0] * std::max(1.0, x.norm() / R));
+  interpolate_with_gradient_at<2>(s.x, s.h, bf.box(), bf.kernel(), bf.degree(), vel, axis, ha, ua,
+                                  ga);
+  Index first = -1;
+  for (Index k = 0; k < ua.cols() && axis[k][0] < R + 0.5 * D; ++k)
+    if (ua(0, k) < 0) {
+      first = k;
+      break;
+    }
+  if (first >= 0)
+    for (Index k = first + 1; k < ua.cols(); ++k)
+      if (ua(0, k) >= 0) {
+        const Real x0 = axis[k - 1][0], x1 = axis[k][0];
+        const Real xz = x0 + (x1 - x0) * ua(0, k - 1) / (ua(0, k - 1) - ua(0, k));
+        return (xz - R) / D;
+      }
+  return 0;
+}
+
+// Separation: on the upper surface (0 < theta < pi) the wall shear changes sign where the
+// attached boundary layer leaves; the angle is measured from the rear (theta = 0), in degrees.
+Real separation_angle(const std::vector<Vec<2>>& bp, const std::vector<Real>& shear) {
+  for (std::size_t q = 1; q < bp.size() / 2; ++q)
+    if ((shear[q - 1] < 0) != (shear[q] < 0)) {
+      const Real t0 = std::atan2(bp[q - 1][1], bp[q - 1][0]), t1 = std::atan2(bp[q][1], bp[q][0]);
+      return (t0 + (t1 - t0) * shear[q - 1] / (shear[q - 1] - shear[q])) * 180 / M_PI;
+    }
+  return 0;
+}
+
+// The forces every forces.interval (series `forces`), and at the end of the run the final
+// forces, recirculation, separation and, over the second half of the history, the unsteady
+// measures (see the top of this file).
+class CylinderForces : public SampledObserver<2> {
+ public:
+  struct Setup {
+    Real re, D, U, R, r_out, q_ref;  // q_ref = rho U^2 D / 2
+    int n_theta;
+    std::size_t rings;
+  };
+  CylinderForces(Real interval, BodyForces forces, Setup s)
+      : SampledObserver<2>(interval), forces_(std::move(forces)), s_(s) {}
+  void write_results(const RunView<2>& end, RunOutputs& out) override;
+  Real cd() const { return cd_final_; }  // after the run
+
+ protected:
+  void sample(const RunView<2>& v) override {
+    const Forces f = forces_(v.particles(), nullptr);
+    const Vec<2> tot = f.pressure + f.viscous;
+    const Real q = s_.q_ref;
+    history_.push_back({v.t, tot[0] / q, f.pressure[0] / q, f.viscous[0] / q, tot[1] / q});
+  }
+
+ private:
+  void unsteady_measures(RunOutputs& out) const;
+  BodyForces forces_;
+  Setup s_;
+  std::vector<std::vector<double>> history_;  // t, cd, cd_p, cd_v, cl
+  Real cd_final_ = 0;
+};
+
+void CylinderForces::unsteady_measures(RunOutputs& out) const {
+  if (history_.size() <= 8) return;
+  const auto& history = history_;
+  const Real t_half = 0.5 * history.back()[0];
+  std::vector<Real> crossings;
+  Real cd_sum = 0, cl_min = 1e300, cl_max = -1e300;
+  int count = 0;
+  for (std::size_t k = 1; k < history.size(); ++k) {
+    if (history[k][0] < t_half) continue;
+    cd_sum += history[k][1];
+    ++count;
+    cl_min = std::min(cl_min, history[k][4]);
+    cl_max = std::max(cl_max, history[k][4]);
+    const Real a = history[k - 1][4], b = history[k][4];
+    if ((a < 0) != (b < 0))
+      crossings.push_back(history[k - 1][0] + (history[k][0] - history[k - 1][0]) * a / (a - b));
+  }
+  out.summary.set("cd_mean", cd_sum / std::max(1, count));
+  out.summary.set("cl_amplitude", 0.5 * (cl_max - cl_min));
+  if (crossings.size() >= 3) {
+    const Real period = 2 * (crossings.back() - crossings.front()) / (crossings.size() - 1.0);
+    out.summary.set("strouhal", s_.D / (s_.U * period));
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "second half: mean cd %.4f, cl amplitude %.4f, Strouhal %.4f (%zu lift "
+                  "zero crossings)\n",
+                  cd_sum / std::max(1, count), 0.5 * (cl_max - cl_min), s_.D / (s_.U * period),
+                  crossings.size());
+    out.report << line;
+  }
+}
+
+void CylinderForces::write_results(const RunView<2>& end, RunOutputs& out) {
+  const ParticleSet<2>& s = end.particles();
+  const Real q_ref = s_.q_ref;
+  std::vector<Real> shear;
+  const Forces f = forces_(s, &shear);
+  cd_final_ = (f.pressure[0] + f.viscous[0]) / q_ref;
+  out.summary.set("cd", cd_final_);
+  out.summary.set("cd_pressure", f.pressure[0] / q_ref);
+  out.summary.set("cd_viscous", f.viscous[0] / q_ref);
+  out.summary.set("cl", (f.pressure[1] + f.viscous[1]) / q_ref);
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "\ncylinder at Re %g, %ld particles (%d around the body, %zu rings, far field "
+                "at %.1f D)\ncd %.4f (pressure %.4f, viscous %.4f), cl %.4f\n",
+                s_.re, static_cast<long>(s.size()), s_.n_theta, s_.rings, s_.r_out / s_.D,
+                cd_final_, f.pressure[0] / q_ref, f.viscous[0] / q_ref,
+                (f.pressure[1] + f.viscous[1]) / q_ref);
+  out.report << line;
+  const Real L = recirculation_length(forces_, s, s_.R, s_.D, s_.r_out);
+  const std::vector<Vec<2>>& bp = forces_.body().point;
+  const Real sep = separation_angle(bp, shear);
+  out.summary.set("recirculation_length", L);
+  out.summary.set("separation_angle_deg", sep);
+  std::snprintf(line, sizeof line,
+                "recirculation length %.4f D, separation angle %.2f deg from the rear\n", L, sep);
+  out.report << line;
+  unsteady_measures(out);
+  if (out.writer) {
+    out.writer->write_series("forces", {"time", "cd", "cd_pressure", "cd_viscous", "cl"}, history_);
+    std::vector<std::vector<double>> wall;
+    for (std::size_t q = 0; q < bp.size(); ++q)
+      wall.push_back({std::atan2(bp[q][1], bp[q][0]) * 180 / M_PI, shear[q]});
+    out.writer->write_series("wall_shear", {"theta_deg", "tau_w"}, wall);
+    out.writer->write_summary(
+        {{"cd", cd_final_}, {"recirculation_length", L}, {"separation_angle_deg", sep}});
+  }
+}
 
 }  // namespace
 
@@ -144,155 +348,17 @@ int main(int argc, char** argv) {
       return b;
     };
 
-    const SchemeSettings scheme = scheme_from_parameters(p);
-    const Kernel W(scheme.approx.kernel, 2);
-    const int degree = std::max(1, scheme.approx.degree);
-    const Real q_ref = 0.5 * 1.0 * U * U * D;
-    // The body's quadrature points, the same as the first circle of make_boundary.
-    Boundary<2> body;
-    add_circle(body, rc, R, true, 0, 0.0);
-    const std::vector<Vec<2>>&bp = body.point, &bn = body.normal;
-    const std::vector<Real>& bw = body.weight;
-    const Real mu = nu, lambda = -2.0 / 3.0 * mu;
-    // Pressure and viscous forces, and the wall shear tau_t = t . tau . n at every body point.
-    auto forces = [&](const ParticleSet<2>& s, std::vector<Real>* shear) {
-      Eigen::MatrixXd vals(3, s.size());
-      for (Index i = 0; i < s.size(); ++i) {
-        const auto q = Euler<2>::to_primitive(Euler<2>::State(s.U.col(i)), fc.physics.gas);
-        vals.col(i) << q[1], q[2], q[3];
-      }
-      Eigen::MatrixXd v, gr;
-      interpolate_with_gradient_at<2>(s.x, s.h, fc.box, W, degree, vals, bp,
-                                      std::vector<Real>(bp.size(), s.h[0]), v, gr);
-      Forces f;
-      const Real pen = 2 * scheme.effective_h_over_dx() / s.h[0];  // 2 / dx at the wall
-      for (std::size_t q = 0; q < bp.size(); ++q) {
-        const Index c = static_cast<Index>(q);
-        const Vec<2> n = bn[q];
-        Eigen::Matrix2d G;  // G(a, d) = d u_a / d x_d, with the wall value u = 0 imposed
-        for (int a = 0; a < 2; ++a)
-          for (int d = 0; d < 2; ++d) G(a, d) = gr(a * 2 + d, c) + pen * (0.0 - v(a, c)) * n[d];
-        const Eigen::Matrix2d tau =
-            mu * (G + G.transpose()) + lambda * G.trace() * Eigen::Matrix2d::Identity();
-        f.pressure += bw[q] * v(2, c) * n;
-        f.viscous -= bw[q] * tau * n;
-        if (shear) shear->push_back(Vec<2>(-n[1], n[0]).dot(tau * n));
-      }
-      return f;
-    };
-    std::vector<std::vector<double>> history;  // t, cd, cd_p, cd_v, cl
-    fc.observe_interval = p.get_real("forces.interval");
-    fc.observe = [&](Real t, const ParticleSet<2>& s) {
-      const Forces f = forces(s, nullptr);
-      const Vec<2> tot = f.pressure + f.viscous;
-      history.push_back(
-          {t, tot[0] / q_ref, f.pressure[0] / q_ref, f.viscous[0] / q_ref, tot[1] / q_ref});
-    };
-    JsonValue& summary = ctx.summary;
-    Real cd_final = 0;
-    fc.finish = [&](const ParticleSet<2>& s, SnapshotWriter* writer) {
-      std::vector<Real> shear;
-      const Forces f = forces(s, &shear);
-      cd_final = (f.pressure[0] + f.viscous[0]) / q_ref;
-      summary.set("cd", cd_final);
-      summary.set("cd_pressure", f.pressure[0] / q_ref);
-      summary.set("cd_viscous", f.viscous[0] / q_ref);
-      summary.set("cl", (f.pressure[1] + f.viscous[1]) / q_ref);
-      char line[200];
-      std::snprintf(line, sizeof line,
-                    "\ncylinder at Re %g, %ld particles (%d around the body, %zu rings, far field "
-                    "at %.1f D)\ncd %.4f (pressure %.4f, viscous %.4f), cl %.4f\n",
-                    re, static_cast<long>(s.size()), rc.n_theta, rc.r_face.size() - 1, r_out / D,
-                    cd_final, f.pressure[0] / q_ref, f.viscous[0] / q_ref,
-                    (f.pressure[1] + f.viscous[1]) / q_ref);
-      ctx.report() << line;
-      // Recirculation: u on the axis behind the body, first sign change from negative to positive.
-      std::vector<Vec<2>> axis;
-      for (Real x = R + 0.005 * D; x < std::min(R + 10 * D, r_out); x += 0.005 * D)
-        axis.emplace_back(x, 0.0);
-      Eigen::MatrixXd vel(2, s.size());
-      for (Index i = 0; i < s.size(); ++i) vel.col(i) = s.U.col(i).segment<2>(1) / s.U(0, i);
-      Eigen::MatrixXd ua, ga;
-      std::vector<Real> ha;
-      for (const auto& x : axis) ha.push_back(s.h[0] * std::max(1.0, x.norm() / R));
-      interpolate_with_gradient_at<2>(s.x, s.h, fc.box, W, degree, vel, axis, ha, ua, ga);
-      // Right behind the body u is ~0 (no slip) and its sign there is noise: the bubble starts at
-      // the first reversed point within 0.5 D and ends where u turns positive again.
-      Real L = 0;
-      Index first = -1;
-      for (Index k = 0; k < ua.cols() && axis[k][0] < R + 0.5 * D; ++k)
-        if (ua(0, k) < 0) {
-          first = k;
-          break;
-        }
-      if (first >= 0)
-        for (Index k = first + 1; k < ua.cols(); ++k)
-          if (ua(0, k) >= 0) {
-            const Real x0 = axis[k - 1][0], x1 = axis[k][0];
-            const Real xz = x0 + (x1 - x0) * ua(0, k - 1) / (ua(0, k - 1) - ua(0, k));
-            L = (xz - R) / D;
-            break;
-          }
-      // Separation: on the upper surface (0 < theta < pi) the wall shear changes sign where the
-      // attached boundary layer leaves; the angle is measured from the rear (theta = 0).
-      Real sep = 0;
-      for (std::size_t q = 1; q < bp.size() / 2; ++q)
-        if ((shear[q - 1] < 0) != (shear[q] < 0)) {
-          const Real t0 = std::atan2(bp[q - 1][1], bp[q - 1][0]),
-                     t1 = std::atan2(bp[q][1], bp[q][0]);
-          sep = (t0 + (t1 - t0) * shear[q - 1] / (shear[q - 1] - shear[q])) * 180 / M_PI;
-          break;
-        }
-      summary.set("recirculation_length", L);
-      summary.set("separation_angle_deg", sep);
-      std::snprintf(line, sizeof line,
-                    "recirculation length %.4f D, separation angle %.2f deg from the rear\n", L,
-                    sep);
-      ctx.report() << line;
-      // Unsteady measures over the second half of the force history.
-      if (history.size() > 8) {
-        const Real t_half = 0.5 * history.back()[0];
-        std::vector<Real> crossings;
-        Real cd_sum = 0, cl_min = 1e300, cl_max = -1e300;
-        int count = 0;
-        for (std::size_t k = 1; k < history.size(); ++k) {
-          if (history[k][0] < t_half) continue;
-          cd_sum += history[k][1];
-          ++count;
-          cl_min = std::min(cl_min, history[k][4]);
-          cl_max = std::max(cl_max, history[k][4]);
-          const Real a = history[k - 1][4], b = history[k][4];
-          if ((a < 0) != (b < 0))
-            crossings.push_back(history[k - 1][0] +
-                                (history[k][0] - history[k - 1][0]) * a / (a - b));
-        }
-        summary.set("cd_mean", cd_sum / std::max(1, count));
-        summary.set("cl_amplitude", 0.5 * (cl_max - cl_min));
-        if (crossings.size() >= 3) {
-          const Real period = 2 * (crossings.back() - crossings.front()) / (crossings.size() - 1.0);
-          summary.set("strouhal", D / (U * period));
-          std::snprintf(line, sizeof line,
-                        "second half: mean cd %.4f, cl amplitude %.4f, Strouhal %.4f (%zu lift "
-                        "zero crossings)\n",
-                        cd_sum / std::max(1, count), 0.5 * (cl_max - cl_min), D / (U * period),
-                        crossings.size());
-          ctx.report() << line;
-        }
-      }
-      if (writer) {
-        writer->write_series("forces", {"time", "cd", "cd_pressure", "cd_viscous", "cl"}, history);
-        std::vector<std::vector<double>> wall;
-        for (std::size_t q = 0; q < bp.size(); ++q)
-          wall.push_back({std::atan2(bp[q][1], bp[q][0]) * 180 / M_PI, shear[q]});
-        writer->write_series("wall_shear", {"theta_deg", "tau_w"}, wall);
-        writer->write_summary(
-            {{"cd", cd_final}, {"recirculation_length", L}, {"separation_angle_deg", sep}});
-      }
-    };
+    const auto forces = std::make_shared<CylinderForces>(
+        p.get_real("forces.interval"),
+        BodyForces(rc, R, fc.box, scheme_from_parameters(p), fc.physics.gas, nu),
+        CylinderForces::Setup{re, D, U, R, r_out, 0.5 * 1.0 * U * U * D, rc.n_theta,
+                              rc.r_face.size() - 1});
+    fc.observers.push_back(forces);
     const FlowResult<2> r = run_flow_case<2>(ctx, fc);
     (void)r;
     const Real expected = p.get_real("check.cd_expected"), tol = p.get_real("check.cd_tolerance");
     if (expected <= 0) return true;
+    const Real cd_final = forces->cd();
     const bool ok = std::abs(cd_final - expected) <= tol;
     ctx.report() << "check: cd " << cd_final << (ok ? " within " : " not within ") << tol << " of "
                  << expected << "\n";

@@ -1,18 +1,19 @@
 #pragma once
-// run_flow_case(): the pipeline every flow driver shares (design §2): parameters -> cloud and
-// boundary -> scheme -> semidiscretization -> integrator -> observers -> run -> error report.
-// A driver only describes its case (domain, boundary conditions, initial and exact solution).
+// run_flow_case(): the pipeline every flow driver shares (design §3): build (cloud, boundary,
+// operator) -> choose the method -> integrate, calling the observers -> summarise. A driver only
+// describes its case (domain, boundary conditions, initial and exact solution) and adds its own
+// observers; the pieces: initial_state.hpp, method_choice.hpp, run_summary.hpp, observers/.
 #include <array>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "driver/driver.hpp"
+#include "observers/error_history.hpp"
 #include "semidiscrete/operator.hpp"
 
 namespace mlsale {
-
-class SnapshotWriter;
 
 template <int Dim>
 struct FlowCase {
@@ -23,29 +24,17 @@ struct FlowCase {
   FlowPhysics<Dim> physics;
   Real reference_length = 1;  // `resolution` particles across this length
   std::function<Prim(const Vec<Dim>&)> initial;
-  std::function<Prim(const Vec<Dim>&, Real)> exact;  // empty when no exact solution exists
+  ExactSolution<Dim> exact;  // empty when no exact solution exists
   // Clouds and boundaries other than a lattice in a box (a body-fitted cloud around a cylinder):
   // make_cloud(dx, h_over_dx) returns the particles (volumes and h set; U is then filled from
   // `initial`), make_boundary(cloud) the boundary quadrature. Empty: lattice and box sides.
   std::function<ParticleSet<Dim>(Real dx, Real h_over_dx)> make_cloud;
   std::function<Boundary<Dim>(const ParticleSet<Dim>& cloud)> make_boundary;
-  // Called every observe_interval (soft stops, never shortening a step) and at the end with the
-  // current time and particles: force histories and other time series.
-  Real observe_interval = 0;
-  std::function<void(Real t, const ParticleSet<Dim>& state)> observe;
+  // The case's own observers (force histories, profiles of the final state), called after the
+  // run's progress and steady-state observers and before its snapshots (observers/observer.hpp).
+  std::vector<std::shared_ptr<Observer<Dim>>> observers;
   // Wall velocity varying along a side (side index as in `sides`); empty: sides[k].velocity.
   std::function<Vec<Dim>(const Vec<Dim>& x, int side)> wall_velocity;
-  // Driver-specific results from the final state (profiles, forces), called once after the run
-  // and before the summary is written; writer is null when the run writes no files.
-  std::function<void(const ParticleSet<Dim>& final_state, SnapshotWriter* writer)> finish;
-};
-
-struct ErrorNorms {
-  Real l1 = 0, l2 = 0, linf = 0;
-};
-
-struct FlowErrors {
-  ErrorNorms density, velocity, pressure;
 };
 
 template <int Dim>
@@ -60,13 +49,6 @@ struct FlowResult {
   Real steady_time = 0;
   ParticleSet<Dim> final_state;  // particles at t_end (for driver-specific error measures)
 };
-
-// Volume-weighted norms (L1, L2 normalised by the total volume) of the primitive-variable
-// errors against the exact solution at time t.
-template <int Dim>
-FlowErrors flow_errors(
-    const ParticleSet<Dim>& p, const IdealGas& gas,
-    const std::function<typename Euler<Dim>::Primitive(const Vec<Dim>&, Real)>& exact, Real t);
 
 template <int Dim>
 FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc);

@@ -1,0 +1,96 @@
+#include "driver/method_choice.hpp"
+
+#include <cmath>
+
+namespace mlsale {
+
+namespace {
+
+// integrator.method = auto: IMEX only where the explicit viscous step would be much smaller than
+// the advective/acoustic one. Both limits come from the operator on the initial state: the
+// viscous one is C dx^2 / nu_eff with C measured from the MLS stencil (operator.hpp), so the
+// rule compares the actual explicit limits, not textbook 5-point values.
+// The implicit side also pays Newton and GMRES iterations (one f_I each) and the setups of its
+// linear solver, which a short run never amortises, and its step is still bounded by accuracy.
+// How short depends on the linear solver linear_solver = auto would use. Measured
+// (docs/viscous.md, bench/auto_choice, 15 Dec 2026, third session; estimated explicit steps,
+// explicit against IMEX CPU s):
+//   KLU on the exact Jacobian (walled strips): Couette, Re 0.0125, 8 across: 71 steps 0.085 /
+//   0.111, 142 steps 0.108 / 0.126, 356 steps 0.170 / 0.136; 20 across, 44 steps 0.100 / 0.167.
+//   The assembled Jacobian and its factorisations need a few hundred explicit steps.
+//   GMRES + diffusion preconditioner (periodic clouds): Taylor-Green, Re 1: 16^2, 36 steps
+//   0.099 / 0.114, 72 steps 0.159 / 0.166; 24^2, 20 steps 0.112 / 0.114, 41 steps 0.174 / 0.140;
+//   32^2, 36 steps 0.243 / 0.172, 144 steps 0.803 / 0.303. A few dozen suffice.
+constexpr Real imex_pays_below = 0.5;                 // dt_visc < 0.5 dt_adv
+constexpr Real imex_min_explicit_steps_direct = 300;  // t_span / (cfl dt_visc) above this
+constexpr Real imex_min_explicit_steps_gmres = 30;
+
+}  // namespace
+
+IntegratorSettings integrator_settings(const Params& p, const std::string& method) {
+  IntegratorSettings s;
+  s.method = method;
+  const int order = static_cast<int>(p.get_int("integrator.order"));
+  s.order = order > 0 ? order : 3;
+  s.table = p.get_string("integrator.table");
+  s.rtol = p.get_real("integrator.rtol");
+  s.atol = p.get_real("integrator.atol");
+  s.fixed_dt = p.get_real("integrator.fixed_dt");
+  s.initial_dt = p.get_real("integrator.initial_dt");
+  s.max_steps = static_cast<long>(p.get_int("integrator.max_steps"));
+  s.linear_solver = p.get_string("integrator.linear_solver");
+  s.preconditioner = p.get_string("integrator.preconditioner");
+  s.cfl_safety = p.get_real("integrator.cfl");
+  s.delta_gamma_max = p.get_real("integrator.delta_gamma_max");
+  s.newton_conv_coef = p.get_real("integrator.newton_conv_coef");
+  s.lsetup_frequency = static_cast<int>(p.get_int("integrator.lsetup_frequency"));
+  s.max_steps_between_jac = static_cast<int>(p.get_int("integrator.max_steps_between_jac"));
+  return s;
+}
+
+template <int Dim>
+IntegratorSettings choose_method(DriverContext& ctx, SemiDiscreteOperator<Dim>& op, Real t0) {
+  const Params& P = ctx.params;
+  JsonValue choice = JsonValue::object();
+  const std::string asked = P.get_string("integrator.method");
+  std::string method = asked;
+  const auto y0 = op.initial_state();
+  const Real dt_adv = op.advective_stable_dt(y0.data());
+  const Real dt_visc = op.viscous_stable_dt(y0.data());
+  const Real t_span = P.get_real("t_end") - t0;
+  const Real explicit_steps = t_span / (P.get_real("integrator.cfl") * std::min(dt_adv, dt_visc));
+  Real min_steps = imex_min_explicit_steps_direct;
+  std::string linear_solver;
+  if (method == "auto") {
+    method = "explicit";
+    if (op.has_implicit() && dt_visc < imex_pays_below * dt_adv) {
+      const IntegratorSettings probe = integrator_settings(P, "imex");
+      linear_solver =
+          probe.linear_solver == "auto" ? auto_linear_solver(op, probe) : probe.linear_solver;
+      if (linear_solver == "gmres") min_steps = imex_min_explicit_steps_gmres;
+      if (explicit_steps > min_steps) method = "imex";
+    }
+  }
+  if (op.has_implicit()) {
+    op.set_diffusion_treatment(method == "imex" ? DiffusionTreatment::implicit
+                                                : DiffusionTreatment::explicit_);
+    // No Jacobian size here: building the two-ring pattern just to print it would cost what the
+    // diffusion preconditioner avoids (the integrator line reports jacobian_nnz when one is used).
+    ctx.report() << "method: " << method << (asked == "auto" ? " (auto)" : "")
+                 << ": explicit limits dt_adv " << dt_adv << ", dt_visc " << dt_visc
+                 << ", explicit steps ~" << std::llround(explicit_steps) << " (imex when dt_visc < "
+                 << imex_pays_below << " dt_adv and over " << min_steps << " explicit steps"
+                 << (linear_solver.empty() ? "" : " with " + linear_solver) << ")\n";
+    choice.set("dt_advective", dt_adv);
+    choice.set("dt_viscous", dt_visc);
+    choice.set("explicit_steps_estimate", explicit_steps);
+  }
+  choice.set("asked", asked);
+  choice.set("method", method);
+  ctx.summary.set("method_choice", choice);
+  return integrator_settings(P, method);
+}
+
+template IntegratorSettings choose_method<2>(DriverContext&, SemiDiscreteOperator<2>&, Real);
+
+}  // namespace mlsale
