@@ -10,8 +10,6 @@
 
 #include <unistd.h>
 
-#include <memory>
-
 #include "analysis/convergence_table.hpp"
 #include "core/errors.hpp"
 #include "core/timer.hpp"
@@ -233,83 +231,97 @@ void resolve_diffusion_time(Params& p, double diffusion_time) {
   p.apply_override(buf);
 }
 
+namespace {
+
+// What the command line asks for besides the context's fields (design §2: --case, --set,
+// --scheme, --out, --check, ...). The --set and --scheme overrides keep their order.
+struct CommandLine {
+  std::vector<std::string> sets;
+  bool help = false;
+  std::vector<long> ladder;
+};
+
+CommandLine parse_command_line(int argc, char** argv, DriverContext& ctx) {
+  CommandLine cl;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    if (arg == "--help" || arg == "-h")
+      cl.help = true;
+    else if (arg == "--case")
+      ctx.case_file = need_value(a, argc, argv);
+    else if (arg == "--set")
+      cl.sets.push_back(need_value(a, argc, argv));
+    else if (arg == "--scheme")
+      cl.sets.push_back("scheme.preset=" + need_value(a, argc, argv));
+    else if (arg == "--out")
+      ctx.out_dir = need_value(a, argc, argv);
+    else if (arg == "--force")
+      ctx.force = true;
+    else if (arg == "--restart")
+      ctx.restart = need_value(a, argc, argv);
+    else if (arg == "--summary-json")
+      ctx.summary_json = true;
+    else if (arg == "--check")
+      ctx.check = true;
+    else if (arg == "--ladder")
+      cl.ladder = parse_ladder(need_value(a, argc, argv));
+    else
+      throw ConfigError("unknown option '" + arg + "' (see --help)");
+  }
+  return cl;
+}
+
+// The parameters of the run: the restart file's or the case file's, then the --set overrides;
+// then the output directory, created.
+void resolve_parameters(const DriverSpec& spec, DriverContext& ctx, const CommandLine& cl) {
+  if (!ctx.restart.empty()) {
+    if (!spec.time_dependent) throw ConfigError("--restart: " + spec.name + " has no time loop");
+    if (!ctx.case_file.empty())
+      throw ConfigError(
+          "--restart takes the parameters from the restart file; drop --case "
+          "and change single keys with --set");
+    if (!cl.ladder.empty()) throw ConfigError("--restart and --ladder exclude each other");
+    ctx.params.load_string(restart_parameters(ctx.restart),
+                           parse_restart(ctx.restart).path + ":/@parameters");
+  }
+  if (!ctx.case_file.empty()) ctx.params.load_file(ctx.case_file);
+  // The cloud of a restart comes from the file: keys that built it cannot change.
+  std::vector<std::pair<std::string, std::string>> frozen;
+  if (!ctx.restart.empty())
+    for (const char* k : {"resolution", "jitter", "seed", "strip_width"})
+      if (ctx.params.is_declared(k)) frozen.emplace_back(k, value_text(ctx.params, k));
+  for (const auto& s : cl.sets) ctx.params.apply_override(s);
+  for (const auto& [k, v] : frozen)
+    if (value_text(ctx.params, k) != v)
+      throw ConfigError("--restart: " + k + " = " + v + " in the restart file cannot change (got " +
+                        value_text(ctx.params, k) + "); the particles come from the file");
+  if (!ctx.out_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(ctx.out_dir, ec);
+    if (ec || !std::filesystem::is_directory(ctx.out_dir))
+      throw IoError("cannot create output directory '" + ctx.out_dir +
+                    "': " + (ec ? ec.message() : "not a directory"));
+    if (::access(ctx.out_dir.c_str(), W_OK | X_OK) != 0)
+      throw IoError("output directory '" + ctx.out_dir + "' is not writable");
+  }
+}
+
+}  // namespace
+
 int run_driver(int argc, char** argv, const DriverSpec& spec) {
   DriverContext ctx;
   ctx.name = spec.name;
   const Timer wall;
   const double cpu0 = cpu_seconds();
-  bool& summary_json = ctx.summary_json;
   try {
     if (spec.declare) spec.declare(ctx.params);
-    std::vector<std::string> sets;
-    bool help = false;
-    std::vector<long> ladder;
-    for (int a = 1; a < argc; ++a) {
-      const std::string arg = argv[a];
-      if (arg == "--help" || arg == "-h")
-        help = true;
-      else if (arg == "--case")
-        ctx.case_file = need_value(a, argc, argv);
-      else if (arg == "--set")
-        sets.push_back(need_value(a, argc, argv));
-      else if (arg == "--scheme")
-        sets.push_back("scheme.preset=" + need_value(a, argc, argv));
-      else if (arg == "--out")
-        ctx.out_dir = need_value(a, argc, argv);
-      else if (arg == "--force")
-        ctx.force = true;
-      else if (arg == "--restart")
-        ctx.restart = need_value(a, argc, argv);
-      else if (arg == "--summary-json")
-        summary_json = true;
-      else if (arg == "--check")
-        ctx.check = true;
-      else if (arg == "--ladder")
-        ladder = parse_ladder(need_value(a, argc, argv));
-      else
-        throw ConfigError("unknown option '" + arg + "' (see --help)");
-    }
-    if (help) {
+    const CommandLine cl = parse_command_line(argc, argv, ctx);
+    if (cl.help) {
       print_usage(spec, ctx.params);
       return 0;
     }
-    if (!ctx.restart.empty()) {
-      if (!spec.time_dependent) throw ConfigError("--restart: " + spec.name + " has no time loop");
-      if (!ctx.case_file.empty())
-        throw ConfigError(
-            "--restart takes the parameters from the restart file; drop --case "
-            "and change single keys with --set");
-      if (!ladder.empty()) throw ConfigError("--restart and --ladder exclude each other");
-      ctx.params.load_string(restart_parameters(ctx.restart),
-                             parse_restart(ctx.restart).path + ":/@parameters");
-    }
-    if (!ctx.case_file.empty()) ctx.params.load_file(ctx.case_file);
-    // The cloud of a restart comes from the file: keys that built it cannot change.
-    std::vector<std::pair<std::string, std::string>> frozen;
-    if (!ctx.restart.empty())
-      for (const char* k : {"resolution", "jitter", "seed", "strip_width"})
-        if (ctx.params.is_declared(k)) frozen.emplace_back(k, value_text(ctx.params, k));
-    for (const auto& s : sets) ctx.params.apply_override(s);
-    for (const auto& [k, v] : frozen)
-      if (value_text(ctx.params, k) != v)
-        throw ConfigError("--restart: " + k + " = " + v +
-                          " in the restart file cannot change (got " + value_text(ctx.params, k) +
-                          "); the particles come from the file");
-    if (!ctx.out_dir.empty()) {
-      std::error_code ec;
-      std::filesystem::create_directories(ctx.out_dir, ec);
-      if (ec || !std::filesystem::is_directory(ctx.out_dir))
-        throw IoError("cannot create output directory '" + ctx.out_dir +
-                      "': " + (ec ? ec.message() : "not a directory"));
-      if (::access(ctx.out_dir.c_str(), W_OK | X_OK) != 0)
-        throw IoError("output directory '" + ctx.out_dir + "' is not writable");
-    }
-    bool passed = true;
-    if (ladder.empty()) {
-      passed = spec.run(ctx);
-    } else {
-      passed = run_ladder(spec, ctx, ladder);
-    }
+    resolve_parameters(spec, ctx, cl);
+    const bool passed = cl.ladder.empty() ? spec.run(ctx) : run_ladder(spec, ctx, cl.ladder);
     ctx.summary.set("driver", spec.name);
     ctx.summary.set("version", MLSALE_VERSION);
     ctx.summary.set("case_file", ctx.case_file);
@@ -317,7 +329,7 @@ int run_driver(int argc, char** argv, const DriverSpec& spec) {
     ctx.summary.set("wall_seconds", wall.seconds());
     ctx.summary.set("cpu_seconds", cpu_seconds() - cpu0);
     if (ctx.check) ctx.summary.set("check_passed", passed);
-    if (summary_json) std::cout << ctx.summary.dump() << std::endl;
+    if (ctx.summary_json) std::cout << ctx.summary.dump() << std::endl;
     if (ctx.check && !passed) {
       std::cerr << spec.name << ": check failed (see the error report above)\n";
       return exit_check_failed;
