@@ -5,7 +5,7 @@
 // like SparseLu; measured against it in bench/bench_implicit.cpp (docs/performance.md).
 #include <memory>
 
-#include "time/ode_system.hpp"
+#include "linalg/csr_matrix.hpp"
 
 namespace mlsale {
 

@@ -4,7 +4,7 @@
 // own (the diffusion preconditioner); ARKODE's direct solves go through SUNDIALS' KLU wrapper.
 #include <memory>
 
-#include "time/ode_system.hpp"
+#include "linalg/csr_matrix.hpp"
 
 namespace mlsale {
 

@@ -6,20 +6,9 @@
 #include <vector>
 
 #include "core/types.hpp"
+#include "linalg/csr_matrix.hpp"
 
 namespace mlsale {
-
-// Compressed sparse row matrix. The pattern (row_ptr, col) stays fixed between neighbour
-// rebuilds; values are rewritten on every Jacobian evaluation, including explicit zeros, so
-// the factorisation's symbolic analysis can be reused.
-struct CsrMatrix {
-  Index rows = 0;
-  Index cols = 0;
-  std::vector<Index> row_ptr;  // size rows + 1
-  std::vector<Index> col;      // sorted within each row, diagonal always present
-  std::vector<Real> val;       // size row_ptr.back()
-  Index nnz() const { return row_ptr.empty() ? 0 : row_ptr.back(); }
-};
 
 // y' = f_E(t, y) + f_I(t, y). f_E is treated explicitly (advective fluxes, sources, particle
 // motion), f_I implicitly (viscous and heat fluxes) with its exact sparse Jacobian.
