@@ -21,16 +21,6 @@ std::string fmt(double v) {
   return buf;
 }
 
-// ODE state layout of SemiDiscreteOperator (operator.hpp): [V_i U_i] nvar*N, then for moving
-// clouds [x_i] Dim*N (unwrapped) and [V_i] N.
-template <int Dim>
-void check_layout(const SemiDiscreteOperator<Dim>& op) {
-  constexpr int nvar = Dim + 2;
-  const Index n = op.particles();
-  if (op.size() != n * nvar + (op.moving() ? n * (Dim + 1) : 0))
-    throw Error("checkpoint: the operator's ODE state layout is not the one checkpoint.cpp knows");
-}
-
 }  // namespace
 
 void preflight_output(const std::string& path, bool force, const std::string& restart_spec) {
@@ -55,32 +45,30 @@ void preflight_output(const std::string& path, bool force, const std::string& re
 
 template <int Dim>
 std::vector<Real> restart_state(const SemiDiscreteOperator<Dim>& op, const RestartPoint<Dim>& r) {
-  constexpr int nvar = Dim + 2;
-  check_layout(op);
-  const Index n = op.particles();
+  const StateLayout<Dim>& L = op.layout();
+  const Index n = L.n;
   if (n != r.cloud.size())
     throw Error("restart: operator has " + std::to_string(n) + " particles, the file " +
                 std::to_string(r.cloud.size()));
   std::vector<Real> y = op.initial_state();  // volumes and wrapped positions from the cloud
   for (Index i = 0; i < n; ++i)
-    for (int v = 0; v < nvar; ++v) y[i * nvar + v] = r.conserved(v, i);
-  if (op.moving() && r.position_state.cols() == n)
+    for (int v = 0; v < L.nvar; ++v) y[L.conserved(i, v)] = r.conserved(v, i);
+  if (L.moving && r.position_state.cols() == n)
     for (Index i = 0; i < n; ++i)
-      for (int a = 0; a < Dim; ++a) y[n * nvar + i * Dim + a] = r.position_state(a, i);
+      for (int a = 0; a < Dim; ++a) y[L.position(i, a)] = r.position_state(a, i);
   return y;
 }
 
 template <int Dim>
 void add_restart_data(SnapshotData& s, const SemiDiscreteOperator<Dim>& op,
                       const std::vector<Real>& y, const IntegratorStats& st, long steps_before) {
-  constexpr int nvar = Dim + 2;
-  check_layout(op);
-  const Index n = op.particles();
-  Field cons{"conserved", std::vector<double>(y.begin(), y.begin() + n * nvar), nvar};
+  const StateLayout<Dim>& L = op.layout();
+  Field cons{"conserved", std::vector<double>(y.begin(), y.begin() + L.conserved_size()), L.nvar};
   s.fields.push_back(std::move(cons));
-  if (op.moving()) {
+  if (L.moving) {
     Field xs{"position_state",
-             std::vector<double>(y.begin() + n * nvar, y.begin() + n * (nvar + Dim)), Dim};
+             std::vector<double>(y.begin() + L.positions_begin(), y.begin() + L.positions_end()),
+             Dim};
     s.fields.push_back(std::move(xs));
   }
   s.attributes["last_dt"] = st.last_dt;

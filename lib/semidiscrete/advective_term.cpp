@@ -1,5 +1,6 @@
-// Advective pair fluxes: - sum_j [G_ij - F_i] . A_ij (Eq. 15) or - sum_j G_ij . A_ij, and the
-// volume evolution dV_i/dt = sum_j (w_ij - w_i) . A_ij (Eq. 20).
+// AdvectiveTerm (advective_term.hpp): the advective pair fluxes of Eq. 15,
+// - sum_j [G_ij - F_i] . A_ij or - sum_j G_ij . A_ij, between states reconstructed by Eq. 97/98.
+// The volume evolution of Eq. 20 that shares the interface velocities is MotionTerm's.
 //
 // With antisymmetric areas (Eq. 81, A_ji = -A_ij exactly) the Riemann flux of a pair is evaluated
 // once, by the row of the smaller index, stored, and read with the opposite sign by the other
@@ -8,9 +9,10 @@
 // the same bits on any number of threads. Collocation areas are not antisymmetric: there each
 // row solves its own pairs.
 #include <cmath>
+#include <limits>
 
 #include "riemann/low_mach.hpp"
-#include "semidiscrete/operator.hpp"
+#include "semidiscrete/advective_term.hpp"
 
 namespace mlsale {
 
@@ -24,73 +26,127 @@ bool admissible(const Prim& q) {
 }  // namespace
 
 template <int Dim>
-void SemiDiscreteOperator<Dim>::add_advective_fluxes(Real* ydot) const {
-  const auto& nl = geom_.neighbors();
-  const Box<Dim>& box = geom_.box();
-  const IdealGas& gas = phys_.gas;
-  const bool recon = scheme_.reconstruction != Reconstruction::first_order;
-  const bool quad = scheme_.reconstruction == Reconstruction::quadratic;
-  const bool minus_fi = scheme_.flux == FluxForm::g_minus_fi;
-  const bool low_mach = scheme_.low_mach != LowMachFix::none;
+AdvectiveTerm<Dim>::AdvectiveTerm(const SchemeSettings& s, Index n)
+    : riemann_(riemann_solver_from_string(s.riemann)) {
+  if (s.reconstruction != Reconstruction::first_order) grad_.setZero(nvar * Dim, n);
+  if (s.reconstruction == Reconstruction::quadratic) hess_.setZero(nvar * Dim * (Dim + 1) / 2, n);
+  phi_.setOnes(nvar, n);
+}
+
+template <int Dim>
+void AdvectiveTerm<Dim>::reconstruct(const TermContext<Dim>& c) {
+  const SchemeSettings& scheme = c.scheme;
+  if (scheme.reconstruction == Reconstruction::first_order) return;
+  const Index n = c.layout.n;
+  const auto& prim = c.prim;
+  const ParticleSet<Dim>& p = c.particles;
+  const auto& nl = c.geom.neighbors();
+  const auto& sf = c.geom.shape();
+  const bool quad = scheme.reconstruction == Reconstruction::quadratic;
+  constexpr int nh = Dim * (Dim + 1) / 2;
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    // Eq. 97/98: grad q_i = sum_j (q_j - q_i) grad N_ji
+    Eigen::Matrix<Real, nvar * Dim, 1> g = Eigen::Matrix<Real, nvar * Dim, 1>::Zero();
+    Eigen::Matrix<Real, nvar * nh, 1> H = Eigen::Matrix<Real, nvar * nh, 1>::Zero();
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      const Index j = nl.neighbor(k);
+      if (j == i) continue;
+      const Eigen::Matrix<Real, nvar, 1> dq = prim.col(j) - prim.col(i);
+      for (int a = 0; a < Dim; ++a) g.template segment<nvar>(nvar * a) += dq * sf.grad(a, k);
+      if (quad)
+        for (int m = 0; m < nh; ++m) H.template segment<nvar>(nvar * m) += dq * sf.hess(m, k);
+    }
+    grad_.col(i) = g;
+    if (quad) hess_.col(i) = H;
+  }
+  if (scheme.limiter == Limiter::none) return;
+
+  const Box<Dim>& box = c.geom.box();
+  using Values = Eigen::Matrix<Real, nvar, 1>;
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    Values qmin = prim.col(i), qmax = prim.col(i);
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      // Only interacting pairs: list entries inside the Verlet skin but outside both supports
+      // must not change the result, or it would depend on when the list was last rebuilt.
+      if (c.geom.area(k).squaredNorm() == 0) continue;
+      qmin = qmin.cwiseMin(prim.col(nl.neighbor(k)));
+      qmax = qmax.cwiseMax(prim.col(nl.neighbor(k)));
+    }
+    const Real eps2 = venkatakrishnan_eps2(scheme.venkat_k, std::pow(p.volume[i], 1.0 / Dim));
+    const Values qi = prim.col(i);
+    Values phi = Values::Ones();
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      const Index j = nl.neighbor(k);
+      if (j == i || c.geom.area(k).squaredNorm() == 0) continue;
+      const Vec<Dim> half = 0.5 * box.displacement(p.x.col(i), p.x.col(j));
+      Values delta = Values::Zero();
+      for (int a = 0; a < Dim; ++a)
+        delta += grad_.col(i).template segment<nvar>(nvar * a) * half[a];
+      phi = phi.cwiseMin(limiter_factor<nvar>(scheme.limiter, qi, qmin, qmax, delta, eps2));
+    }
+    phi_.col(i) = phi;
+  }
+}
+
+template <int Dim>
+void AdvectiveTerm<Dim>::add(const TermContext<Dim>& c, const MotionTerm<Dim>& motion,
+                             Real* ydot) const {
+  const SchemeSettings& scheme = c.scheme;
+  const Index n = c.layout.n;
+  const auto& prim = c.prim;
+  const auto& w = c.w;
+  const ParticleSet<Dim>& p = c.particles;
+  const auto& nl = c.geom.neighbors();
+  const Box<Dim>& box = c.geom.box();
+  const IdealGas& gas = c.physics.gas;
+  const bool recon = scheme.reconstruction != Reconstruction::first_order;
+  const bool quad = scheme.reconstruction == Reconstruction::quadratic;
+  const bool minus_fi = scheme.flux == FluxForm::g_minus_fi;
+  const bool low_mach = scheme.low_mach != LowMachFix::none;
   using Prim = Eigen::Matrix<Real, nvar, 1>;
 
   // Extrapolates q from particle a by the offset s (midpoint minus x_a), Eq. of the
   // reconstruction in docs/riemann.md: q_a + phi_a (grad q_a . s + 1/2 s^T H_a s).
   auto extrapolate = [&](Index a, const Vec<Dim>& s) {
-    Prim q = prim_.col(a);
+    Prim q = prim.col(a);
     if (!recon) return q;
     Prim dq = Prim::Zero();
-    for (int c = 0; c < Dim; ++c) dq += grad_.col(a).template segment<nvar>(nvar * c) * s[c];
+    for (int m = 0; m < Dim; ++m) dq += grad_.col(a).template segment<nvar>(nvar * m) * s[m];
     if (quad) {
-      int c = 0;
+      int m = 0;
       for (int x = 0; x < Dim; ++x)
-        for (int y = x; y < Dim; ++y, ++c)
+        for (int y = x; y < Dim; ++y, ++m)
           dq +=
-              hess_.col(a).template segment<nvar>(nvar * c) * ((x == y ? 0.5 : 1.0) * s[x] * s[y]);
+              hess_.col(a).template segment<nvar>(nvar * m) * ((x == y ? 0.5 : 1.0) * s[x] * s[y]);
     }
     return Prim(q + phi_.col(a).cwiseProduct(dq));
-  };
-
-  const bool relax = volume_ratio_.size() > 0;
-  const Real kappa = scheme_.volume_relaxation;
-  // w_ij of Eq. 20 and of the moving-interface flux: the mean of w_i and w_j, plus, with
-  // scheme.volume_relaxation = kappa, a normal velocity that moves volume from the particle with
-  // the larger r = V / v to its neighbour, dw_ij = kappa c_ij (r_j - r_i) A_ij / |A_ij|
-  // (relax_volumes). It is symmetric, as w_ij must be: conservation and the preservation of
-  // uniform states hold as without it, and the volume moves with its content, upwinded by the
-  // Riemann solver, so a density is not changed by the relaxation itself.
-  auto interface_velocity = [&](Index i, Index j, const Vec<Dim>& n) {
-    Vec<Dim> wij = 0.5 * (w_.col(i) + w_.col(j));
-    if (relax && volume_ratio_[i] > 0 && volume_ratio_[j] > 0) {
-      const Real c = 0.5 * (relax_sound_[i] + relax_sound_[j]);
-      wij += kappa * c * (volume_ratio_[j] - volume_ratio_[i]) * n;
-    }
-    return wij;
   };
 
   // |A_ij| G_ij for the pair stored at k = (i, j): the flux through the pair's face.
   auto pair_flux = [&](Index i, Index k, const Vec<Dim>& A, Real Anorm) {
     const Index j = nl.neighbor(k);
-    const Vec<Dim> n = A / Anorm;
-    const Vec<Dim> half = 0.5 * box.displacement(p_.x.col(i), p_.x.col(j));
+    const Vec<Dim> nij = A / Anorm;
+    const Vec<Dim> half = 0.5 * box.displacement(p.x.col(i), p.x.col(j));
     Prim qL = extrapolate(i, half), qR = extrapolate(j, Vec<Dim>(-half));
     if (!admissible<Dim>(qL) || !admissible<Dim>(qR)) {  // positivity fallback: first order
-      qL = prim_.col(i);
-      qR = prim_.col(j);
+      qL = prim.col(i);
+      qR = prim.col(j);
     }
-    const Vec<Dim> wij = interface_velocity(i, j, n);
+    const Vec<Dim> wij = motion.interface_velocity(i, j, nij);
     if (low_mach) thornber_correct<Dim>(qL, qR, gas);  // riemann/low_mach.hpp
     return State(Anorm * numerical_flux<Dim>(riemann_, Model::to_conserved(qL, gas),
-                                             Model::to_conserved(qR, gas), n, wij, gas));
+                                             Model::to_conserved(qR, gas), nij, wij, gas));
   };
-  const bool halve = scheme_.area != AreaForm::collocation;
+  const bool halve = scheme.area != AreaForm::collocation;
   if (halve) {
     if (pair_aflux_.cols() != nl.pairs()) pair_aflux_.resize(nvar, nl.pairs());
 #pragma omp parallel for schedule(dynamic, 64)
-    for (Index i = 0; i < n_; ++i)
+    for (Index i = 0; i < n; ++i)
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         if (nl.neighbor(k) <= i) continue;
-        const Vec<Dim> A = geom_.area(k);
+        const Vec<Dim> A = c.geom.area(k);
         const Real Anorm = A.norm();
         if (Anorm > 0)
           pair_aflux_.col(k) = pair_flux(i, k, A, Anorm);
@@ -99,17 +155,17 @@ void SemiDiscreteOperator<Dim>::add_advective_fluxes(Real* ydot) const {
       }
   }
 
+  const StateLayout<Dim>& L = c.layout;
 #pragma omp parallel for schedule(dynamic, 64)
-  for (Index i = 0; i < n_; ++i) {
+  for (Index i = 0; i < n; ++i) {
     State rhs = State::Zero();
-    Real dV = 0;
-    const Vec<Dim> wi = w_.col(i);
-    const State Ui = p_.U.col(i);
+    const Vec<Dim> wi = w.col(i);
+    const State Ui = p.U.col(i);
     Vec<Dim> A_sum = Vec<Dim>::Zero();
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       const Index j = nl.neighbor(k);
       if (j == i) continue;
-      const Vec<Dim> A = geom_.area(k);
+      const Vec<Dim> A = c.geom.area(k);
       const Real Anorm = A.norm();
       if (!(Anorm > 0)) continue;
       if (!halve)
@@ -119,18 +175,37 @@ void SemiDiscreteOperator<Dim>::add_advective_fluxes(Real* ydot) const {
       else
         rhs += pair_aflux_.col(nl.reverse(k));
       A_sum += A;
-      if (moving_) dV += (interface_velocity(i, j, A / Anorm) - wi).dot(A);
     }
     if (minus_fi) {
       // + sum_j F_w(U_i) . A_ij = F_w(U_i) . (sum_j A_ij): F_w is linear in the area vector.
       const Real An = A_sum.norm();
       if (An > 0) rhs += An * Model::ale_flux(Ui, Vec<Dim>(A_sum / An), wi, gas);
     }
-    for (int v = 0; v < nvar; ++v) ydot[i * nvar + v] += rhs[v];
-    if (moving_) ydot[n_ * (nvar + Dim) + i] += dV;
+    for (int v = 0; v < nvar; ++v) ydot[L.conserved(i, v)] += rhs[v];
   }
 }
 
-template void SemiDiscreteOperator<2>::add_advective_fluxes(Real*) const;
+template <int Dim>
+Real AdvectiveTerm<Dim>::stable_dt(const TermContext<Dim>& c, const Real* y) const {
+  // Advective/acoustic CFL on the particle spacing V_i^(1/d), with the speed relative to the
+  // particle's own motion.
+  const StateLayout<Dim>& L = c.layout;
+  Real dt = std::numeric_limits<Real>::infinity();
+  const IdealGas& gas = c.physics.gas;
+  for (Index i = 0; i < L.n; ++i) {
+    const Real V = L.moving ? y[L.volume(i)] : c.particles.volume[i];
+    State U;
+    for (int v = 0; v < nvar; ++v) U[v] = y[L.conserved(i, v)] / V;
+    const auto q = Model::to_primitive(U, gas);
+    if (!(q[0] > 0 && q[nvar - 1] > 0)) continue;  // check_state reports it
+    Vec<Dim> u = q.template segment<Dim>(1);
+    if (c.scheme.transport != Transport::eulerian) u -= c.w.col(i);
+    const Real s = u.norm() + gas.sound_speed(q[0], q[nvar - 1]);
+    dt = std::min(dt, std::pow(V, 1.0 / Dim) / s);
+  }
+  return dt;
+}
+
+template class AdvectiveTerm<2>;
 
 }  // namespace mlsale

@@ -1,36 +1,39 @@
-// Weak boundary fluxes (Eq. 13, boundary integral): with sum_j N_j = 1 on the boundary, the
-// term sum_j [G_ij - F_i] . int N_i N_j n ds becomes int N_i (G_b - F_i) . n ds, evaluated with
-// the Gauss points of the boundary segments:
+// BoundaryTerm (boundary_term.hpp): weak boundary fluxes (Eq. 13, boundary integral): with sum_j
+// N_j = 1 on the boundary, the term sum_j [G_ij - F_i] . int N_i N_j n ds becomes int N_i (G_b -
+// F_i) . n ds, evaluated with the Gauss points of the boundary segments:
 //   d(V_i U_i)/dt -= sum_q w_q N_i(x_q) (G_b(x_q) - F_w(U_i) . n_q)
 // G_b is the Riemann flux between the MLS-interpolated interior state at x_q and an exterior
 // state set by the boundary condition (mirror state for walls, prescribed values for inflow,
 // outflow and far field), so characteristics decide what the boundary imposes.
+#include "semidiscrete/boundary_term.hpp"
 #include "riemann/low_mach.hpp"
-#include "semidiscrete/operator.hpp"
 
 namespace mlsale {
 
 template <int Dim>
-void SemiDiscreteOperator<Dim>::add_boundary_fluxes(Real* ydot) const {
-  const Boundary<Dim>& b = geom_.boundary();
+void BoundaryTerm<Dim>::add(const TermContext<Dim>& c, Real* ydot) const {
+  const Geometry<Dim>& geom = c.geom;
+  const Boundary<Dim>& b = geom.boundary();
   if (b.empty()) return;
-  const IdealGas& gas = phys_.gas;
-  const bool minus_fi = scheme_.flux == FluxForm::g_minus_fi;
-  const bool low_mach_walls = scheme_.low_mach == LowMachFix::thornber;
+  const IdealGas& gas = c.physics.gas;
+  const bool minus_fi = c.scheme.flux == FluxForm::g_minus_fi;
+  const bool low_mach_walls = c.scheme.low_mach == LowMachFix::thornber;
+  const auto& prim = c.prim;
+  const StateLayout<Dim>& L = c.layout;
   using Prim = Eigen::Matrix<Real, nvar, 1>;
   for (Index q = 0; q < b.size(); ++q) {
     Prim qb = Prim::Zero();
-    for (Index a = geom_.bq_begin(q); a < geom_.bq_end(q); ++a)
-      qb += geom_.bq_value(a) * prim_.col(geom_.bq_particle(a));
+    for (Index a = geom.bq_begin(q); a < geom.bq_end(q); ++a)
+      qb += geom.bq_value(a) * prim.col(geom.bq_particle(a));
     if (!(qb[0] > 0 && qb[nvar - 1] > 0)) {  // MLS overshoot next to a strong gradient
-      Index nearest = geom_.bq_particle(geom_.bq_begin(q));
+      Index nearest = geom.bq_particle(geom.bq_begin(q));
       Real best = -1;
-      for (Index a = geom_.bq_begin(q); a < geom_.bq_end(q); ++a)
-        if (geom_.bq_value(a) > best) {
-          best = geom_.bq_value(a);
-          nearest = geom_.bq_particle(a);
+      for (Index a = geom.bq_begin(q); a < geom.bq_end(q); ++a)
+        if (geom.bq_value(a) > best) {
+          best = geom.bq_value(a);
+          nearest = geom.bq_particle(a);
         }
-      qb = prim_.col(nearest);
+      qb = prim.col(nearest);
     }
     const Vec<Dim> n = b.normal[q];
     const BoundaryCondition<Dim>& bc = b.conditions[b.condition[q]];
@@ -65,17 +68,17 @@ void SemiDiscreteOperator<Dim>::add_boundary_fluxes(Real* ydot) const {
     if (low_mach_walls && wall) thornber_correct<Dim>(qb, ghost, gas);
     const State Gb = numerical_flux<Dim>(riemann_, Model::to_conserved(qb, gas),
                                          Model::to_conserved(ghost, gas), n, Vec<Dim>::Zero(), gas);
-    for (Index a = geom_.bq_begin(q); a < geom_.bq_end(q); ++a) {
-      const Index j = geom_.bq_particle(a);
-      const Real wN = b.weight[q] * geom_.bq_value(a);
+    for (Index a = geom.bq_begin(q); a < geom.bq_end(q); ++a) {
+      const Index j = geom.bq_particle(a);
+      const Real wN = b.weight[q] * geom.bq_value(a);
       State flux = Gb;
-      if (minus_fi) flux -= Model::ale_flux(State(p_.U.col(j)), n, Vec<Dim>(w_.col(j)), gas);
-      for (int v = 0; v < nvar; ++v) ydot[j * nvar + v] -= wN * flux[v];
-      if (moving_) ydot[n_ * (nvar + Dim) + j] -= wN * w_.col(j).dot(n);  // boundary at rest
+      if (minus_fi)
+        flux -= Model::ale_flux(State(c.particles.U.col(j)), n, Vec<Dim>(c.w.col(j)), gas);
+      for (int v = 0; v < nvar; ++v) ydot[L.conserved(j, v)] -= wN * flux[v];
     }
   }
 }
 
-template void SemiDiscreteOperator<2>::add_boundary_fluxes(Real*) const;
+template class BoundaryTerm<2>;
 
 }  // namespace mlsale

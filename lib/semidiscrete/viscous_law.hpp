@@ -1,9 +1,11 @@
 #pragma once
 // Viscosity law and heat conductivity of FlowPhysics in the form the diffusive flux, its
-// Jacobian and the diffusion preconditioner evaluate them (internal to lib/semidiscrete).
+// Jacobian and the diffusion preconditioner evaluate them, and the no-slip wall penalty they
+// share (internal to lib/semidiscrete).
 #include <cmath>
 
-#include "semidiscrete/operator.hpp"
+#include "scheme/scheme_settings.hpp"
+#include "semidiscrete/flow_physics.hpp"
 
 namespace mlsale::detail {
 
@@ -32,5 +34,12 @@ S viscosity(const S& T, const ViscousCoefficients<Dim>& c) {
   using std::sqrt;  // Real here; dual numbers bring their own sqrt by ADL
   return S(c.mu) * r * sqrt(r) * S(c.T_ref + c.S) / (T + S(c.S));
 }
+
+// Wall penalty of the viscous wall flux (diffusive_term.cpp): grad w_b = grad w(x_q) +
+// pen (w_b - w(x_q)) n with pen = 2 / dx_q, the two-point difference over half a local spacing
+// dx_q = h_q / (h/dx). The scale 2 (h/dx) is what the diffusion preconditioner multiplies its
+// coefficients by before dividing by h_q (the same operations in the same order as before).
+inline Real wall_penalty_scale(const SchemeSettings& s) { return 2 * s.effective_h_over_dx(); }
+inline Real wall_penalty(const SchemeSettings& s, Real h_q) { return wall_penalty_scale(s) / h_q; }
 
 }  // namespace mlsale::detail
