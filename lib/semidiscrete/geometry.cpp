@@ -1,4 +1,8 @@
+// Geometry (geometry.hpp): neighbours, shape functions, boundary quadrature shapes and the
+// effective areas of Eq. 81/113 with their corrections (area_correction.hpp).
 #include "semidiscrete/geometry.hpp"
+
+#include "core/errors.hpp"
 
 namespace mlsale {
 
@@ -20,59 +24,52 @@ void Geometry<Dim>::update(const Positions& x, const Eigen::VectorXd& volume,
     skin_ = moving ? scheme_.skin_factor * h.maxCoeff() : 0.0;
     nl_.build(box_, x, h, kernel_.kappa(), skin_);
   }
-  compute_shape_functions<Dim>(x, volume, h, nl_, kernel_, scheme_.approx, sf_);
+  compute_shape_functions<Dim>(x, volume, h, nl_, kernel_, scheme_.approx, w_.shape);
   if (separate_viscous_) {
     ApproxSettings va = scheme_.approx;
     va.degree = scheme_.effective_viscous_degree();
     va.hessian = false;
-    compute_shape_functions<Dim>(x, volume, h, nl_, kernel_, va, vsf_);
+    compute_shape_functions<Dim>(x, volume, h, nl_, kernel_, va, vw_.shape);
   }
 
   // Boundary quadrature: MLS at each point with the degree of the scheme's gradient (Shepard for
   // the kernel strategies), so sum_j N_j(x_q) = 1 on truncated supports.
-  const Index nq = boundary_.size();
   const int degree = scheme_.approx.gradient == GradientStrategy::mls ? scheme_.approx.degree : 0;
-  bq_offsets_.assign(static_cast<std::size_t>(nq + 1), 0);
-  bq_index_.clear();
-  bq_value_.clear();
+  boundary_shapes(degree, x, true, w_);
+  if (separate_viscous_) boundary_shapes(scheme_.effective_viscous_degree(), x, false, vw_);
+  if (boundary_.size() > 0) ++boundary_builds_;
+  near_wall_.assign(static_cast<std::size_t>(x.cols()), 0);
+  for (Index i : bq_index_) near_wall_[static_cast<std::size_t>(i)] = 1;
+
+  build_areas(scheme_.area, x, volume, w_);
+  if (separate_viscous_area_) build_areas(*scheme_.viscous_area, x, volume, vw_);
+}
+
+template <int Dim>
+void Geometry<Dim>::boundary_shapes(int degree, const Positions& x, bool set_supports,
+                                    PairWeights<Dim>& w) {
+  const Index nq = boundary_.size();
+  if (set_supports) {
+    bq_offsets_.assign(static_cast<std::size_t>(nq + 1), 0);
+    bq_index_.clear();
+  }
+  w.bq_value.clear();
   std::vector<Vec<Dim>> grads;
   PointShape<Dim> ps;
   for (Index q = 0; q < nq; ++q) {
     mls_at_point<Dim>(boundary_.point[q], boundary_.h[q], x, nl_, kernel_, degree,
                       scheme_.approx.min_rcond, ps);
-    for (std::size_t a = 0; a < ps.index.size(); ++a) {
-      bq_index_.push_back(ps.index[a]);
-      bq_value_.push_back(ps.value[a]);
-      grads.push_back(ps.grad[a]);
+    if (set_supports) {
+      bq_index_.insert(bq_index_.end(), ps.index.begin(), ps.index.end());
+      bq_offsets_[q + 1] = static_cast<Index>(bq_index_.size());
+    } else if (static_cast<Index>(ps.index.size()) != bq_offsets_[q + 1] - bq_offsets_[q]) {
+      throw Error("Geometry: viscous boundary support differs from the scheme's");
     }
-    bq_offsets_[q + 1] = static_cast<Index>(bq_index_.size());
+    w.bq_value.insert(w.bq_value.end(), ps.value.begin(), ps.value.end());
+    grads.insert(grads.end(), ps.grad.begin(), ps.grad.end());
   }
-  bq_grad_.resize(Dim, static_cast<Index>(grads.size()));
-  for (std::size_t a = 0; a < grads.size(); ++a) bq_grad_.col(static_cast<Index>(a)) = grads[a];
-  if (separate_viscous_) {
-    // The same supports (one search radius), so the entries line up with bq_index_.
-    const int vdeg = scheme_.effective_viscous_degree();
-    vbq_value_.assign(bq_value_.size(), 0.0);
-    vbq_grad_.resize(Dim, bq_grad_.cols());
-    for (Index q = 0; q < nq; ++q) {
-      mls_at_point<Dim>(boundary_.point[q], boundary_.h[q], x, nl_, kernel_, vdeg,
-                        scheme_.approx.min_rcond, ps);
-      if (static_cast<Index>(ps.index.size()) != bq_offsets_[q + 1] - bq_offsets_[q])
-        throw Error("Geometry: viscous boundary support differs from the scheme's");
-      for (std::size_t a = 0; a < ps.index.size(); ++a) {
-        const Index e = bq_offsets_[q] + static_cast<Index>(a);
-        vbq_value_[static_cast<std::size_t>(e)] = ps.value[a];
-        vbq_grad_.col(e) = ps.grad[a];
-      }
-    }
-  }
-  if (nq > 0) ++boundary_builds_;
-  near_wall_.assign(static_cast<std::size_t>(x.cols()), 0);
-  for (Index i : bq_index_) near_wall_[static_cast<std::size_t>(i)] = 1;
-
-  build_areas(scheme_.area, x, volume, area_, correction_, closure_);
-  if (separate_viscous_area_)
-    build_areas(*scheme_.viscous_area, x, volume, varea_, vcorrection_, vclosure_);
+  w.bq_grad.resize(Dim, static_cast<Index>(grads.size()));
+  for (std::size_t a = 0; a < grads.size(); ++a) w.bq_grad.col(static_cast<Index>(a)) = grads[a];
 }
 
 template <int Dim>
@@ -81,14 +78,15 @@ Eigen::Matrix<Real, Dim, Eigen::Dynamic> Geometry<Dim>::boundary_sum(Index n) co
       Eigen::Matrix<Real, Dim, Eigen::Dynamic>::Zero(Dim, n);
   for (Index q = 0; q < boundary_.size(); ++q)
     for (Index a = bq_offsets_[q]; a < bq_offsets_[q + 1]; ++a)
-      bsum.col(bq_index_[a]) += boundary_.weight[q] * bq_value_[a] * boundary_.normal[q];
+      bsum.col(bq_index_[a]) += boundary_.weight[q] * w_.bq_value[a] * boundary_.normal[q];
   return bsum;
 }
 
 template <int Dim>
 void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::VectorXd& volume,
-                                Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area,
-                                AreaCorrection<Dim>& correction, AreaClosure<Dim>& closure) {
+                                PairWeights<Dim>& w) {
+  Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area = w.area;
+  const auto& sf = w_.shape;  // Eq. 81 from the scheme's shape functions, for either instance
   const Index nq = boundary_.size();
   const Index n = x.cols();
   area.resize(Dim, nl_.pairs());
@@ -98,9 +96,9 @@ void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::
     for (Index k = nl_.begin(i); k < nl_.end(i); ++k) {
       const Index j = nl_.neighbor(k);
       if (collocation)
-        area.col(k) = 2 * volume[i] * sf_.grad.col(k);  // Eq. 113 times V_i
+        area.col(k) = 2 * volume[i] * sf.grad.col(k);  // Eq. 113 times V_i
       else
-        area.col(k) = volume[i] * sf_.grad.col(k) - volume[j] * sf_.grad.col(nl_.reverse(k));
+        area.col(k) = volume[i] * sf.grad.col(k) - volume[j] * sf.grad.col(nl_.reverse(k));
     }
   }
 
@@ -121,7 +119,7 @@ void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::
         for (Index a = bq_offsets_[q]; a < bq_offsets_[q + 1]; ++a) {
           const Index i = bq_index_[a];
           const Eigen::Matrix<Real, Dim, Dim> m =
-              boundary_.weight[q] * bq_value_[a] * boundary_.normal[q] *
+              boundary_.weight[q] * w_.bq_value[a] * boundary_.normal[q] *
               box_.displacement(x.col(i), boundary_.point[q]).transpose();
           bmom.col(i) += Eigen::Map<const Eigen::Matrix<Real, Dim * Dim, 1>>(m.data());
         }
@@ -132,10 +130,10 @@ void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::
       closed = near_wall_;
       bsum = boundary_sum(n);
     }
-    correction.apply(nl_, box_, x, volume, constrained, bmom, area, closed, bsum);
+    w.correction.apply(nl_, box_, x, volume, constrained, bmom, area, closed, bsum);
   } else if (form == AreaForm::closed) {
-    closure.apply(nl_, volume,
-                  nq > 0 ? boundary_sum(n) : Eigen::Matrix<Real, Dim, Eigen::Dynamic>(), area);
+    w.closure.apply(nl_, volume,
+                    nq > 0 ? boundary_sum(n) : Eigen::Matrix<Real, Dim, Eigen::Dynamic>(), area);
   }
 }
 

@@ -11,6 +11,25 @@
 
 namespace mlsale {
 
+// The weights of one pair sum: gradient weights g_ij (the shape functions of one MLS degree),
+// the MLS shape functions of that degree at the boundary quadrature points, and the effective
+// areas A_ij of one area form with the correction that produced them. Geometry holds the
+// scheme's, and a second instance for the diffusive flux when scheme.viscous_degree or
+// scheme.viscous_area differs from the scheme's.
+template <int Dim>
+struct PairWeights {
+  ShapeFunctions<Dim> shape;
+  std::vector<Real> bq_value;
+  Eigen::Matrix<Real, Dim, Eigen::Dynamic> bq_grad;
+  Eigen::Matrix<Real, Dim, Eigen::Dynamic> area;
+  AreaCorrection<Dim> correction;
+  AreaClosure<Dim> closure;
+  // Statistics of the last correction of `form` (closed or one of the consistent forms).
+  const AreaCorrectionStats& correction_stats(AreaForm form) const {
+    return form == AreaForm::closed ? closure.stats() : correction.stats();
+  }
+};
+
 template <int Dim>
 class Geometry {
  public:
@@ -22,32 +41,34 @@ class Geometry {
   void update(const Positions& x, const Eigen::VectorXd& volume, const Eigen::VectorXd& h);
 
   const NeighborList<Dim>& neighbors() const { return nl_; }
-  const ShapeFunctions<Dim>& shape() const { return sf_; }
+  const ShapeFunctions<Dim>& shape() const { return w_.shape; }
   // Gradient weights of the diffusive flux's velocity and temperature gradients, per pair:
   // the scheme's g_ij, or those of MLS of degree scheme.viscous_degree when that differs.
   const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& viscous_grad() const {
-    return separate_viscous_ ? vsf_.grad : sf_.grad;
+    return separate_viscous_ ? vw_.shape.grad : w_.shape.grad;
   }
   const Kernel& kernel() const { return kernel_; }
   const Box<Dim>& box() const { return box_; }
   const Boundary<Dim>& boundary() const { return boundary_; }
   // A_ij for the pair stored at k.
-  Vec<Dim> area(Index k) const { return area_.col(k); }
+  Vec<Dim> area(Index k) const { return w_.area.col(k); }
   // The areas of the diffusive pair sum: A_ij, or those of scheme.viscous_area when it differs.
   Vec<Dim> viscous_area(Index k) const {
-    return separate_viscous_area_ ? varea_.col(k) : area_.col(k);
+    return separate_viscous_area_ ? vw_.area.col(k) : w_.area.col(k);
   }
   // Boundary quadrature point q: particles in its support and their N_j(x_q), grad N_j(x_q).
   Index bq_begin(Index q) const { return bq_offsets_[q]; }
   Index bq_end(Index q) const { return bq_offsets_[q + 1]; }
   Index bq_particle(Index a) const { return bq_index_[a]; }
-  Real bq_value(Index a) const { return bq_value_[a]; }
-  Vec<Dim> bq_grad(Index a) const { return bq_grad_.col(a); }
+  Real bq_value(Index a) const { return w_.bq_value[a]; }
+  Vec<Dim> bq_grad(Index a) const { return w_.bq_grad.col(a); }
   // The same at the degree of the viscous gradients: the value and gradient of (u, T) that the
   // viscous wall flux reads at x_q. The flux is still spread to the particles by bq_value.
-  Real bq_viscous_value(Index a) const { return separate_viscous_ ? vbq_value_[a] : bq_value_[a]; }
+  Real bq_viscous_value(Index a) const {
+    return separate_viscous_ ? vw_.bq_value[a] : w_.bq_value[a];
+  }
   Vec<Dim> bq_viscous_grad(Index a) const {
-    return separate_viscous_ ? vbq_grad_.col(a) : bq_grad_.col(a);
+    return separate_viscous_ ? vw_.bq_grad.col(a) : w_.bq_grad.col(a);
   }
 
   // Particles in the support of a boundary quadrature point (their kernel sums and moments are
@@ -55,27 +76,26 @@ class Geometry {
   const std::vector<char>& near_wall() const { return near_wall_; }
 
   long neighbor_builds() const { return nl_.builds(); }
-  long shape_builds() const { return sf_.builds; }
+  long shape_builds() const { return w_.shape.builds; }
   long boundary_builds() const { return boundary_builds_; }
   // scheme.area = consistent, consistent_walls(_closed) or closed: statistics of the last
   // correction.
-  const AreaCorrectionStats& area_correction() const {
-    return scheme_.area == AreaForm::closed ? closure_.stats() : correction_.stats();
-  }
+  const AreaCorrectionStats& area_correction() const { return w_.correction_stats(scheme_.area); }
   bool separate_viscous_area() const { return separate_viscous_area_; }
   const AreaCorrectionStats& viscous_area_correction() const {
-    return separate_viscous_area_ && *scheme_.viscous_area == AreaForm::closed
-               ? vclosure_.stats()
-               : (separate_viscous_area_ ? vcorrection_.stats() : area_correction());
+    return separate_viscous_area_ ? vw_.correction_stats(*scheme_.viscous_area) : area_correction();
   }
 
  private:
+  // MLS of `degree` at every boundary quadrature point into w.bq_value, w.bq_grad. The first
+  // call (the scheme's degree) also sets the supports (bq_offsets_, bq_index_); the viscous
+  // degree's must be the same (one search radius).
+  void boundary_shapes(int degree, const Positions& x, bool set_supports, PairWeights<Dim>& w);
   // B_i = sum_q w_q N_i(x_q) n_q per particle: the zeroth moment of row i's boundary term.
   Eigen::Matrix<Real, Dim, Eigen::Dynamic> boundary_sum(Index n) const;
-  // Eq. 81 areas from the current shape functions, then the correction of `form`.
+  // Eq. 81 areas from the scheme's shape functions, then the correction of `form`, into w.
   void build_areas(AreaForm form, const Positions& x, const Eigen::VectorXd& volume,
-                   Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area, AreaCorrection<Dim>& correction,
-                   AreaClosure<Dim>& closure);
+                   PairWeights<Dim>& w);
 
   Box<Dim> box_;
   Boundary<Dim> boundary_;
@@ -83,23 +103,15 @@ class Geometry {
   Kernel kernel_;
   Real skin_ = 0;
   NeighborList<Dim> nl_;
-  ShapeFunctions<Dim> sf_;
-  bool separate_viscous_ = false;
-  ShapeFunctions<Dim> vsf_;
-  std::vector<Real> vbq_value_;
-  Eigen::Matrix<Real, Dim, Eigen::Dynamic> vbq_grad_;
-  Eigen::Matrix<Real, Dim, Eigen::Dynamic> area_;
   std::vector<Index> bq_offsets_, bq_index_;
   std::vector<char> near_wall_;
-  std::vector<Real> bq_value_;
-  Eigen::Matrix<Real, Dim, Eigen::Dynamic> bq_grad_;
   long boundary_builds_ = 0;
-  AreaCorrection<Dim> correction_;
-  AreaClosure<Dim> closure_;
+  PairWeights<Dim> w_;  // the scheme's
+  // The diffusive flux's: its shape functions when separate_viscous_ (scheme.viscous_degree),
+  // its areas when separate_viscous_area_ (scheme.viscous_area); otherwise unused.
+  bool separate_viscous_ = false;
   bool separate_viscous_area_ = false;
-  Eigen::Matrix<Real, Dim, Eigen::Dynamic> varea_;
-  AreaCorrection<Dim> vcorrection_;
-  AreaClosure<Dim> vclosure_;
+  PairWeights<Dim> vw_;
 };
 
 }  // namespace mlsale
