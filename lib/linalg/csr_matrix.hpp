@@ -40,7 +40,8 @@ CsrMatrix csr_pattern(Index rows, Index cols, RowColumns&& row_columns) {
   for (Index r = 0; r < rows; ++r) {
     c.clear();
     row_columns(r, c);
-    std::sort(c.begin(), c.end());
+    // Rows of block patterns arrive sorted: the check is linear, the sort would not be.
+    if (!std::is_sorted(c.begin(), c.end())) std::sort(c.begin(), c.end());
     c.erase(std::unique(c.begin(), c.end()), c.end());
     A.col.insert(A.col.end(), c.begin(), c.end());
     A.row_ptr[r + 1] = static_cast<Index>(A.col.size());

@@ -1,7 +1,7 @@
 #pragma once
 // The pointwise pieces of the diffusive flux (Eq. 1) that DiffusiveTerm's right-hand side
 // (diffusive_term.cpp) and its exact Jacobian (diffusive_jacobian.cpp) share: D(w, grad w) as a
-// template on the scalar type (Real, or dual numbers for the Jacobian), the MLS value and
+// template on the scalar type (Real, or Eigen's AutoDiffScalar for the Jacobian), the MLS value and
 // gradient of w = (u, T) at a wall quadrature point, and the compact interface value
 // (docs/viscous.md). Internal to lib/semidiscrete.
 #include "semidiscrete/geometry.hpp"
@@ -28,7 +28,7 @@ void diffusive_flux(const S* w, const S* G, const ViscousCoefficients<Dim>& c, b
       D[(1 + b) * Dim + a] = tau;
       work = work + tau * w[b];
     }
-    D[(nvar - 1) * Dim + a] = heat ? work + S(c.cp_over_pr) * mu * G[Dim * Dim + a] : work;
+    D[(nvar - 1) * Dim + a] = heat ? S(work + S(c.cp_over_pr) * mu * G[Dim * Dim + a]) : work;
   }
 }
 

@@ -1,15 +1,17 @@
 // DiffusiveTerm's exact Jacobian d f_I / d y (diffusive_term.hpp), on the two-ring pattern.
 //
 // The Jacobian is exact: D is written once as a template on the scalar type
-// (diffusive_flux.hpp) and differentiated by forward-mode dual numbers (linalg/dual.hpp) with
+// (diffusive_flux.hpp) and differentiated in forward mode (Eigen's AutoDiffScalar) with
 // respect to its (w, grad w) arguments; the chain rule through the linear gradient maps
 // (Eq. 97) and through w(y) = (rho u / rho, (rho E / rho - |u|^2/2)/c_v) is assembled by hand
 // below. The stencil reaches neighbours of neighbours (two-ring pattern).
+#include <Eigen/Core>  // before the unsupported module, which assumes it
+#include <unsupported/Eigen/AutoDiff>
+
 #include <algorithm>
 #include <vector>
 
 #include "core/errors.hpp"
-#include "linalg/dual.hpp"
 #include "linalg/sparse_lu.hpp"
 #include "semidiscrete/diffusive_flux.hpp"
 #include "semidiscrete/diffusive_term.hpp"
@@ -29,26 +31,24 @@ template <int Dim>
 struct FluxDerivatives {
   static constexpr int nvar = Dim + 2;
   static constexpr int nw = Dim + 1;
-  static constexpr int nd = nw + nw * Dim;  // dual slots: w then grad w
-  using D8 = Dual<nd>;
+  static constexpr int nd = nw + nw * Dim;  // derivative slots: w then grad w
+  // Forward-mode derivatives by Eigen's AutoDiffScalar with a fixed-size derivative vector (no
+  // heap): its expression templates evaluate each derivative without temporaries, which made
+  // the assembly ~40 % faster than the hand-written dual numbers it replaced, with the same
+  // bits for a constant viscosity (docs/design-notes.md).
+  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<Real, nd, 1>>;
   using Jac = Eigen::Matrix<Real, nvar * Dim, nd>;  // dD / d(w, G)
   using Ew = Eigen::Matrix<Real, nvar, nw>;         // d(D.A) / dw
   using FG = Eigen::Matrix<Real, nvar, nw * Dim>;   // d(D.A) / dG at (u Dim + b)
 
-  // dD/d(w, G) at given arguments, by dual numbers.
+  // dD/d(w, G) at given arguments, in forward mode.
   static Jac flux_jac(const Real* w, const Real* G, const ViscousCoefficients<Dim>& c, bool heat) {
-    D8 wd[nw], Gd[nw * Dim], Dd[nvar * Dim];
-    for (int v = 0; v < nw; ++v) {
-      wd[v] = D8(w[v]);
-      wd[v].d[v] = 1;
-    }
-    for (int s = 0; s < nw * Dim; ++s) {
-      Gd[s] = D8(G[s]);
-      Gd[s].d[nw + s] = 1;
-    }
-    diffusive_flux<Dim, D8>(wd, Gd, c, heat, Dd);
+    AD wd[nw], Gd[nw * Dim], Dd[nvar * Dim];
+    for (int v = 0; v < nw; ++v) wd[v] = AD(w[v], nd, v);  // unit derivative in slot v
+    for (int s = 0; s < nw * Dim; ++s) Gd[s] = AD(G[s], nd, nw + s);
+    diffusive_flux<Dim, AD>(wd, Gd, c, heat, Dd);
     Jac Jf;
-    for (int r = 0; r < nvar * Dim; ++r) Jf.row(r) = Dd[r].d.transpose();
+    for (int r = 0; r < nvar * Dim; ++r) Jf.row(r) = Dd[r].derivatives().transpose();
     return Jf;
   }
   // Contractions with an area vector B: (D . B) rows.

@@ -31,7 +31,7 @@ template <class S, int Dim>
 S viscosity(const S& T, const ViscousCoefficients<Dim>& c) {
   if (!c.sutherland) return S(c.mu);
   const S r = T / S(c.T_ref);
-  using std::sqrt;  // Real here; dual numbers bring their own sqrt by ADL
+  using std::sqrt;  // Real here; AutoDiffScalar brings its own sqrt by ADL
   return S(c.mu) * r * sqrt(r) * S(c.T_ref + c.S) / (T + S(c.S));
 }
 
