@@ -25,3 +25,23 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)
 endif()
+
+# The layering is enforced by the build (lib/CMakeLists.txt): a target that links a module sees
+# the headers of that module and of those below it, and no others. The probes are built only by
+# these tests: the control must compile, and the probe that includes an upper module's header
+# must fail on exactly that include.
+add_library(layering_control OBJECT EXCLUDE_FROM_ALL layering/lower_includes_lower.cpp)
+target_link_libraries(layering_control PRIVATE mlsale_linalg)
+add_library(layering_probe OBJECT EXCLUDE_FROM_ALL layering/lower_includes_upper.cpp)
+target_link_libraries(layering_probe PRIVATE mlsale_linalg)
+add_test(NAME layering_control COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR}
+  --target layering_control)
+add_test(NAME layering_enforced COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR}
+  --target layering_probe)
+set_tests_properties(layering_control PROPERTIES LABELS unit RESOURCE_LOCK layering_build)
+set_tests_properties(layering_enforced PROPERTIES LABELS unit RESOURCE_LOCK layering_build
+  PASS_REGULAR_EXPRESSION "time/integrator.hpp: No such file")
+# docs/modules.dot (drawn in docs/architecture.md) is the module graph of this build.
+add_test(NAME module_graph COMMAND ${CMAKE_COMMAND} -E compare_files
+  ${PROJECT_BINARY_DIR}/modules.dot ${PROJECT_SOURCE_DIR}/docs/modules.dot)
+set_tests_properties(module_graph PROPERTIES LABELS unit)

@@ -9,9 +9,10 @@
 #include <fstream>
 
 #include "core/errors.hpp"
-#include "driver/checkpoint.hpp"
-#include "driver/signals.hpp"
+#include "driver/restart.hpp"
 #include "io/snapshot.hpp"
+#include "observers/checkpoint.hpp"
+#include "observers/signals.hpp"
 #include "params/params.hpp"
 #include "support/tmp_dir.hpp"
 #include "time/integrator.hpp"

@@ -13,7 +13,8 @@
 #include "analysis/convergence_table.hpp"
 #include "core/errors.hpp"
 #include "core/timer.hpp"
-#include "driver/checkpoint.hpp"
+#include "driver/restart.hpp"
+#include "observers/checkpoint.hpp"
 #include "scheme/scheme_settings.hpp"
 
 namespace mlsale {

@@ -4,8 +4,9 @@
 // integrator settings of a resumed run.
 #include <ostream>
 
-#include "driver/checkpoint.hpp"
 #include "driver/flow_case.hpp"
+#include "driver/restart.hpp"
+#include "observers/checkpoint.hpp"
 
 namespace mlsale {
 

@@ -1,12 +1,13 @@
-#include "driver/checkpoint.hpp"
+#include "driver/restart.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include "core/errors.hpp"
+#include "io/snapshot.hpp"
 
-// The restart-file side of checkpoint.hpp: only SnapshotReader and ParticleSet, so the fuzz
+// The restart-file side of restart.hpp: only SnapshotReader and ParticleSet, so the fuzz
 // target (tests/fuzz/fuzz_restart.cpp) links it without the operator.
 namespace mlsale {
 

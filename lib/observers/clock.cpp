@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "driver/checkpoint.hpp"
+#include "observers/checkpoint.hpp"
 
 namespace mlsale {
 

@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "driver/signals.hpp"
+#include "observers/signals.hpp"
 #include "observers/snapshots.hpp"
 
 namespace mlsale {

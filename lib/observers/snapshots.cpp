@@ -1,6 +1,6 @@
 #include "observers/snapshots.hpp"
 
-#include "driver/checkpoint.hpp"
+#include "observers/checkpoint.hpp"
 
 namespace mlsale {
 

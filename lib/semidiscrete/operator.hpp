@@ -26,7 +26,7 @@
 #include "semidiscrete/motion_term.hpp"
 #include "semidiscrete/source_term.hpp"
 #include "semidiscrete/state_layout.hpp"
-#include "time/ode_system.hpp"
+#include "ode/ode_system.hpp"
 
 namespace mlsale {
 

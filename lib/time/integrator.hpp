@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "core/types.hpp"
-#include "time/ode_system.hpp"
+#include "ode/ode_system.hpp"
 
 namespace mlsale {
 

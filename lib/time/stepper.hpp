@@ -23,7 +23,7 @@
 
 #include "core/types.hpp"
 #include "time/integrator.hpp"
-#include "time/ode_system.hpp"
+#include "ode/ode_system.hpp"
 
 namespace mlsale::stepping {
 

@@ -22,8 +22,9 @@
 #include <vector>
 
 #include "core/errors.hpp"
-#include "driver/checkpoint.hpp"
+#include "driver/restart.hpp"
 #include "io/snapshot.hpp"
+#include "observers/checkpoint.hpp"
 
 namespace {
 

@@ -1,17 +1,14 @@
 #pragma once
-// Checkpoint and restart (docs/exit-codes.md, "Restarting"). Every snapshot a flow run writes
-// carries what a restart needs besides the visualisation fields: `conserved` (N x nvar, the
-// ODE state V_i U_i exactly as integrated), `position_state` (N x Dim, unwrapped positions,
-// moving clouds only) and the attributes `last_dt` and `steps`; the root attribute
-// `parameters` holds the resolved parameters. `--restart FILE[:INDEX]` rebuilds the cloud and
-// the ODE state bit for bit from them.
+// Restart (docs/exit-codes.md, "Restarting"): reading back what observers/checkpoint.hpp
+// writes into every snapshot, and the checks made before a run writes its file. The file side
+// is restart_file.cpp (SnapshotReader only, so the fuzz target links it without the operator);
+// the operator side and the output preflight are restart_state.cpp.
 #include <cstddef>
 #include <string>
 #include <vector>
 
-#include "io/snapshot.hpp"
+#include "particles/particle_set.hpp"
 #include "semidiscrete/operator.hpp"
-#include "time/integrator.hpp"
 
 namespace mlsale {
 
@@ -52,18 +49,5 @@ RestartPoint<Dim> read_restart(const std::string& spec);
 // The ODE state of `op` (built on r.cloud) at the restart point, bit for bit as written.
 template <int Dim>
 std::vector<Real> restart_state(const SemiDiscreteOperator<Dim>& op, const RestartPoint<Dim>& r);
-
-// Adds the restart fields and attributes of state y to a snapshot.
-template <int Dim>
-void add_restart_data(SnapshotData& s, const SemiDiscreteOperator<Dim>& op,
-                      const std::vector<Real>& y, const IntegratorStats& st, long steps_before);
-
-// The run loop's next output time after a restart at t0: the same sequence first, first +
-// step, ... (accumulated the same way) that an uninterrupted run has reached at t0.
-Real resume_output_clock(Real t0, Real first, Real step);
-
-// Message of the Interrupted exception.
-std::string interrupt_message(const std::string& driver, int sig, Real t, long steps,
-                              const std::string& checkpoint_path, std::size_t snapshot);
 
 }  // namespace mlsale

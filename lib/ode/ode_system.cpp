@@ -1,4 +1,4 @@
-#include "time/ode_system.hpp"
+#include "ode/ode_system.hpp"
 
 #include "core/errors.hpp"
 #include "linalg/sparse_lu.hpp"

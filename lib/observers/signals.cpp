@@ -1,4 +1,4 @@
-#include "driver/signals.hpp"
+#include "observers/signals.hpp"
 
 #include <signal.h>
 

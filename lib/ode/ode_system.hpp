@@ -1,6 +1,7 @@
 #pragma once
-// The contract between a semidiscretization and the time integrator. The integrator (ARKODE,
-// in integrator.cpp) is the only code that sees SUNDIALS; everything else sees this interface.
+// The contract between a semidiscretization and the time integrator (module `ode`, below both:
+// lib/semidiscrete implements it, lib/time integrates it). lib/time is the only code that sees
+// SUNDIALS; everything else sees this interface.
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -30,7 +31,7 @@ class OdeSystem {
   // f_I depends on all of y, but Newton only iterates on the first implicit_unknowns() entries:
   // the others (positions and volumes of a moving cloud) have f_I = 0, so their stage values are
   // explicit and fixed after the first Newton correction. J v then perturbs the first entries
-  // only, which keeps the geometry of the stage (lib/time/integrator.cpp, jtimes_partial_cb).
+  // only, which keeps the geometry of the stage (lib/time/linear_solver.cpp, jtimes_partial_cb).
   virtual Index implicit_unknowns() const { return size(); }
 
   // Pattern of d f_I / d y. pattern_version() changes whenever the pattern changes (neighbour
