@@ -22,6 +22,16 @@ using Catch::Matchers::Contains;
 
 namespace {
 
+// What a default IntegratorSettings was before its defaults became the declared keys' (method
+// auto, order 0 = 3, cfl 0.5): these tests were written against explicit, order 4, cfl 1.
+IntegratorSettings base_settings() {
+  IntegratorSettings s;
+  s.method = IntegratorMethod::explicit_;
+  s.order = 4;
+  s.cfl_safety = 1;
+  return s;
+}
+
 fs::path tmp_dir() { return testing::test_tmp_dir("checkpoint"); }
 
 struct Decay : OdeSystem {
@@ -98,7 +108,7 @@ TEST_CASE("Params::load_string reads back to_toml", "[checkpoint]") {
 TEST_CASE("SIGTERM sets the interrupt flag and stops the integrator after a step",
           "[checkpoint][signal]") {
   Decay sys;
-  IntegratorSettings s;
+  IntegratorSettings s = base_settings();
   s.fixed_dt = 0.01;
   Integrator integ(sys, 0.0, {1.0}, s);
   integ.set_stop_flag(interrupt_flag());

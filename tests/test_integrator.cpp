@@ -15,6 +15,16 @@ using namespace mlsale;
 
 namespace {
 
+// What a default IntegratorSettings was before its defaults became the declared keys' (method
+// auto, order 0 = 3, cfl 0.5): these tests were written against explicit, order 4, cfl 1.
+IntegratorSettings base_settings() {
+  IntegratorSettings s;
+  s.method = IntegratorMethod::explicit_;
+  s.order = 4;
+  s.cfl_safety = 1;
+  return s;
+}
+
 const Real kPi = 3.14159265358979323846;
 
 // y' = lambda y, explicit only, with an optional explicit step cap.
@@ -156,8 +166,8 @@ Real heat_error(Heat& sys, IntegratorSettings s, Real T, IntegratorStats* st = n
 TEST_CASE("explicit: scalar decay meets the tolerance", "[integrator]") {
   for (int order : {2, 3, 4, 5}) {
     ScalarDecay sys(-1.0);
-    IntegratorSettings s;
-    s.method = "explicit";
+    IntegratorSettings s = base_settings();
+    s.method = IntegratorMethod::explicit_;
     s.order = order;
     s.rtol = 1e-8;
     s.atol = 1e-12;
@@ -177,7 +187,7 @@ TEST_CASE("explicit: fixed steps show the temporal order of each ERK table", "[i
     std::vector<Real> errors;
     for (int nsteps : {8, 16, 32}) {
       ScalarDecay sys(-1.0);
-      IntegratorSettings s;
+      IntegratorSettings s = base_settings();
       s.order = order;
       s.fixed_dt = 1.0 / nsteps;
       Integrator integ(sys, 0.0, {1.0}, s);
@@ -197,8 +207,8 @@ TEST_CASE("imex: fixed steps show the temporal order of each ARK pair", "[integr
     std::vector<Real> errors;
     for (int nsteps : {10, 20, 40}) {
       Heat sys(100, 1.0, 1.0);
-      IntegratorSettings s;
-      s.method = "imex";
+      IntegratorSettings s = base_settings();
+      s.method = IntegratorMethod::imex;
       s.order = order;
       s.fixed_dt = 0.1 / nsteps;
       s.rtol = 1e-10;
@@ -217,8 +227,8 @@ TEST_CASE("imex: adaptive steps meet the tolerance and beat explicit on a stiff 
           "[integrator]") {
   const Real T = 0.1;
   Heat imex_sys(100, 1.0, 1.0);
-  IntegratorSettings s;
-  s.method = "imex";
+  IntegratorSettings s = base_settings();
+  s.method = IntegratorMethod::imex;
   s.order = 4;
   s.rtol = 1e-6;
   s.atol = 1e-9;
@@ -239,7 +249,7 @@ TEST_CASE("imex: adaptive steps meet the tolerance and beat explicit on a stiff 
   Heat expl_sys(100, 1.0, 1.0);
   expl_sys.viscous_explicit = true;
   IntegratorSettings e = s;
-  e.method = "explicit";
+  e.method = IntegratorMethod::explicit_;
   IntegratorStats expl_stats;
   Real expl_err = heat_error(expl_sys, e, T, &expl_stats);
   CHECK(expl_err < 1e-5);
@@ -254,8 +264,8 @@ TEST_CASE("imex: adaptive steps meet the tolerance and beat explicit on a stiff 
 
 TEST_CASE("imex: direct and gmres agree; setups are rare", "[integrator]") {
   const Real T = 0.1;
-  IntegratorSettings s;
-  s.method = "imex";
+  IntegratorSettings s = base_settings();
+  s.method = IntegratorMethod::imex;
   s.order = 3;
   s.rtol = 1e-6;
   s.atol = 1e-9;
@@ -272,16 +282,17 @@ TEST_CASE("imex: direct and gmres agree; setups are rare", "[integrator]") {
   CHECK(ds.factor_seconds > 0);
   CHECK(ds.linear_iters == 0);
 
-  for (std::string jt : {"dq", "assembled"}) {
+  for (JacobianTimes jt : {JacobianTimes::dq, JacobianTimes::assembled}) {
     Heat sg(100, 1.0, 1.0);
     IntegratorSettings g = s;
-    g.linear_solver = "gmres";
+    g.linear_solver = LinearSolverKind::gmres;
     g.jtimes = jt;
     Integrator gm(sg, 0.0, sg.initial(), g);
     gm.advance_to(T);
     IntegratorStats gs = gm.stats();
-    INFO("jtimes " << jt << ": gmres steps " << gs.steps << " lin iters " << gs.linear_iters
-                   << " prec evals " << gs.prec_evals << " prec solves " << gs.prec_solves);
+    INFO("jtimes " << to_string(jt) << ": gmres steps " << gs.steps << " lin iters "
+                   << gs.linear_iters << " prec evals " << gs.prec_evals << " prec solves "
+                   << gs.prec_solves);
     CHECK(max_error(gm.state(), direct.state()) < 1e-5);
     CHECK(max_error(gm.state(), sg.exact(T)) < 1e-5);
     CHECK(gs.linear_iters > 0);
@@ -297,7 +308,7 @@ TEST_CASE("imex: direct and gmres agree; setups are rare", "[integrator]") {
 
 TEST_CASE("explicit-only system: no Jacobian, no linear solver; imex refused", "[integrator]") {
   ScalarDecay sys(-2.0);
-  IntegratorSettings s;
+  IntegratorSettings s = base_settings();
   Integrator integ(sys, 0.0, {1.0}, s);
   integ.advance_to(0.5);
   IntegratorStats st = integ.stats();
@@ -309,7 +320,7 @@ TEST_CASE("explicit-only system: no Jacobian, no linear solver; imex refused", "
   CHECK(st.rhs_explicit_evals > 0);
 
   IntegratorSettings bad = s;
-  bad.method = "imex";
+  bad.method = IntegratorMethod::imex;
   CHECK_THROWS_AS(Integrator(sys, 0.0, {1.0}, bad), ConfigError);
   bad = s;
   bad.table = "ARKODE_NO_SUCH_TABLE";
@@ -318,8 +329,9 @@ TEST_CASE("explicit-only system: no Jacobian, no linear solver; imex refused", "
   bad.order = 7;
   CHECK_THROWS_AS(Integrator(sys, 0.0, {1.0}, bad), ConfigError);
   bad = s;
-  bad.method = "rk";
-  CHECK_THROWS_AS(Integrator(sys, 0.0, {1.0}, bad), ConfigError);
+  bad.method = IntegratorMethod::automatic;  // the driver's to resolve
+  CHECK_THROWS_WITH(Integrator(sys, 0.0, {1.0}, bad),
+                    Catch::Contains("integrator.method = 'auto'"));
 
   IntegratorSettings named = s;
   named.table = "ARKODE_BOGACKI_SHAMPINE_4_2_3";
@@ -329,11 +341,13 @@ TEST_CASE("explicit-only system: no Jacobian, no linear solver; imex refused", "
   CHECK_THAT(integ2.describe(), Catch::Contains("ARKODE_BOGACKI_SHAMPINE_4_2_3"));
 
   Heat heat(20, 1.0, 0.0);
-  IntegratorSettings imex_bad;
-  imex_bad.method = "imex";
-  imex_bad.linear_solver = "cg";
-  CHECK_THROWS_AS(Integrator(heat, 0.0, heat.initial(), imex_bad), ConfigError);
-  imex_bad.linear_solver = "direct";
+  IntegratorSettings imex_bad = base_settings();
+  imex_bad.method = IntegratorMethod::imex;
+  imex_bad.preconditioner = PreconditionerKind::diffusion;  // needs gmres
+  CHECK_THROWS_WITH(Integrator(heat, 0.0, heat.initial(), imex_bad),
+                    Catch::Contains("needs integrator.linear_solver = gmres"));
+  imex_bad.preconditioner = PreconditionerKind::automatic;
+  imex_bad.linear_solver = LinearSolverKind::direct;
   imex_bad.table = "ARKODE_ZONNEVELD_5_3_4";
   CHECK_THROWS_AS(Integrator(heat, 0.0, heat.initial(), imex_bad), ConfigError);
 }
@@ -341,12 +355,12 @@ TEST_CASE("explicit-only system: no Jacobian, no linear solver; imex refused", "
 TEST_CASE("imex: a pattern change mid-run re-analyses KLU and still integrates correctly",
           "[integrator]") {
   const Real T = 0.1;
-  for (std::string solver : {"direct", "gmres"}) {
+  for (LinearSolverKind solver : {LinearSolverKind::direct, LinearSolverKind::gmres}) {
     Heat sys(100, 1.0, 1.0);
     sys.switch_pattern_at = 0.04;
     const Index nnz_before = sys.nnz();
-    IntegratorSettings s;
-    s.method = "imex";
+    IntegratorSettings s = base_settings();
+    s.method = IntegratorMethod::imex;
     s.order = 4;
     s.rtol = 1e-6;
     s.atol = 1e-9;
@@ -354,7 +368,7 @@ TEST_CASE("imex: a pattern change mid-run re-analyses KLU and still integrates c
     Integrator integ(sys, 0.0, sys.initial(), s);
     integ.advance_to(T);
     IntegratorStats st = integ.stats();
-    INFO(solver << ": steps " << st.steps << " jac " << st.jac_evals);
+    INFO(to_string(solver) << ": steps " << st.steps << " jac " << st.jac_evals);
     CHECK(st.pattern_resets == 1);
     CHECK(st.resets == 1);
     CHECK(sys.nnz() == 5 * 100);
@@ -370,7 +384,7 @@ TEST_CASE("stability function caps the explicit step", "[integrator]") {
   const Real cap = 1e-3;
   for (Real safety : {1.0, 0.5}) {
     ScalarDecay sys(-1.0, cap);
-    IntegratorSettings s;
+    IntegratorSettings s = base_settings();
     s.rtol = 1e-4;
     s.atol = 1e-8;
     s.cfl_safety = safety;
@@ -421,8 +435,8 @@ TEST_CASE("failures: NumericalError in the rhs becomes a NumericalError with con
           "[integrator]") {
   for (bool implicit : {false, true}) {
     Crossing sys(true, implicit);
-    IntegratorSettings s;
-    s.method = implicit ? "imex" : "explicit";
+    IntegratorSettings s = base_settings();
+    s.method = implicit ? IntegratorMethod::imex : IntegratorMethod::explicit_;
     s.order = implicit ? 3 : 4;
     Integrator integ(sys, 0.0, {0.0}, s);
     std::string what;
@@ -441,7 +455,7 @@ TEST_CASE("failures: NumericalError in the rhs becomes a NumericalError with con
   }
   // Anything else crosses the C boundary as a stored exception and keeps its type.
   Crossing bug(false);
-  Integrator integ(bug, 0.0, {0.0}, IntegratorSettings{});
+  Integrator integ(bug, 0.0, {0.0}, base_settings());
   CHECK_THROWS_AS(integ.advance_to(2.0), std::logic_error);
 }
 
@@ -461,7 +475,7 @@ class ResettingDecay : public ScalarDecay {
 
 TEST_CASE("after_step and check_state run after every step; resets keep accuracy", "[integrator]") {
   ResettingDecay sys;
-  IntegratorSettings s;
+  IntegratorSettings s = base_settings();
   s.rtol = 1e-8;
   s.atol = 1e-12;
   Integrator integ(sys, 0.0, {1.0}, s);
@@ -487,16 +501,16 @@ TEST_CASE("after_step and check_state run after every step; resets keep accuracy
 TEST_CASE("both steppers: soft stops do not cut steps, hard stops land exactly; reset()",
           "[integrator]") {
   // The stop-time logic lives once in the shared ARKODE stepper base; run it through both.
-  for (std::string method : {"explicit", "imex"}) {
+  for (IntegratorMethod method : {IntegratorMethod::explicit_, IntegratorMethod::imex}) {
     Heat sys(50, 0.1, 1.0);
-    sys.viscous_explicit = method == "explicit";
-    IntegratorSettings s;
+    sys.viscous_explicit = method == IntegratorMethod::explicit_;
+    IntegratorSettings s = base_settings();
     s.method = method;
     s.order = 3;
     s.rtol = 1e-6;
     s.atol = 1e-9;
     Integrator integ(sys, 0.0, sys.initial(), s);
-    INFO(method << ": " << integ.describe());
+    INFO(to_string(method) << ": " << integ.describe());
     const Real soft = 0.0123, hard = 0.05;
     const Real t1 = integ.advance_until(soft, hard);
     CHECK(t1 >= soft);
@@ -544,8 +558,8 @@ class HeatOwnPrec : public Heat {
 
 TEST_CASE("imex: the setup policy's defaults and given values reach ARKODE", "[integrator]") {
   const Real T = 0.05;
-  IntegratorSettings s;
-  s.method = "imex";
+  IntegratorSettings s = base_settings();
+  s.method = IntegratorMethod::imex;
   s.order = 3;
   s.rtol = 1e-6;
   s.atol = 1e-9;
@@ -579,7 +593,7 @@ TEST_CASE("imex: the setup policy's defaults and given values reach ARKODE", "[i
   // gamma off by a factor 2 (delta_gamma_max 1) and adapts the setup frequency.
   HeatOwnPrec p(60, 1.0, 1.0);
   IntegratorSettings g = s;
-  g.linear_solver = "gmres";
+  g.linear_solver = LinearSolverKind::gmres;
   Integrator own(p, 0.0, p.initial(), g);
   const std::string dp = own.describe();
   CHECK_THAT(dp, Catch::Contains("prec=diffusion"));

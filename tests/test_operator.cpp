@@ -14,6 +14,16 @@ using Model = Euler<2>;
 
 namespace {
 
+// What a default IntegratorSettings was before its defaults became the declared keys' (method
+// auto, order 0 = 3, cfl 0.5): these tests were written against explicit, order 4, cfl 1.
+IntegratorSettings base_settings() {
+  IntegratorSettings s;
+  s.method = IntegratorMethod::explicit_;
+  s.order = 4;
+  s.cfl_safety = 1;
+  return s;
+}
+
 SchemeSettings scheme_with(FluxForm flux, Reconstruction r = Reconstruction::linear) {
   SchemeSettings s;
   s.flux = flux;
@@ -182,8 +192,8 @@ TEST_CASE("an Eulerian inviscid run builds the geometry once and no linear solve
   SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{},
                              scheme_with(FluxForm::g_minus_fi), {gas});
   CHECK_FALSE(op.has_implicit());
-  IntegratorSettings is;
-  is.method = "explicit";
+  IntegratorSettings is = base_settings();
+  is.method = IntegratorMethod::explicit_;
   is.order = 3;
   Integrator integ(op, 0.0, op.initial_state(), is);
   integ.advance_to(0.05);
@@ -204,8 +214,8 @@ TEST_CASE("Lagrangian particles carry a uniform flow: state unchanged, cloud tra
   SchemeSettings s = scheme_with(FluxForm::g_minus_fi);
   s.transport = Transport::lagrangian;
   SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, s, {gas});
-  IntegratorSettings is;
-  is.method = "explicit";
+  IntegratorSettings is = base_settings();
+  is.method = IntegratorMethod::explicit_;
   Integrator integ(op, 0.0, op.initial_state(), is);
   integ.advance_to(0.3);
   const auto q = op.particles_of(integ.state().data());
@@ -237,8 +247,8 @@ TEST_CASE("volume relaxation moves volume between particles and keeps a uniform 
     s.area = area;
     s.volume_relaxation = 0.2;
     SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, s, {gas});
-    IntegratorSettings is;
-    is.method = "explicit";
+    IntegratorSettings is = base_settings();
+    is.method = IntegratorMethod::explicit_;
     Integrator integ(op, 0.0, op.initial_state(), is);
     integ.advance_to(0.1);
     const auto q = op.particles_of(integ.state().data());

@@ -7,9 +7,12 @@
 #include <string>
 
 #include "core/errors.hpp"
+#include "driver/driver.hpp"
+#include "driver/method_choice.hpp"
 #include "params/params.hpp"
 #include "params/settings_table.hpp"
 #include "support/tmp_dir.hpp"
+#include "time/integrator_settings.hpp"
 
 using namespace mlsale;
 namespace fs = std::filesystem;
@@ -464,5 +467,119 @@ TEST_CASE("a settings table rejects unknown names and values out of range by key
     FAIL("no exception");
   } catch (const ConfigError& e) {
     CHECK(std::string(e.what()) == "physics.law = 'perfect' is not one of: ideal, stiffened");
+  }
+}
+
+// ---- IntegratorSettings: the integrator.* keys ------------------------------------------------
+
+namespace {
+
+// A value other than the default in every field.
+IntegratorSettings every_field_changed() {
+  IntegratorSettings s;
+  s.method = IntegratorMethod::imex;
+  s.order = 5;
+  s.table = "ARKODE_ARK548L2SAb";
+  s.rtol = 1.0 / 3.0 * 1e-5;
+  s.atol = 2e-11;
+  s.fixed_dt = 1e-3;
+  s.initial_dt = 1e-4;
+  s.cfl_safety = 0.9;
+  s.max_steps = 1234567;
+  s.linear_solver = LinearSolverKind::gmres;
+  s.preconditioner = PreconditionerKind::jacobian;
+  s.delta_gamma_max = 0.3;
+  s.newton_conv_coef = 0.05;
+  s.lsetup_frequency = 7;
+  s.max_steps_between_jac = 11;
+  s.jtimes = JacobianTimes::assembled;
+  s.krylov_dim = 40;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("integrator settings: TOML of every field reads back equal", "[params][integrator]") {
+  const auto& table = integrator_settings_table();
+  const IntegratorSettings s = every_field_changed();
+  // Every key of the table moved, so each one reaches a field of its own.
+  CHECK(table.differences(s, IntegratorSettings{}).size() == table.entries().size());
+  Params p;
+  table.declare(p, IntegratorSettings{});
+  p.load_string(table.to_toml(s), "integrator.toml");
+  IntegratorSettings back;
+  table.read_all(p, back);
+  CHECK(table.differences(back, s).empty());
+  CHECK(back.table == s.table);
+  CHECK(back.max_steps == s.max_steps);
+  CHECK(back.cfl_safety == s.cfl_safety);
+}
+
+TEST_CASE("integrator settings: the struct's defaults are the declared ones",
+          "[params][integrator]") {
+  // The driver's keys are the table's: what they parse to unchanged is IntegratorSettings{}.
+  Params p;
+  declare_common_parameters(p, 16, 1.0);
+  for (const auto& e : integrator_settings_table().entries()) CHECK(p.is_declared(e.key));
+  IntegratorSettings parsed = every_field_changed();
+  integrator_settings_table().read_all(p, parsed);
+  CHECK(integrator_settings_table().differences(parsed, IntegratorSettings{}).empty());
+  CHECK(integrator_settings(p).method == IntegratorMethod::automatic);
+  CHECK(p.get_string("integrator.method") == "auto");
+  CHECK(p.get_int("integrator.order") == 0);
+  CHECK(p.get_real("integrator.cfl") == 0.5);
+  CHECK(p.get_string("integrator.jtimes") == "dq");
+  CHECK(p.get_int("integrator.krylov_dim") == 20);
+  // order 0 is resolved in one place, and the TOML text stores what it resolved to.
+  CHECK(IntegratorSettings{}.effective_order() == 3);
+  CHECK_THAT(integrator_settings_table().to_toml(IntegratorSettings{}), Contains("\norder = 3\n"));
+}
+
+TEST_CASE("integrator settings: every enum name parses and prints", "[params][integrator]") {
+  const auto& table = integrator_settings_table();
+  int enums = 0;
+  for (const auto& e : table.entries()) {
+    if (e.choices.empty()) continue;
+    ++enums;
+    for (const std::string& name : e.choices) {
+      Params p;
+      table.declare(p, IntegratorSettings{});
+      p.apply_override(e.key + "=" + name);
+      IntegratorSettings s;
+      table.read_all(p, s);
+      CHECK(std::get<std::string>(e.get(s)) == name);
+    }
+  }
+  CHECK(enums == 4);
+  CHECK(to_string(IntegratorMethod::automatic) == "auto");
+  CHECK(to_string(IntegratorMethod::explicit_) == "explicit");
+  CHECK(to_string(IntegratorMethod::imex) == "imex");
+  CHECK(to_string(LinearSolverKind::automatic) == "auto");
+  CHECK(to_string(LinearSolverKind::direct) == "direct");
+  CHECK(to_string(LinearSolverKind::gmres) == "gmres");
+  CHECK(to_string(PreconditionerKind::automatic) == "auto");
+  CHECK(to_string(PreconditionerKind::jacobian) == "jacobian");
+  CHECK(to_string(PreconditionerKind::diffusion) == "diffusion");
+  CHECK(to_string(JacobianTimes::dq) == "dq");
+  CHECK(to_string(JacobianTimes::assembled) == "assembled");
+}
+
+TEST_CASE("integrator settings: a bad value names the key", "[params][integrator]") {
+  const auto& table = integrator_settings_table();
+  Params p;
+  table.declare(p, IntegratorSettings{});
+  std::string msg = message_of([&] { p.apply_override("integrator.linear_solver=cg"); });
+  CHECK_THAT(msg, Contains("integrator.linear_solver"));
+  CHECK_THAT(msg, Contains("cg"));
+  msg = message_of([&] { p.load_string("[integrator]\nmethod = \"rk\"\n", "case.toml"); });
+  CHECK_THAT(msg, Contains("integrator.method"));
+  msg = message_of([&] { p.apply_override("integrator.krylov_dim=0"); });
+  CHECK_THAT(msg, Contains("integrator.krylov_dim"));
+  // Past Params' own check (a name from elsewhere), the table still names the key.
+  for (const auto& e : table.entries()) {
+    if (e.choices.empty()) continue;
+    IntegratorSettings s;
+    msg = message_of([&] { e.set(s, std::string("no_such_name")); });
+    CHECK_THAT(msg, Contains(e.key + " = 'no_such_name' is not one of: "));
   }
 }

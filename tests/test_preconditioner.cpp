@@ -20,6 +20,16 @@ using Model = Euler<2>;
 
 namespace {
 
+// What a default IntegratorSettings was before its defaults became the declared keys' (method
+// auto, order 0 = 3, cfl 0.5): these tests were written against explicit, order 4, cfl 1.
+IntegratorSettings base_settings() {
+  IntegratorSettings s;
+  s.method = IntegratorMethod::explicit_;
+  s.order = 4;
+  s.cfl_safety = 1;
+  return s;
+}
+
 CsrMatrix from_dense(const Eigen::MatrixXd& M) {
   CsrMatrix A;
   A.rows = M.rows();
@@ -292,15 +302,15 @@ TEST_CASE("GMRES with the diffusion preconditioner: no Jacobian, few iterations,
   const Index n = 16;
   IdealGas gas;
   const Real mu = 1.0;  // Re = 1: the viscous limit is 18x below the acoustic one here
-  auto run = [&](const std::string& method, const std::string& solver, IntegratorStats& st,
+  auto run = [&](IntegratorMethod method, LinearSolverKind solver, IntegratorStats& st,
                  OperatorCounters& oc) {
     auto p = testing::unit_cloud<2>(n, 0.0, true, 1.3);
     set_state(p, gas, false);
     SemiDiscreteOperator<2> op(p, testing::unit_box<2>(true), Boundary<2>{}, SchemeSettings{},
                                physics(mu));
-    op.set_diffusion_treatment(method == "imex" ? DiffusionTreatment::implicit
-                                                : DiffusionTreatment::explicit_);
-    IntegratorSettings s;
+    op.set_diffusion_treatment(method == IntegratorMethod::imex ? DiffusionTreatment::implicit
+                                                                : DiffusionTreatment::explicit_);
+    IntegratorSettings s = base_settings();
     s.method = method;
     s.order = 3;
     s.linear_solver = solver;
@@ -312,8 +322,8 @@ TEST_CASE("GMRES with the diffusion preconditioner: no Jacobian, few iterations,
   };
   IntegratorStats se, sg;
   OperatorCounters ce, cg;
-  const auto pe = run("explicit", "auto", se, ce);
-  const auto pg = run("imex", "gmres", sg, cg);
+  const auto pe = run(IntegratorMethod::explicit_, LinearSolverKind::automatic, se, ce);
+  const auto pg = run(IntegratorMethod::imex, LinearSolverKind::gmres, sg, cg);
   INFO("gmres: steps " << sg.steps << " newton " << sg.newton_iters << " linear " << sg.linear_iters
                        << " setups " << sg.linear_setups << "; explicit steps " << se.steps);
   CHECK(cg.jacobian_evals == 0);
@@ -339,8 +349,8 @@ TEST_CASE("GMRES with the diffusion preconditioner: no Jacobian, few iterations,
 TEST_CASE("linear_solver = auto: GMRES on a 2D periodic cloud, KLU on a walled strip",
           "[viscous][preconditioner][integrator]") {
   IdealGas gas;
-  IntegratorSettings s;
-  s.method = "imex";
+  IntegratorSettings s = base_settings();
+  s.method = IntegratorMethod::imex;
   {
     auto p = testing::unit_cloud<2>(16, 0.0, true, 1.3);
     set_state(p, gas, false);

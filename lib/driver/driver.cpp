@@ -15,6 +15,7 @@
 #include "core/timer.hpp"
 #include "driver/checkpoint.hpp"
 #include "scheme/scheme_settings.hpp"
+#include "time/integrator_settings.hpp"
 
 namespace mlsale {
 
@@ -158,42 +159,8 @@ void declare_common_parameters(Params& p, long resolution, double t_end) {
                    "onto this cloud, replaces the initial condition (grid sequencing; t restarts "
                    "at 0)");
   declare_scheme_parameters(p);
-  p.declare_string("integrator.method", "auto",
-                   "explicit (ERK), imex (ARK), or auto (IMEX only where the viscous limit pays)",
-                   {"auto", "explicit", "imex"});
-  p.declare_int("integrator.order", 0,
-                "method order (0: 3 for imex, 3 for explicit; imex 2 is GKC21)", 0, 5);
-  p.declare_string("integrator.table", "", "ARKODE Butcher table name (overrides order)");
-  p.declare_real("integrator.rtol", 1e-6, "relative tolerance", 1e-14, 1.0);
-  p.declare_real("integrator.atol", 1e-9, "absolute tolerance", 0.0, 1.0);
-  p.declare_real("integrator.fixed_dt", 0.0, "fixed step (0: adaptive)", 0.0, 1e12);
-  p.declare_real("integrator.initial_dt", 0.0,
-                 "first step (0: imex starts at cfl times the explicit stable step, explicit at "
-                 "ARKODE's error-based estimate)",
-                 0.0, 1e12);
-  p.declare_real("integrator.cfl", 0.5, "safety factor on the explicit stability limit", 1e-3,
-                 10.0);
-  p.declare_int("integrator.max_steps", 10000000, "total step limit", 1, 1L << 40);
-  p.declare_string("integrator.linear_solver", "auto",
-                   "IMEX: direct (KLU on the exact Jacobian), gmres (preconditioned SPGMR) or auto "
-                   "(direct while the KLU factors of the Jacobian are estimated small)",
-                   {"auto", "direct", "gmres"});
-  p.declare_string("integrator.preconditioner", "auto",
-                   "gmres: jacobian (KLU of I - gamma J, the exact Jacobian), diffusion (Cholesky "
-                   "of one scalar diffusion matrix on the nearest pairs; no Jacobian assembled) "
-                   "or auto (diffusion)",
-                   {"auto", "jacobian", "diffusion"});
-  p.declare_real("integrator.delta_gamma_max", 0.0,
-                 "IMEX: relative change of gamma = h a_ii that forces a refactorisation (0: 0.2)",
-                 0.0, 100.0);
-  p.declare_real("integrator.newton_conv_coef", 0.0,
-                 "IMEX: Newton tolerance as a fraction of the local error tolerance (0: ARKODE's "
-                 "0.1)",
-                 0.0, 1.0);
-  p.declare_int("integrator.lsetup_frequency", 0, "IMEX: steps between linear setups (0: 20)", 0,
-                100000);
-  p.declare_int("integrator.max_steps_between_jac", 0,
-                "IMEX: steps between Jacobian evaluations (0: 50)", 0, 100000);
+  // The struct's defaults are the declared ones (integrator_settings.hpp).
+  integrator_settings_table().declare(p, IntegratorSettings{});
   p.declare_real("output.interval", 0.0, "time between snapshots (0: first and last only)", 0.0,
                  1e12);
   p.declare_real("output.progress_seconds", 5.0,

@@ -1,6 +1,7 @@
 #include "driver/method_choice.hpp"
 
 #include <cmath>
+#include <optional>
 
 namespace mlsale {
 
@@ -27,24 +28,9 @@ constexpr Real imex_min_explicit_steps_gmres = 30;
 
 }  // namespace
 
-IntegratorSettings integrator_settings(const Params& p, const std::string& method) {
+IntegratorSettings integrator_settings(const Params& p) {
   IntegratorSettings s;
-  s.method = method;
-  const int order = static_cast<int>(p.get_int("integrator.order"));
-  s.order = order > 0 ? order : 3;
-  s.table = p.get_string("integrator.table");
-  s.rtol = p.get_real("integrator.rtol");
-  s.atol = p.get_real("integrator.atol");
-  s.fixed_dt = p.get_real("integrator.fixed_dt");
-  s.initial_dt = p.get_real("integrator.initial_dt");
-  s.max_steps = static_cast<long>(p.get_int("integrator.max_steps"));
-  s.linear_solver = p.get_string("integrator.linear_solver");
-  s.preconditioner = p.get_string("integrator.preconditioner");
-  s.cfl_safety = p.get_real("integrator.cfl");
-  s.delta_gamma_max = p.get_real("integrator.delta_gamma_max");
-  s.newton_conv_coef = p.get_real("integrator.newton_conv_coef");
-  s.lsetup_frequency = static_cast<int>(p.get_int("integrator.lsetup_frequency"));
-  s.max_steps_between_jac = static_cast<int>(p.get_int("integrator.max_steps_between_jac"));
+  integrator_settings_table().read_all(p, s);
   return s;
 }
 
@@ -52,43 +38,48 @@ template <int Dim>
 IntegratorSettings choose_method(DriverContext& ctx, SemiDiscreteOperator<Dim>& op, Real t0) {
   const Params& P = ctx.params;
   JsonValue choice = JsonValue::object();
-  const std::string asked = P.get_string("integrator.method");
-  std::string method = asked;
+  IntegratorSettings s = integrator_settings(P);
+  const IntegratorMethod asked = s.method;
+  IntegratorMethod method = asked;
   const auto y0 = op.initial_state();
   const Real dt_adv = op.advective_stable_dt(y0.data());
   const Real dt_visc = op.viscous_stable_dt(y0.data());
   const Real t_span = P.get_real("t_end") - t0;
-  const Real explicit_steps = t_span / (P.get_real("integrator.cfl") * std::min(dt_adv, dt_visc));
+  const Real explicit_steps = t_span / (s.cfl_safety * std::min(dt_adv, dt_visc));
   Real min_steps = imex_min_explicit_steps_direct;
-  std::string linear_solver;
-  if (method == "auto") {
-    method = "explicit";
+  std::optional<LinearSolverKind> linear_solver;  // the one auto would use, when it asked
+  if (method == IntegratorMethod::automatic) {
+    method = IntegratorMethod::explicit_;
     if (op.has_implicit() && dt_visc < imex_pays_below * dt_adv) {
-      const IntegratorSettings probe = integrator_settings(P, "imex");
-      linear_solver =
-          probe.linear_solver == "auto" ? auto_linear_solver(op, probe) : probe.linear_solver;
-      if (linear_solver == "gmres") min_steps = imex_min_explicit_steps_gmres;
-      if (explicit_steps > min_steps) method = "imex";
+      IntegratorSettings probe = s;
+      probe.method = IntegratorMethod::imex;
+      linear_solver = probe.linear_solver == LinearSolverKind::automatic
+                          ? auto_linear_solver(op, probe)
+                          : probe.linear_solver;
+      if (*linear_solver == LinearSolverKind::gmres) min_steps = imex_min_explicit_steps_gmres;
+      if (explicit_steps > min_steps) method = IntegratorMethod::imex;
     }
   }
   if (op.has_implicit()) {
-    op.set_diffusion_treatment(method == "imex" ? DiffusionTreatment::implicit
-                                                : DiffusionTreatment::explicit_);
+    op.set_diffusion_treatment(method == IntegratorMethod::imex ? DiffusionTreatment::implicit
+                                                                : DiffusionTreatment::explicit_);
     // No Jacobian size here: building the two-ring pattern just to print it would cost what the
     // diffusion preconditioner avoids (the integrator line reports jacobian_nnz when one is used).
-    ctx.report() << "method: " << method << (asked == "auto" ? " (auto)" : "")
+    ctx.report() << "method: " << to_string(method)
+                 << (asked == IntegratorMethod::automatic ? " (auto)" : "")
                  << ": explicit limits dt_adv " << dt_adv << ", dt_visc " << dt_visc
                  << ", explicit steps ~" << std::llround(explicit_steps) << " (imex when dt_visc < "
                  << imex_pays_below << " dt_adv and over " << min_steps << " explicit steps"
-                 << (linear_solver.empty() ? "" : " with " + linear_solver) << ")\n";
+                 << (linear_solver ? " with " + to_string(*linear_solver) : "") << ")\n";
     choice.set("dt_advective", dt_adv);
     choice.set("dt_viscous", dt_visc);
     choice.set("explicit_steps_estimate", explicit_steps);
   }
-  choice.set("asked", asked);
-  choice.set("method", method);
+  choice.set("asked", to_string(asked));
+  choice.set("method", to_string(method));
   ctx.summary.set("method_choice", choice);
-  return integrator_settings(P, method);
+  s.method = method;
+  return s;
 }
 
 template IntegratorSettings choose_method<2>(DriverContext&, SemiDiscreteOperator<2>&, Real);

@@ -3,16 +3,14 @@
 // integrates the diffusive fluxes implicitly (rhs_implicit, jacobian_implicit), explicit
 // integration puts them into the explicit right-hand side. They must agree, so only
 // choose_method() sets either.
-#include <string>
-
 #include "driver/driver.hpp"
 #include "semidiscrete/operator.hpp"
 #include "time/integrator.hpp"
 
 namespace mlsale {
 
-// The integrator.* keys, with the given method ("explicit" or "imex").
-IntegratorSettings integrator_settings(const Params& p, const std::string& method);
+// The integrator.* keys as given (method may be auto; choose_method resolves it).
+IntegratorSettings integrator_settings(const Params& p);
 
 // Resolves integrator.method (auto: see method_choice.cpp) for a run from t0 to t_end, sets the
 // operator's diffusion treatment to match, reports the choice and records it in the summary

@@ -247,7 +247,7 @@ IntegratorStats ArkodeStepper::stats() const {
 
 std::string ArkodeStepper::describe() const {
   std::ostringstream o;
-  o << "method=" << set_.method;
+  o << "method=" << to_string(set_.method);
   describe_tables(o);
   if (set_.fixed_dt > 0)
     o << " fixed_dt=" << fmt(set_.fixed_dt);

@@ -36,7 +36,7 @@ std::string explicit_table(const IntegratorSettings& s) {
     throw ConfigError("integrator.table: unknown explicit ARKODE table '" + s.table +
                       "' (known: " + known + ")");
   }
-  switch (s.order) {
+  switch (s.effective_order()) {
     case 2:
       return "ARKODE_HEUN_EULER_2_1_2";
     case 3:
@@ -63,7 +63,7 @@ ImexPair imex_tables(const IntegratorSettings& s) {
     throw ConfigError("integrator.table: unknown IMEX ARKODE table pair '" + s.table +
                       "' (known: " + known + ")");
   }
-  switch (s.order) {
+  switch (s.effective_order()) {
     case 2:
       return kImexPairs[0];
     case 3:

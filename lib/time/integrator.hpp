@@ -9,48 +9,10 @@
 #include <vector>
 
 #include "core/types.hpp"
+#include "time/integrator_settings.hpp"
 #include "time/ode_system.hpp"
 
 namespace mlsale {
-
-struct IntegratorSettings {
-  // "explicit": ERKStep on f_E + f_I. "imex": ARKStep, f_E explicit, f_I implicit.
-  std::string method = "explicit";
-  // explicit: 2 Heun-Euler, 3 Bogacki-Shampine, 4 Zonneveld, 5 Dormand-Prince.
-  // imex: 2 GKC21 (Giraldo-Kelly-Constantinescu ARK2), 3 ARK324L2SA, 4 ARK436L2SA, 5 ARK548L2SA.
-  int order = 4;
-  // Optional ARKODE table name overriding order. explicit: one ERK name, e.g.
-  // "ARKODE_BOGACKI_SHAMPINE_4_2_3". imex: "<ERK name>+<DIRK name>", or the family stem
-  // "ARKODE_ARK324L2SA" / "ARKODE_ARK436L2SA" / "ARKODE_ARK548L2SA" / "ARKODE_ARK437L2SA" /
-  // "ARKODE_ARK548L2SAb". Unknown names are a ConfigError.
-  std::string table;
-  Real rtol = 1e-6;
-  Real atol = 1e-9;
-  Real fixed_dt = 0;    // 0: adaptive; > 0: fixed steps (the last one shortened to land on tout)
-  Real initial_dt = 0;  // 0: imex, cfl x the explicit stable step; explicit, ARKODE's estimate
-  long max_steps = 10000000;  // total over the Integrator's life, not per advance_to
-  // "direct": KLU (AMD ordering) on I - gamma J. "gmres": SPGMR with a left preconditioner,
-  // refreshed only at linear-solver setups. "auto": direct while AMD's estimate of the factors
-  // stays small (linear_solver.cpp, auto_linear_solver), gmres with the diffusion
-  // preconditioner otherwise.
-  std::string linear_solver = "auto";
-  // gmres only. "jacobian": KLU factors of I - gamma J (the assembled Jacobian). "diffusion":
-  // the system's own cheap preconditioner (OdeSystem::preconditioner_setup/solve); with
-  // jtimes = "dq" no Jacobian is ever assembled. "auto": diffusion when the system has one.
-  std::string preconditioner = "auto";
-  // gmres only. "dq": ARKODE's difference quotient of f_I (one f_I per product, current y).
-  // "assembled": J v with the CSR Jacobian of the last Jacobian evaluation.
-  std::string jtimes = "dq";
-  int krylov_dim = 20;  // gmres only: maximum Krylov subspace dimension
-  // Linear-solver setup policy (0 = the default given here). A setup refactors I - gamma J;
-  // the Jacobian itself is re-evaluated only every max_steps_between_jac steps or on failure.
-  int lsetup_frequency = 0;       // steps between setups (ARKODE default 20)
-  int max_steps_between_jac = 0;  // steps between Jacobian evaluations (ARKODE default 50)
-  Real delta_gamma_max = 0;       // relative gamma change forcing a setup (default 0.2)
-  Real newton_conv_coef = 0;      // Newton tolerance as a fraction of the local error
-                                  // tolerance (0 = ARKODE's 0.1)
-  Real cfl_safety = 1;            // the step cap is cfl_safety * OdeSystem::explicit_stable_dt
-};
 
 struct IntegratorStats {
   long steps = 0;               // accepted steps
@@ -80,11 +42,11 @@ struct IntegratorStats {
   double prec_solve_seconds = 0;  // gmres: time applying the preconditioner
 };
 
-// What integrator.linear_solver = "auto" resolves to for an IMEX run of sys: "direct" (KLU on
-// the exact Jacobian) while AMD estimates its factors small, "gmres" otherwise. When the
-// estimate was computed, *lu_per_row receives it (nnz(L + U) per unknown), else 0.
-std::string auto_linear_solver(const OdeSystem& sys, const IntegratorSettings& settings,
-                               double* lu_per_row = nullptr);
+// What integrator.linear_solver = auto resolves to for an IMEX run of sys: direct (KLU on the
+// exact Jacobian) while AMD estimates its factors small, gmres otherwise. When the estimate was
+// computed, *lu_per_row receives it (nnz(L + U) per unknown), else 0.
+LinearSolverKind auto_linear_solver(const OdeSystem& sys, const IntegratorSettings& settings,
+                                    double* lu_per_row = nullptr);
 
 class Integrator {
  public:

@@ -23,15 +23,17 @@ namespace mlsale {
 constexpr Index kAutoDirectMaxUnknowns = 20000;
 constexpr double kAutoMaxLuPerRow = 250;
 
-std::string auto_linear_solver(const OdeSystem& sys, const IntegratorSettings& set,
-                               double* lu_per_row) {
+LinearSolverKind auto_linear_solver(const OdeSystem& sys, const IntegratorSettings& set,
+                                    double* lu_per_row) {
+  using K = LinearSolverKind;
   if (lu_per_row) *lu_per_row = 0;
-  if (!sys.has_preconditioner() || set.preconditioner == "jacobian") return "direct";
-  if (!sys.has_jacobian()) return "gmres";
-  if (sys.size() > kAutoDirectMaxUnknowns) return "gmres";
+  if (!sys.has_preconditioner() || set.preconditioner == PreconditionerKind::jacobian)
+    return K::direct;
+  if (!sys.has_jacobian()) return K::gmres;
+  if (sys.size() > kAutoDirectMaxUnknowns) return K::gmres;
   const double per_row = sys.estimated_direct_lu_nnz() / static_cast<double>(sys.size());
   if (lu_per_row) *lu_per_row = per_row;
-  return per_row > kAutoMaxLuPerRow ? "gmres" : "direct";
+  return per_row > kAutoMaxLuPerRow ? K::gmres : K::direct;
 }
 
 namespace stepping {
@@ -110,20 +112,16 @@ SUNLinearSolver make_timed_klu(SUNLinearSolver inner, NewtonLinearSolver* owner,
 
 LinearSolverChoice choose_linear_solver(const OdeSystem& sys, IntegratorSettings& set) {
   LinearSolverChoice c;
-  if (set.linear_solver == "auto")
+  // The enums hold only known values (the names are checked where a case file is read).
+  if (set.linear_solver == LinearSolverKind::automatic)
     set.linear_solver = auto_linear_solver(sys, set, &c.auto_lu_per_row);
-  if (set.preconditioner == "auto")
-    set.preconditioner =
-        set.linear_solver == "gmres" && sys.has_preconditioner() ? "diffusion" : "jacobian";
-  if (set.linear_solver == "gmres")
-    c.gmres = true;
-  else if (set.linear_solver != "direct")
-    throw ConfigError("integrator.linear_solver = '" + set.linear_solver +
-                      "' is unknown (use auto, direct or gmres)");
-  if (set.jtimes != "dq" && set.jtimes != "assembled")
-    throw ConfigError("integrator.jtimes = '" + set.jtimes + "' is unknown (use dq or assembled)");
+  if (set.preconditioner == PreconditionerKind::automatic)
+    set.preconditioner = set.linear_solver == LinearSolverKind::gmres && sys.has_preconditioner()
+                             ? PreconditionerKind::diffusion
+                             : PreconditionerKind::jacobian;
+  c.gmres = set.linear_solver == LinearSolverKind::gmres;
   if (c.gmres && set.krylov_dim <= 0) throw ConfigError("integrator.krylov_dim must be > 0");
-  if (set.preconditioner == "diffusion") {
+  if (set.preconditioner == PreconditionerKind::diffusion) {
     if (!c.gmres)
       throw ConfigError(
           "integrator.preconditioner = diffusion needs integrator.linear_solver = gmres");
@@ -132,15 +130,13 @@ LinearSolverChoice choose_linear_solver(const OdeSystem& sys, IntegratorSettings
           "integrator.preconditioner = diffusion: this system has no preconditioner of its "
           "own");
     c.own_prec = true;
-  } else if (set.preconditioner != "jacobian") {
-    throw ConfigError("integrator.preconditioner = '" + set.preconditioner +
-                      "' is unknown (use jacobian or diffusion)");
   }
-  c.need_J = !c.own_prec || set.jtimes == "assembled";
+  c.need_J = !c.own_prec || set.jtimes == JacobianTimes::assembled;
   if (c.need_J && !sys.has_jacobian())
     throw ConfigError(
-        "integrator.method = imex with linear_solver = " + set.linear_solver +
-        ", preconditioner = " + set.preconditioner + ", jtimes = " + set.jtimes +
+        "integrator.method = imex with linear_solver = " + to_string(set.linear_solver) +
+        ", preconditioner = " + to_string(set.preconditioner) +
+        ", jtimes = " + to_string(set.jtimes) +
         " needs the assembled Jacobian, which this system does not have (a moving cloud: its "
         "pattern would follow the neighbour list); use linear_solver = gmres with the "
         "diffusion preconditioner and jtimes = dq");
@@ -203,9 +199,9 @@ void NewtonLinearSolver::attach_gmres(void* mem, N_Vector y, SUNContext ctx) {
   else
     check_flag(ARKStepSetPreconditioner(mem, prec_setup_cb, prec_solve_cb),
                "ARKStepSetPreconditioner");
-  if (set_.jtimes == "assembled")
+  if (set_.jtimes == JacobianTimes::assembled)
     check_flag(ARKStepSetJacTimes(mem, nullptr, jtimes_cb), "ARKStepSetJacTimes");
-  else if (set_.jtimes == "dq" && sys_.implicit_unknowns() < n_)  // perturb those only
+  else if (sys_.implicit_unknowns() < n_)  // perturb those only
     check_flag(ARKStepSetJacTimes(mem, nullptr, jtimes_partial_cb), "ARKStepSetJacTimes");
 }
 
@@ -474,7 +470,8 @@ void NewtonLinearSolver::add_stats(IntegratorStats& s) const {
 
 void NewtonLinearSolver::describe(std::ostream& o) const {
   if (choice_.gmres)
-    o << " linear_solver=gmres(SPGMR krylov_dim=" << set_.krylov_dim << " jtimes=" << set_.jtimes
+    o << " linear_solver=gmres(SPGMR krylov_dim=" << set_.krylov_dim
+      << " jtimes=" << to_string(set_.jtimes)
       << (choice_.own_prec ? " prec=diffusion(the system's own)" : " prec=KLU(AMD) of I-gamma*J")
       << ")";
   else

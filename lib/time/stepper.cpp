@@ -27,15 +27,23 @@ void check_common(const OdeSystem& sys, const std::vector<Real>& y0,
 
 }  // namespace
 
-// The one place a method name becomes a stepper. The next issues add theirs here, each a
-// Stepper (stepper.hpp): "steady" (pseudo-transient Newton-Krylov to a steady state) and an
-// acoustic-split IMEX method, with their names accepted in the error text below.
+// The one place a method becomes a stepper. The next issues add theirs here, each a Stepper
+// (stepper.hpp) and a value of IntegratorMethod: steady (pseudo-transient Newton-Krylov to a
+// steady state) and an acoustic-split IMEX method.
 std::unique_ptr<Stepper> make_stepper(OdeSystem& sys, Real t0, std::vector<Real> y0,
                                       const IntegratorSettings& set) {
   check_common(sys, y0, set);
-  if (set.method == "imex") return std::make_unique<ArkStepper>(sys, t0, std::move(y0), set);
-  if (set.method == "explicit") return std::make_unique<ErkStepper>(sys, t0, std::move(y0), set);
-  throw ConfigError("integrator.method = '" + set.method + "' is unknown (use explicit or imex)");
+  switch (set.method) {
+    case IntegratorMethod::imex:
+      return std::make_unique<ArkStepper>(sys, t0, std::move(y0), set);
+    case IntegratorMethod::explicit_:
+      return std::make_unique<ErkStepper>(sys, t0, std::move(y0), set);
+    case IntegratorMethod::automatic:
+      break;
+  }
+  throw ConfigError("integrator.method = '" + to_string(set.method) +
+                    "' is resolved by the driver (choose_method): an Integrator needs explicit "
+                    "or imex");
 }
 
 }  // namespace mlsale::stepping
