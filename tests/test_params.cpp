@@ -8,7 +8,9 @@
 
 #include "core/errors.hpp"
 #include "driver/driver.hpp"
+#include "driver/flow_physics_params.hpp"
 #include "driver/method_choice.hpp"
+#include "driver/output_settings.hpp"
 #include "params/params.hpp"
 #include "params/settings_table.hpp"
 #include "support/tmp_dir.hpp"
@@ -582,4 +584,50 @@ TEST_CASE("integrator settings: a bad value names the key", "[params][integrator
     msg = message_of([&] { e.set(s, std::string("no_such_name")); });
     CHECK_THAT(msg, Contains(e.key + " = 'no_such_name' is not one of: "));
   }
+}
+
+TEST_CASE("output, steady and physics keys come from their tables", "[params][table]") {
+  Params p;
+  declare_common_parameters(p, 16, 1.0);
+  declare_steady_parameters(p, 1e-4, 0.25);
+  declare_viscous_parameters(p, 3.0, "Reynolds number of this case", "Mach number of this case",
+                             0.1);
+  CHECK(output_settings_table().differences(output_settings(p), OutputSettings{}).empty());
+  const SteadySettings steady = steady_settings(p);
+  CHECK(steady.tolerance == 1e-4);
+  CHECK(steady.interval == 0.25);
+  const ReferenceFlow flow = reference_flow_from_parameters(p, 2.0, 0.5);
+  CHECK(flow.re == 3.0);
+  CHECK(flow.mach == 0.1);
+  CHECK(flow.prandtl == 0.72);
+  CHECK(flow.speed == 2.0);
+  CHECK(flow.viscosity() == 2.0 * 0.5 / 3.0);
+  const std::string h = p.help();
+  CHECK_THAT(h, Contains("Reynolds number of this case"));
+  CHECK_THAT(h, Contains("Mach number of this case"));
+  CHECK_THROWS_WITH(p.apply_override("mach=20"), Contains("mach"));  // the common range
+
+  // A driver's own ranges (cavity: low Mach) replace the table's.
+  Params q;
+  declare_flow_physics_parameters(q, {100.0, "Re", 1e-3, 1e5, 0.1, "Ma", 1e-3, 0.3});
+  CHECK_THROWS_AS(q.apply_override("mach=0.5"), ConfigError);
+  CHECK(reference_flow_from_parameters(q).re == 100.0);
+
+  // No steady.* keys: no steady stop.
+  Params r;
+  declare_common_parameters(r, 16, 1.0);
+  CHECK(steady_settings(r).tolerance == 0);
+
+  // TOML round trips.
+  OutputSettings o;
+  o.interval = 0.125;
+  o.progress_seconds = 0;
+  p.load_string(output_settings_table().to_toml(o), "output.toml");
+  CHECK(output_settings_table().differences(output_settings(p), o).empty());
+  ReferenceFlow f;
+  f.re = 1.0 / 3.0;
+  f.mach = 0.2;
+  f.prandtl = 1.0;
+  p.load_string(flow_physics_table().to_toml(f), "physics.toml");
+  CHECK(flow_physics_table().differences(reference_flow_from_parameters(p), f).empty());
 }

@@ -14,6 +14,8 @@
 #include "core/errors.hpp"
 #include "core/timer.hpp"
 #include "driver/checkpoint.hpp"
+#include "driver/flow_physics_params.hpp"
+#include "driver/output_settings.hpp"
 #include "scheme/scheme_settings.hpp"
 #include "time/integrator_settings.hpp"
 
@@ -161,17 +163,16 @@ void declare_common_parameters(Params& p, long resolution, double t_end) {
   declare_scheme_parameters(p);
   // The struct's defaults are the declared ones (integrator_settings.hpp).
   integrator_settings_table().declare(p, IntegratorSettings{});
-  p.declare_real("output.interval", 0.0, "time between snapshots (0: first and last only)", 0.0,
-                 1e12);
-  p.declare_real("output.progress_seconds", 5.0,
-                 "seconds between progress lines on stderr (0: never)", 0.0, 1e6);
+  output_settings_table().declare(p, OutputSettings{});
 }
 
 void declare_viscous_parameters(Params& p, double re, const std::string& re_doc,
                                 const std::string& mach_doc, double check_velocity_rel) {
-  p.declare_real("re", re, re_doc, 1e-6, 1e8);
-  p.declare_real("mach", 0.1, mach_doc, 1e-4, 10.0);
-  p.declare_real("prandtl", 0.72, "Prandtl number", 1e-3, 1e3);
+  FlowPhysicsKeys keys;  // the common ranges, mach 0.1
+  keys.re = re;
+  keys.re_doc = re_doc;
+  keys.mach_doc = mach_doc;
+  declare_flow_physics_parameters(p, keys);
   p.declare_real("check.velocity_rel", check_velocity_rel,
                  "--check: largest relative velocity L2 error", 0.0, 1e3);
 }
@@ -184,11 +185,7 @@ void declare_channel_parameters(Params& p) {
 }
 
 void declare_steady_parameters(Params& p, double tolerance, double interval) {
-  p.declare_real("steady.tolerance", tolerance,
-                 "stop when ||u(t) - u(t - steady.interval)|| / (steady.interval ||u(t)||) falls "
-                 "below this (0: run to t_end, which is otherwise the time limit)",
-                 0.0, 1.0);
-  p.declare_real("steady.interval", interval, "time between steady-state checks", 1e-9, 1e6);
+  steady_settings_table().declare(p, SteadySettings{tolerance, interval});
 }
 
 void resolve_diffusion_time(Params& p, double diffusion_time) {

@@ -8,6 +8,7 @@
 #include "core/timer.hpp"
 #include "driver/initial_state.hpp"
 #include "driver/method_choice.hpp"
+#include "driver/output_settings.hpp"
 #include "driver/run_summary.hpp"
 #include "observers/conservation.hpp"
 #include "observers/progress.hpp"
@@ -87,16 +88,17 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   SnapshotWriter* file = writer ? &*writer : nullptr;
 
   // Observers, in the order they are called at every stop.
-  const Real interval = P.get_real("output.interval");
-  const Real steady_tol = P.is_declared("steady.tolerance") ? P.get_real("steady.tolerance") : 0;
+  const OutputSettings output = output_settings(P);
+  const Real interval = output.interval;
+  const SteadySettings steady_set = steady_settings(P);
   std::optional<SteadyState<Dim>> steady;
-  if (steady_tol > 0) steady.emplace(steady_tol, P.get_real("steady.interval"));
+  if (steady_set.tolerance > 0) steady.emplace(steady_set.tolerance, steady_set.interval);
   Snapshots<Dim> snapshots(file, fc.physics.gas, interval, fc.exact);
   std::optional<ErrorHistory<Dim>> errors;
   if (fc.exact) errors.emplace(fc.exact, fc.physics.gas, interval, out);
   ConservationMonitor<Dim> conservation;
   SignalCheckpoint<Dim> checkpoint(ctx.name, snapshots);  // SIGINT/SIGTERM: checkpoint, exit 6
-  Progress<Dim> progress(ctx.name, P.get_real("output.progress_seconds"), is.fixed_dt,
+  Progress<Dim> progress(ctx.name, output.progress_seconds, is.fixed_dt,
                          steady ? &*steady : nullptr);
   std::vector<Observer<Dim>*> observers;
   if (steady) observers.push_back(&*steady);

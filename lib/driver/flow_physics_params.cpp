@@ -4,10 +4,24 @@
 
 namespace mlsale {
 
+const SettingsTable<ReferenceFlow>& flow_physics_table() {
+  using R = ReferenceFlow;
+  static const SettingsTable<R> table =
+      SettingsTable<R>("")
+          .real("re", &R::re, "Reynolds number", 1e-6, 1e8)
+          .real("mach", &R::mach, "Mach number", 1e-4, 10.0)
+          .real("prandtl", &R::prandtl, "Prandtl number", 1e-3, 1e3);
+  return table;
+}
+
 void declare_flow_physics_parameters(Params& p, const FlowPhysicsKeys& keys) {
-  p.declare_real("re", keys.re, keys.re_doc, keys.re_min, keys.re_max);
-  p.declare_real("mach", keys.mach, keys.mach_doc, keys.mach_min, keys.mach_max);
-  p.declare_real("prandtl", 0.72, "Prandtl number", 1e-3, 1e3);
+  ReferenceFlow defaults;
+  defaults.re = keys.re;
+  defaults.mach = keys.mach;
+  using O = SettingsTable<ReferenceFlow>::Override;
+  flow_physics_table().declare(p, defaults,
+                               {{"re", O{keys.re_doc, keys.re_min, keys.re_max}},
+                                {"mach", O{keys.mach_doc, keys.mach_min, keys.mach_max}}});
 }
 
 Real ReferenceFlow::viscosity() const { return speed * length / re; }
@@ -36,9 +50,7 @@ ReferenceFlow reference_flow_from_parameters(const Params& p, Real speed, Real l
   ReferenceFlow r;
   r.speed = speed;
   r.length = length;
-  r.re = p.get_real("re");
-  r.mach = p.get_real("mach");
-  r.prandtl = p.get_real("prandtl");
+  flow_physics_table().read_all(p, r);
   return r;
 }
 

@@ -4,12 +4,13 @@
 // of the case, an ideal gas with γ = 1.4 and R = 1 (every driver today; γ is not a key):
 //   ν = U L / Re,   μ = ρ0 ν,   c0 = U / Ma,   p0 = ρ0 U² / (γ Ma²) = ρ0 c0² / γ,   T0 = p0 / (ρ0
 //   R).
-// Viscous drivers with the common ranges declare the keys with declare_viscous_parameters
-// (driver.hpp, which also declares check.velocity_rel); those with their own ranges (cavity,
-// cylinder) with declare_flow_physics_parameters.
+// The keys are flow_physics_table()'s, declared by declare_flow_physics_parameters: directly by
+// the drivers with their own ranges (cavity, cylinder), through declare_viscous_parameters
+// (driver.hpp, which also declares check.velocity_rel) by the others.
 #include <string>
 
 #include "params/params.hpp"
+#include "params/settings_table.hpp"
 #include "semidiscrete/operator.hpp"
 
 namespace mlsale {
@@ -23,9 +24,6 @@ struct FlowPhysicsKeys {
   std::string mach_doc = "Mach number";
   double mach_min = 1e-4, mach_max = 10.0;
 };
-
-// Declares re, mach and prandtl (default 0.72, range [1e-3, 1e3]).
-void declare_flow_physics_parameters(Params& p, const FlowPhysicsKeys& keys);
 
 struct ReferenceFlow {
   Real gamma = 1.4;
@@ -42,7 +40,13 @@ struct ReferenceFlow {
   FlowPhysics<Dim> physics() const;
 };
 
+// The keys re, mach and prandtl (top level, no section) of a ReferenceFlow; its defaults are
+// the table's, a driver's own defaults, help and ranges come from FlowPhysicsKeys.
+const SettingsTable<ReferenceFlow>& flow_physics_table();
+
 // re, mach and prandtl from p, with the case's reference speed and length.
+// Declares re, mach and prandtl (default 0.72, range [1e-3, 1e3]) from flow_physics_table().
+void declare_flow_physics_parameters(Params& p, const FlowPhysicsKeys& keys);
 ReferenceFlow reference_flow_from_parameters(const Params& p, Real speed = 1, Real length = 1);
 
 }  // namespace mlsale
