@@ -13,9 +13,12 @@
 #include "analysis/convergence_table.hpp"
 #include "core/errors.hpp"
 #include "core/timer.hpp"
+#include "driver/flow_physics_params.hpp"
+#include "driver/output_settings.hpp"
 #include "driver/restart.hpp"
 #include "observers/checkpoint.hpp"
 #include "scheme/scheme_settings.hpp"
+#include "time/integrator_settings.hpp"
 
 namespace mlsale {
 
@@ -159,53 +162,18 @@ void declare_common_parameters(Params& p, long resolution, double t_end) {
                    "onto this cloud, replaces the initial condition (grid sequencing; t restarts "
                    "at 0)");
   declare_scheme_parameters(p);
-  p.declare_string("integrator.method", "auto",
-                   "explicit (ERK), imex (ARK), or auto (IMEX only where the viscous limit pays)",
-                   {"auto", "explicit", "imex"});
-  p.declare_int("integrator.order", 0,
-                "method order (0: 3 for imex, 3 for explicit; imex 2 is GKC21)", 0, 5);
-  p.declare_string("integrator.table", "", "ARKODE Butcher table name (overrides order)");
-  p.declare_real("integrator.rtol", 1e-6, "relative tolerance", 1e-14, 1.0);
-  p.declare_real("integrator.atol", 1e-9, "absolute tolerance", 0.0, 1.0);
-  p.declare_real("integrator.fixed_dt", 0.0, "fixed step (0: adaptive)", 0.0, 1e12);
-  p.declare_real("integrator.initial_dt", 0.0,
-                 "first step (0: imex starts at cfl times the explicit stable step, explicit at "
-                 "ARKODE's error-based estimate)",
-                 0.0, 1e12);
-  p.declare_real("integrator.cfl", 0.5, "safety factor on the explicit stability limit", 1e-3,
-                 10.0);
-  p.declare_int("integrator.max_steps", 10000000, "total step limit", 1, 1L << 40);
-  p.declare_string("integrator.linear_solver", "auto",
-                   "IMEX: direct (KLU on the exact Jacobian), gmres (preconditioned SPGMR) or auto "
-                   "(direct while the KLU factors of the Jacobian are estimated small)",
-                   {"auto", "direct", "gmres"});
-  p.declare_string("integrator.preconditioner", "auto",
-                   "gmres: jacobian (KLU of I - gamma J, the exact Jacobian), diffusion (Cholesky "
-                   "of one scalar diffusion matrix on the nearest pairs; no Jacobian assembled) "
-                   "or auto (diffusion)",
-                   {"auto", "jacobian", "diffusion"});
-  p.declare_real("integrator.delta_gamma_max", 0.0,
-                 "IMEX: relative change of gamma = h a_ii that forces a refactorisation (0: 0.2)",
-                 0.0, 100.0);
-  p.declare_real("integrator.newton_conv_coef", 0.0,
-                 "IMEX: Newton tolerance as a fraction of the local error tolerance (0: ARKODE's "
-                 "0.1)",
-                 0.0, 1.0);
-  p.declare_int("integrator.lsetup_frequency", 0, "IMEX: steps between linear setups (0: 20)", 0,
-                100000);
-  p.declare_int("integrator.max_steps_between_jac", 0,
-                "IMEX: steps between Jacobian evaluations (0: 50)", 0, 100000);
-  p.declare_real("output.interval", 0.0, "time between snapshots (0: first and last only)", 0.0,
-                 1e12);
-  p.declare_real("output.progress_seconds", 5.0,
-                 "seconds between progress lines on stderr (0: never)", 0.0, 1e6);
+  // The struct's defaults are the declared ones (integrator_settings.hpp).
+  integrator_settings_table().declare(p, IntegratorSettings{});
+  output_settings_table().declare(p, OutputSettings{});
 }
 
 void declare_viscous_parameters(Params& p, double re, const std::string& re_doc,
                                 const std::string& mach_doc, double check_velocity_rel) {
-  p.declare_real("re", re, re_doc, 1e-6, 1e8);
-  p.declare_real("mach", 0.1, mach_doc, 1e-4, 10.0);
-  p.declare_real("prandtl", 0.72, "Prandtl number", 1e-3, 1e3);
+  FlowPhysicsKeys keys;  // the common ranges, mach 0.1
+  keys.re = re;
+  keys.re_doc = re_doc;
+  keys.mach_doc = mach_doc;
+  declare_flow_physics_parameters(p, keys);
   p.declare_real("check.velocity_rel", check_velocity_rel,
                  "--check: largest relative velocity L2 error", 0.0, 1e3);
 }
@@ -218,11 +186,7 @@ void declare_channel_parameters(Params& p) {
 }
 
 void declare_steady_parameters(Params& p, double tolerance, double interval) {
-  p.declare_real("steady.tolerance", tolerance,
-                 "stop when ||u(t) - u(t - steady.interval)|| / (steady.interval ||u(t)||) falls "
-                 "below this (0: run to t_end, which is otherwise the time limit)",
-                 0.0, 1.0);
-  p.declare_real("steady.interval", interval, "time between steady-state checks", 1e-9, 1e6);
+  steady_settings_table().declare(p, SteadySettings{tolerance, interval});
 }
 
 void resolve_diffusion_time(Params& p, double diffusion_time) {
