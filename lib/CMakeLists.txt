@@ -54,7 +54,7 @@ mlsale_module(linalg DEPS core PRIVATE_LIBS mlsale_sundials)
 # preconditioner): below both, so that neither knows the other.
 mlsale_module(ode DEPS linalg)
 mlsale_module(semidiscrete DEPS scheme ode)
-mlsale_module(time DEPS ode PRIVATE_LIBS mlsale_sundials)
+mlsale_module(time DEPS ode params PRIVATE_LIBS mlsale_sundials)
 mlsale_module(analysis DEPS approx physics)
 mlsale_module(io DEPS core PRIVATE_LIBS mlsale_hdf5 nlohmann_json::nlohmann_json)
 mlsale_module(observers DEPS semidiscrete time io)
