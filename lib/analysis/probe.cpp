@@ -30,11 +30,6 @@ void interpolate_with_gradient_at(const Eigen::Matrix<Real, Dim, Eigen::Dynamic>
   }
 }
 
-template void interpolate_with_gradient_at<2>(const Eigen::Matrix<Real, 2, Eigen::Dynamic>&,
-                                              const Eigen::VectorXd&, const Box<2>&, const Kernel&,
-                                              int, const Eigen::MatrixXd&,
-                                              const std::vector<Vec<2>>&, const std::vector<Real>&,
-                                              Eigen::MatrixXd&, Eigen::MatrixXd&);
 // Values only: the same shape functions (the gradients cost a few flops more per neighbour).
 template <int Dim>
 Eigen::MatrixXd interpolate_at(const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x,
@@ -46,8 +41,16 @@ Eigen::MatrixXd interpolate_at(const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x
   return value;
 }
 
-template Eigen::MatrixXd interpolate_at<2>(const Eigen::Matrix<Real, 2, Eigen::Dynamic>&,
-                                           const Eigen::VectorXd&, const Box<2>&, const Kernel&,
-                                           int, const Eigen::MatrixXd&, const std::vector<Vec<2>>&);
+#define MLSALE_INSTANTIATE(D)                                                               \
+  template void interpolate_with_gradient_at<D>(                                            \
+      const Eigen::Matrix<Real, D, Eigen::Dynamic>&, const Eigen::VectorXd&, const Box<D>&, \
+      const Kernel&, int, const Eigen::MatrixXd&, const std::vector<Vec<D>>&,               \
+      const std::vector<Real>&, Eigen::MatrixXd&, Eigen::MatrixXd&);                        \
+  template Eigen::MatrixXd interpolate_at<D>(                                               \
+      const Eigen::Matrix<Real, D, Eigen::Dynamic>&, const Eigen::VectorXd&, const Box<D>&, \
+      const Kernel&, int, const Eigen::MatrixXd&, const std::vector<Vec<D>>&);
+MLSALE_INSTANTIATE(2)
+MLSALE_INSTANTIATE(3)
+#undef MLSALE_INSTANTIATE
 
 }  // namespace mlsale

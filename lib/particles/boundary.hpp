@@ -53,4 +53,14 @@ struct Boundary {
 Boundary<2> make_box_boundary(const Box<2>& box, Real spacing, Real h,
                               const std::array<BoundaryCondition<2>, 4>& side_bc);
 
+// Other dimensions have no box boundary yet: a 3D box needs planar-face quadrature (issue 20)
+// and a 1D one point walls. A periodic box needs none (pass Boundary<Dim>{}). Calls with a 2D
+// box take the overload above (a non-template is preferred over this template).
+template <int Dim>
+Boundary<Dim> make_box_boundary(const Box<Dim>&, Real, Real,
+                                const std::array<BoundaryCondition<Dim>, 2 * Dim>&) {
+  static_assert(Dim == 2, "make_box_boundary: only 2D boxes (3D face quadrature is issue 20)");
+  return {};
+}
+
 }  // namespace mlsale

@@ -26,8 +26,7 @@ bool admissible(const Prim& q) {
 }  // namespace
 
 template <int Dim>
-AdvectiveTerm<Dim>::AdvectiveTerm(const SchemeSettings& s, Index n)
-    : riemann_(s.riemann) {
+AdvectiveTerm<Dim>::AdvectiveTerm(const SchemeSettings& s, Index n) : riemann_(s.riemann) {
   if (s.reconstruction != Reconstruction::first_order) grad_.setZero(nvar * Dim, n);
   if (s.reconstruction == Reconstruction::quadratic) hess_.setZero(nvar * Dim * (Dim + 1) / 2, n);
   phi_.setOnes(nvar, n);
@@ -207,5 +206,6 @@ Real AdvectiveTerm<Dim>::stable_dt(const TermContext<Dim>& c, const Real* y) con
 }
 
 template class AdvectiveTerm<2>;
+template class AdvectiveTerm<3>;
 
 }  // namespace mlsale

@@ -244,6 +244,7 @@ void AreaCorrection<Dim>::apply(
 }
 
 template class AreaCorrection<2>;
+template class AreaCorrection<3>;
 
 template <int Dim>
 void AreaClosure<Dim>::laplacian(const Field& l, Field& out) const {
@@ -366,5 +367,6 @@ void AreaClosure<Dim>::apply(const NeighborList<Dim>& nl, const Eigen::VectorXd&
 }
 
 template class AreaClosure<2>;
+template class AreaClosure<3>;
 
 }  // namespace mlsale

@@ -80,5 +80,6 @@ void BoundaryTerm<Dim>::add(const TermContext<Dim>& c, Real* ydot) const {
 }
 
 template class BoundaryTerm<2>;
+template class BoundaryTerm<3>;
 
 }  // namespace mlsale

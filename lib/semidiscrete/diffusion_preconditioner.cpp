@@ -205,5 +205,6 @@ void DiffusionPreconditioner<Dim>::solve(const StateLayout<Dim>& L, const Real* 
 }
 
 template class DiffusionPreconditioner<2>;
+template class DiffusionPreconditioner<3>;
 
 }  // namespace mlsale

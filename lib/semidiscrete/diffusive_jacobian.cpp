@@ -350,11 +350,15 @@ void DiffusiveTerm<Dim>::add_wall_jacobian(const TermContext<Dim>& c, const Real
   }
 }
 
-template void DiffusiveTerm<2>::build_ring(const TermContext<2>&) const;
-template double DiffusiveTerm<2>::estimated_direct_lu_nnz(const TermContext<2>&) const;
-template const CsrMatrix& DiffusiveTerm<2>::pattern(const TermContext<2>&) const;
-template void DiffusiveTerm<2>::jacobian(const TermContext<2>&, const Real*, CsrMatrix&);
-template void DiffusiveTerm<2>::add_wall_jacobian(const TermContext<2>&, const Real*,
-                                                  CsrMatrix&) const;
+#define MLSALE_INSTANTIATE(D)                                                               \
+  template void DiffusiveTerm<D>::build_ring(const TermContext<D>&) const;                  \
+  template double DiffusiveTerm<D>::estimated_direct_lu_nnz(const TermContext<D>&) const;   \
+  template const CsrMatrix& DiffusiveTerm<D>::pattern(const TermContext<D>&) const;         \
+  template void DiffusiveTerm<D>::jacobian(const TermContext<D>&, const Real*, CsrMatrix&); \
+  template void DiffusiveTerm<D>::add_wall_jacobian(const TermContext<D>&, const Real*,     \
+                                                    CsrMatrix&) const;
+MLSALE_INSTANTIATE(2)
+MLSALE_INSTANTIATE(3)
+#undef MLSALE_INSTANTIATE
 
 }  // namespace mlsale

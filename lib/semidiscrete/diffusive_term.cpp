@@ -210,11 +210,15 @@ Real DiffusiveTerm<Dim>::stable_dt(const TermContext<Dim>& c, const Real* y) con
   return dt;
 }
 
-template DiffusiveTerm<2>::DiffusiveTerm(const Geometry<2>&, Index);
-template void DiffusiveTerm<2>::prepare(const TermContext<2>&, const Real*);
-template void DiffusiveTerm<2>::add(const TermContext<2>&, Real*) const;
-template void DiffusiveTerm<2>::add_pairs(const TermContext<2>&, Real*) const;
-template void DiffusiveTerm<2>::add_walls(const TermContext<2>&, Real*) const;
-template Real DiffusiveTerm<2>::stable_dt(const TermContext<2>&, const Real*) const;
+#define MLSALE_INSTANTIATE(D)                                                    \
+  template DiffusiveTerm<D>::DiffusiveTerm(const Geometry<D>&, Index);           \
+  template void DiffusiveTerm<D>::prepare(const TermContext<D>&, const Real*);   \
+  template void DiffusiveTerm<D>::add(const TermContext<D>&, Real*) const;       \
+  template void DiffusiveTerm<D>::add_pairs(const TermContext<D>&, Real*) const; \
+  template void DiffusiveTerm<D>::add_walls(const TermContext<D>&, Real*) const; \
+  template Real DiffusiveTerm<D>::stable_dt(const TermContext<D>&, const Real*) const;
+MLSALE_INSTANTIATE(2)
+MLSALE_INSTANTIATE(3)
+#undef MLSALE_INSTANTIATE
 
 }  // namespace mlsale

@@ -16,5 +16,6 @@ void FlowPhysics<Dim>::validate() const {
 }
 
 template struct FlowPhysics<2>;
+template struct FlowPhysics<3>;
 
 }  // namespace mlsale

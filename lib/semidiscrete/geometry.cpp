@@ -138,5 +138,6 @@ void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::
 }
 
 template class Geometry<2>;
+template class Geometry<3>;
 
 }  // namespace mlsale

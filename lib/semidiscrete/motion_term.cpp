@@ -119,5 +119,6 @@ void MotionTerm<Dim>::add(const TermContext<Dim>& c, Real* ydot) const {
 }
 
 template class MotionTerm<2>;
+template class MotionTerm<3>;
 
 }  // namespace mlsale

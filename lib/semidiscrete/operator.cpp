@@ -232,5 +232,6 @@ void SemiDiscreteOperator<Dim>::check_state(Real t, const Real* y) const {
 }
 
 template class SemiDiscreteOperator<2>;
+template class SemiDiscreteOperator<3>;
 
 }  // namespace mlsale

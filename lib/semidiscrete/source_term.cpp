@@ -26,5 +26,6 @@ void SourceTerm<Dim>::add(const TermContext<Dim>& c, Real t, const Real* y, Real
 }
 
 template class SourceTerm<2>;
+template class SourceTerm<3>;
 
 }  // namespace mlsale
