@@ -55,10 +55,12 @@ void interpolate_initial_state(const std::string& path, const Box<Dim>& box,
       interpolate_at<Dim>(xs, hs, box, W, std::max(1, scheme.approx.degree), values, targets);
   for (Index i = 0; i < cloud.size(); ++i) {
     const typename Euler<Dim>::Primitive qi = q.col(i);
-    if (!(qi[0] > 0 && qi[Dim + 1] > 0))
-      throw NumericalError("initial_from: interpolated density or pressure not positive at (" +
-                           std::to_string(cloud.x(0, i)) + ", " + std::to_string(cloud.x(1, i)) +
+    if (!(qi[0] > 0 && qi[Dim + 1] > 0)) {
+      std::string at;
+      for (int a = 0; a < Dim; ++a) at += (a ? ", " : "") + std::to_string(cloud.x(a, i));
+      throw NumericalError("initial_from: interpolated density or pressure not positive at (" + at +
                            ")");
+    }
     cloud.U.col(i) = Euler<Dim>::to_conserved(qi, gas);
   }
   out << "initial state interpolated from " << path << " (snapshot " << k << ", t = " << r.time(k)
@@ -75,6 +77,13 @@ Boundary<Dim> case_boundary(const FlowCase<Dim>& fc, const ParticleSet<Dim>& clo
     if (fc.wall_velocity)
       for (Index q = 0; q < boundary.size(); ++q)
         boundary.velocity.push_back(fc.wall_velocity(boundary.point[q], side_of(boundary, q)));
+  } else {
+    // Planar-face quadrature of a box in 3D is issue 20's; until then only periodic boxes.
+    for (int k = 0; k < Dim; ++k)
+      if (!fc.box.periodic[k])
+        throw ConfigError("a " + std::to_string(Dim) +
+                          "D box with non-periodic sides needs the case's make_boundary (box "
+                          "walls exist in 2D only)");
   }
   return boundary;
 }
