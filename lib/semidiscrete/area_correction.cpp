@@ -75,27 +75,57 @@ void AreaCorrection<Dim>::apply_operator_closed(const Eigen::MatrixXd& lam,
   }
 }
 
+namespace {
+
+// The closed row's own block of the Eq. 81 correction system, inverted for the block-Jacobi
+// preconditioner: delta_ij = 1/2 (L_i r + l_i) for the row's own multipliers, so
+// d(first moment)/dL_i = R (x) I, d(first moment)/dl_i = l (1/2 sum r)^T, d(sum)/dL_i = L rs,
+// d(sum)/dl_i = deg I. Built column by column from unit multipliers; an inactive multiplier
+// (a row that is not constrained or not closed) keeps its identity column.
 template <int Dim>
-void AreaCorrection<Dim>::apply(
-    const NeighborList<Dim>& nl, const Box<Dim>& box,
-    const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x, const Eigen::VectorXd& volume,
-    const std::vector<char>& constrained,
-    const Eigen::Matrix<Real, Dim * Dim, Eigen::Dynamic>& boundary_moment,
-    Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area, const std::vector<char>& closed,
-    const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& boundary_sum) {
-  nl_ = &nl;
-  on_ = constrained;
+Eigen::MatrixXd closed_block_inverse(bool on, bool closed, const Eigen::Matrix<Real, Dim, Dim>& R,
+                                     const Vec<Dim>& rs, Real deg) {
+  using Mat = Eigen::Matrix<Real, Dim, Dim>;
+  constexpr int nm = Dim * Dim;
+  constexpr int nr = nm + Dim;
+  Eigen::MatrixXd B = Eigen::MatrixXd::Identity(nr, nr);
+  for (int c = 0; c < nr; ++c) {
+    const bool active = c < nm ? on : closed;
+    if (!active) continue;
+    Mat L = Mat::Zero();
+    Vec<Dim> l = Vec<Dim>::Zero();
+    if (c < nm)
+      L.data()[c] = 1;
+    else
+      l[c - nm] = 1;
+    const Mat first = L * R + l * rs.transpose();
+    const Vec<Dim> zero = L * rs + deg * l;
+    Eigen::VectorXd col = Eigen::VectorXd::Zero(nr);
+    if (on) col.head(nm) = Eigen::Map<const Eigen::Matrix<Real, nm, 1>>(first.data());
+    if (closed) col.segment(nm, Dim) = zero;
+    B.col(c) = col;
+  }
+  return B.ldlt().solve(Eigen::MatrixXd::Identity(nr, nr));
+}
+
+}  // namespace
+
+// Step 1: one pass over the Eq. 81 areas that marks the live pairs, stores r_ij, and builds the
+// right-hand side (the first-moment defect E_i = 2 V_i I - sum_j A_ij r_ij^T - 2 B_i of Eq. 15's
+// linear consistency, and -(sum_j A_ij + boundary_sum_i) on closed rows) and the block-Jacobi
+// preconditioner, the row's own block. Without the closure it is (1/2) sum_j r r^T acting on
+// each row of L_i, one Dim x Dim inverse per row; with it, the (nm + Dim)^2 block of L_i and l_i
+// together, inverted densely.
+template <int Dim>
+typename AreaCorrection<Dim>::Scan AreaCorrection<Dim>::assemble(
+    const Box<Dim>& box, const Field& x, const Eigen::VectorXd& volume,
+    const Multipliers& boundary_moment, const Field& area, const Field& boundary_sum, bool closing,
+    Eigen::MatrixXd& b, Eigen::MatrixXd& block_inv) {
+  const NeighborList<Dim>& nl = *nl_;
   const Index n = nl.size();
-  const bool closing = std::any_of(closed.begin(), closed.end(), [](char c) { return c != 0; });
-  closed_ = closing ? closed : std::vector<char>(static_cast<std::size_t>(n), 0);
   const int nr = nm + (closing ? Dim : 0);
-  r_.resize(Dim, nl.pairs());
-  live_.assign(static_cast<std::size_t>(nl.pairs()), 0);
-  Eigen::MatrixXd b(nr, n);
-  // Block-Jacobi preconditioner: the row's own block. Without the closure it is
-  // (1/2) sum_j r r^T acting on each row of L_i, one Dim x Dim inverse per row; with it, the
-  // (nm + Dim)^2 block of L_i and l_i together, inverted densely.
-  Eigen::MatrixXd block_inv(closing ? nr * nr : nm, n);  // R^-1 (Dim x Dim = nm) or the block^-1
+  b.resize(nr, n);
+  block_inv.resize(closing ? nr * nr : nm, n);  // R^-1 (Dim x Dim = nm) or the block^-1
   double defect = 0, zdefect = 0;
   Real amax = 0;
   const Real d_exp = static_cast<Real>(Dim - 1) / Dim;
@@ -136,83 +166,79 @@ void AreaCorrection<Dim>::apply(
       b.col(i).template segment<Dim>(nm) = -S;
       zdefect = std::max(zdefect, S.norm() / std::pow(volume[i], d_exp));
     }
-    // Own block: delta_ij = 1/2 (L_i r + l_i) for the row's own multipliers, so
-    // d(first moment)/dL_i = R (x) I, d(first moment)/dl_i = l (1/2 sum r)^T, d(sum)/dL_i = L rs,
-    // d(sum)/dl_i = deg I. Built column by column from unit multipliers.
-    Eigen::MatrixXd B = Eigen::MatrixXd::Identity(nr, nr);
-    for (int c = 0; c < nr; ++c) {
-      const bool active = c < nm ? on_[i] != 0 : closed_[i] != 0;
-      if (!active) continue;
-      Mat L = Mat::Zero();
-      Vec<Dim> l = Vec<Dim>::Zero();
-      if (c < nm)
-        L.data()[c] = 1;
-      else
-        l[c - nm] = 1;
-      const Mat first = L * R + l * rs.transpose();
-      const Vec<Dim> zero = L * rs + deg * l;
-      Eigen::VectorXd col = Eigen::VectorXd::Zero(nr);
-      if (on_[i]) col.head(nm) = Eigen::Map<const Eigen::Matrix<Real, nm, 1>>(first.data());
-      if (closed_[i]) col.segment(nm, Dim) = zero;
-      B.col(c) = col;
-    }
-    const Eigen::MatrixXd Binv = B.ldlt().solve(Eigen::MatrixXd::Identity(nr, nr));
+    const Eigen::MatrixXd Binv =
+        closed_block_inverse<Dim>(on_[i] != 0, closed_[i] != 0, R, rs, deg);
     block_inv.col(i) = Eigen::Map<const Eigen::VectorXd>(Binv.data(), nr * nr);
   }
-  ++stats_.solves;
-  stats_.defect_before = defect;
-  stats_.iterations = 0;
+  Scan scan;
+  scan.defect = defect;
+  scan.zdefect = zdefect;
+  scan.amax = amax;
+  return scan;
+}
 
-  // Preconditioned conjugate gradients on the constrained rows, from zero, not from the last
-  // solve: the areas stay a function of the positions and volumes alone, so a restarted run
-  // repeats the bits of an uninterrupted one (cli_restart).
-  const double bnorm = b.norm();
-  const double bscale = 2 * volume.maxCoeff() * std::sqrt(static_cast<double>(n));
-  const bool solve = bnorm > 1e-13 * bscale;  // lattices: the defect is round-off
-  Eigen::MatrixXd lam = Eigen::MatrixXd::Zero(nr, n);
-  if (solve) {
-    PcgResult cg;
-    if (!closing) {
-      Multipliers bm = b, lm = Multipliers::Zero(nm, n);
-      auto precondition = [&](const Multipliers& r, Multipliers& z) {
-        z.resize(nm, n);
+// Step 2: preconditioned conjugate gradients for the multipliers L_i (and l_i on closed rows),
+// from zero, not from the last solve: the areas stay a function of the positions and volumes
+// alone, so a restarted run repeats the bits of an uninterrupted one (cli_restart). Throws when
+// the cloud is too irregular for the correction to reach the tolerance.
+template <int Dim>
+void AreaCorrection<Dim>::solve_multipliers(const Eigen::MatrixXd& b,
+                                            const Eigen::MatrixXd& block_inv, bool closing,
+                                            const Scan& scan, Eigen::MatrixXd& lam) {
+  const Index n = nl_->size();
+  const int nr = nm + (closing ? Dim : 0);
+  PcgResult cg;
+  if (!closing) {
+    Multipliers bm = b, lm = Multipliers::Zero(nm, n);
+    auto precondition = [&](const Multipliers& r, Multipliers& z) {
+      z.resize(nm, n);
 #pragma omp parallel for schedule(static)
-        for (Index i = 0; i < n; ++i) {
-          const Mat Ri = Eigen::Map<const Mat>(block_inv.col(i).data());
-          const Mat Zi = Eigen::Map<const Mat>(r.col(i).data()) * Ri;  // L_i -> L_i R
-          z.col(i) = Eigen::Map<const Eigen::Matrix<Real, nm, 1>>(Zi.data());
-        }
-      };
-      auto op = [&](const Multipliers& l, Multipliers& out) { apply_operator(l, out); };
-      cg = pcg(op, precondition, bm, lm, tolerance, max_iterations);
-      lam = lm;
-    } else {
-      auto precondition = [&](const Eigen::MatrixXd& r, Eigen::MatrixXd& z) {
-        z.resize(nr, n);
+      for (Index i = 0; i < n; ++i) {
+        const Mat Ri = Eigen::Map<const Mat>(block_inv.col(i).data());
+        const Mat Zi = Eigen::Map<const Mat>(r.col(i).data()) * Ri;  // L_i -> L_i R
+        z.col(i) = Eigen::Map<const Eigen::Matrix<Real, nm, 1>>(Zi.data());
+      }
+    };
+    auto op = [&](const Multipliers& l, Multipliers& out) { apply_operator(l, out); };
+    cg = pcg(op, precondition, bm, lm, tolerance, max_iterations);
+    lam = lm;
+  } else {
+    auto precondition = [&](const Eigen::MatrixXd& r, Eigen::MatrixXd& z) {
+      z.resize(nr, n);
 #pragma omp parallel for schedule(static)
-        for (Index i = 0; i < n; ++i)
-          z.col(i) = Eigen::Map<const Eigen::MatrixXd>(block_inv.col(i).data(), nr, nr) * r.col(i);
-      };
-      auto op = [&](const Eigen::MatrixXd& l, Eigen::MatrixXd& out) {
-        apply_operator_closed(l, out);
-      };
-      cg = pcg(op, precondition, b, lam, tolerance, max_iterations);
-    }
-    stats_.iterations = cg.iterations;
-    if (!cg.converged) {
-      std::ostringstream msg;
-      msg << "scheme.area = consistent, consistent_walls or consistent_walls_closed: the "
-             "area-correction system did not converge ("
-          << cg.iterations << " CG iterations, residual " << cg.relative_residual
-          << " of the right-hand side; largest first-moment defect " << defect;
-      if (closing) msg << ", largest zeroth-moment defect of the closed rows " << zdefect;
-      msg << "); the cloud is too irregular for this correction, use scheme.area = "
-             "antisymmetric";
-      throw GeometryError(msg.str());
-    }
+      for (Index i = 0; i < n; ++i)
+        z.col(i) = Eigen::Map<const Eigen::MatrixXd>(block_inv.col(i).data(), nr, nr) * r.col(i);
+    };
+    auto op = [&](const Eigen::MatrixXd& l, Eigen::MatrixXd& out) {
+      apply_operator_closed(l, out);
+    };
+    cg = pcg(op, precondition, b, lam, tolerance, max_iterations);
   }
+  stats_.iterations = cg.iterations;
+  if (!cg.converged) {
+    std::ostringstream msg;
+    msg << "scheme.area = consistent, consistent_walls or consistent_walls_closed: the "
+           "area-correction system did not converge ("
+        << cg.iterations << " CG iterations, residual " << cg.relative_residual
+        << " of the right-hand side; largest first-moment defect " << scan.defect;
+    if (closing) msg << ", largest zeroth-moment defect of the closed rows " << scan.zdefect;
+    msg << "); the cloud is too irregular for this correction, use scheme.area = "
+           "antisymmetric";
+    throw GeometryError(msg.str());
+  }
+}
 
-  // delta_ij from the multipliers: the same bits, negated, in row j (r_ji = -r_ij exactly).
+// Step 3: delta_ij from the multipliers, added to the Eq. 81 areas: the same bits, negated, in
+// row j (r_ji = -r_ij exactly), so the corrected areas stay antisymmetric and the pair sum
+// conservative. The same pass gathers the statistics after the correction: the remaining
+// first-moment defect (the check that the solve did its job), the reversed pairs before and
+// after, and the largest change relative to the largest area.
+template <int Dim>
+void AreaCorrection<Dim>::apply_multipliers(const Eigen::VectorXd& volume,
+                                            const Multipliers& boundary_moment, bool solved,
+                                            const Eigen::MatrixXd& lam, Real amax, Field& area) {
+  const NeighborList<Dim>& nl = *nl_;
+  const Index n = nl.size();
   double change = 0, after = 0;
   long rev0 = 0, rev1 = 0;
 #pragma omp parallel for schedule(static) reduction(max : change, after) reduction(+ : rev0, rev1)
@@ -222,7 +248,7 @@ void AreaCorrection<Dim>::apply(
       const Index j = nl.neighbor(k);
       if (j == i || !live_[k]) continue;
       if (area.col(k).dot(r_.col(k)) < 0) ++rev0;
-      if (solve && (on_[i] || on_[j] || closed_[i] || closed_[j])) {
+      if (solved && (on_[i] || on_[j] || closed_[i] || closed_[j])) {
         const Vec<Dim> d = pair_delta(lam, i, j, k);
         area.col(k) += d;
         change = std::max(change, d.norm());
@@ -243,6 +269,37 @@ void AreaCorrection<Dim>::apply(
   stats_.max_relative_change = amax > 0 ? change / amax : 0;
 }
 
+template <int Dim>
+void AreaCorrection<Dim>::apply(
+    const NeighborList<Dim>& nl, const Box<Dim>& box,
+    const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x, const Eigen::VectorXd& volume,
+    const std::vector<char>& constrained,
+    const Eigen::Matrix<Real, Dim * Dim, Eigen::Dynamic>& boundary_moment,
+    Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area, const std::vector<char>& closed,
+    const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& boundary_sum) {
+  nl_ = &nl;
+  on_ = constrained;
+  const Index n = nl.size();
+  const bool closing = std::any_of(closed.begin(), closed.end(), [](char c) { return c != 0; });
+  closed_ = closing ? closed : std::vector<char>(static_cast<std::size_t>(n), 0);
+  const int nr = nm + (closing ? Dim : 0);
+  r_.resize(Dim, nl.pairs());
+  live_.assign(static_cast<std::size_t>(nl.pairs()), 0);
+  Eigen::MatrixXd b, block_inv;
+  const Scan scan =
+      assemble(box, x, volume, boundary_moment, area, boundary_sum, closing, b, block_inv);
+  ++stats_.solves;
+  stats_.defect_before = scan.defect;
+  stats_.iterations = 0;
+
+  const double bnorm = b.norm();
+  const double bscale = 2 * volume.maxCoeff() * std::sqrt(static_cast<double>(n));
+  const bool solve = bnorm > 1e-13 * bscale;  // lattices: the defect is round-off
+  Eigen::MatrixXd lam = Eigen::MatrixXd::Zero(nr, n);
+  if (solve) solve_multipliers(b, block_inv, closing, scan, lam);
+  apply_multipliers(volume, boundary_moment, solve, lam, scan.amax, area);
+}
+
 template class AreaCorrection<2>;
 template class AreaCorrection<3>;
 
@@ -260,15 +317,19 @@ void AreaClosure<Dim>::laplacian(const Field& l, Field& out) const {
   }
 }
 
+// Step 1: the right-hand side b_i = -(sum_j A_ij + B_i), the zeroth-moment defect of the Eq. 81
+// areas with the boundary term, and the degrees (the diagonal of the graph Laplacian, the Jacobi
+// preconditioner). A live pair is one with a nonzero area in both rows (the areas are
+// antisymmetric).
 template <int Dim>
-void AreaClosure<Dim>::apply(const NeighborList<Dim>& nl, const Eigen::VectorXd& volume,
-                             const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& boundary_sum,
-                             Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area) {
-  nl_ = &nl;
+typename AreaClosure<Dim>::Scan AreaClosure<Dim>::assemble(const Eigen::VectorXd& volume,
+                                                           const Field& boundary_sum,
+                                                           const Field& area, Field& b,
+                                                           Eigen::VectorXd& degree) {
+  const NeighborList<Dim>& nl = *nl_;
   const Index n = nl.size();
-  live_.assign(static_cast<std::size_t>(nl.pairs()), 0);
-  Field b(Dim, n);
-  Eigen::VectorXd degree(n);
+  b.resize(Dim, n);
+  degree.resize(n);
   const Real d_exp = static_cast<Real>(Dim - 1) / Dim;
   double defect = 0;
   Real amax = 0;
@@ -279,7 +340,6 @@ void AreaClosure<Dim>::apply(const NeighborList<Dim>& nl, const Eigen::VectorXd&
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       const Real an = area.col(k).norm();
       amax = std::max(amax, an);
-      // A live pair is one with a nonzero area in both rows (the areas are antisymmetric).
       if (nl.neighbor(k) == i || !(an > 0)) continue;
       live_[k] = 1;
       S += area.col(k);
@@ -290,10 +350,21 @@ void AreaClosure<Dim>::apply(const NeighborList<Dim>& nl, const Eigen::VectorXd&
     degree[i] = deg > 0 ? deg : 1;
     defect = std::max(defect, S.norm() / std::pow(volume[i], d_exp));
   }
-  // The Laplacian cannot reach the constants of each connected component of the pair graph. On
-  // one component the defects sum to zero up to round-off. A cloud torn apart (a Lagrangian or
-  // ALE rarefaction: the ALE Sod tube) has several; a part that lacks the face across its tear
-  // keeps its net defect, spread evenly over its rows. Without this projection CG diverged.
+  Scan scan;
+  scan.defect = defect;
+  scan.amax = amax;
+  return scan;
+}
+
+// Step 2: the Laplacian cannot reach the constants of each connected component of the pair
+// graph. On one component the defects sum to zero up to round-off. A cloud torn apart (a
+// Lagrangian or ALE rarefaction: the ALE Sod tube) has several; a part that lacks the face
+// across its tear keeps its net defect, spread evenly over its rows. Without this projection CG
+// diverged.
+template <int Dim>
+void AreaClosure<Dim>::project_components(Field& b) {
+  const NeighborList<Dim>& nl = *nl_;
+  const Index n = nl.size();
   std::vector<Index> comp(static_cast<std::size_t>(n), -1);
   std::vector<Index> stack;
   Index ncomp = 0;
@@ -320,39 +391,46 @@ void AreaClosure<Dim>::apply(const NeighborList<Dim>& nl, const Eigen::VectorXd&
   }
   for (Index i = 0; i < n; ++i) b.col(i) -= mean.col(comp[i]) / count[comp[i]];
   stats_.components = ncomp;
-  ++stats_.solves;
-  stats_.defect_before = defect;
-  stats_.iterations = 0;
+}
 
-  Field lam = Field::Zero(Dim, n);  // from zero, as AreaCorrection: restarts repeat the bits
-  const double bnorm = b.norm();
-  const double bscale = amax * std::sqrt(static_cast<double>(n));
-  const bool solve = bnorm > 1e-13 * bscale;  // lattices: the defect is round-off
-  if (solve) {
-    auto precondition = [&](const Field& r, Field& z) {
-      z = r.array().rowwise() / degree.transpose().array();
-    };
-    auto apply_laplacian = [&](const Field& l, Field& out) { laplacian(l, out); };
-    const PcgResult cg = pcg(apply_laplacian, precondition, b, lam, tolerance, max_iterations);
-    stats_.iterations = cg.iterations;
-    if (!cg.converged) {
-      std::ostringstream msg;
-      msg << "scheme.area = closed: the area-closure system did not converge (" << cg.iterations
-          << " CG iterations, residual " << cg.relative_residual
-          << " of the right-hand side; largest zeroth-moment defect " << defect
-          << "); the neighbour graph may be disconnected, use scheme.area = antisymmetric";
-      throw GeometryError(msg.str());
-    }
+// Step 3: Jacobi-preconditioned conjugate gradients on the graph Laplacian
+// sum_j (l_i - l_j) = b_i, from zero, as AreaCorrection: restarts repeat the bits.
+template <int Dim>
+void AreaClosure<Dim>::solve_multipliers(const Field& b, const Eigen::VectorXd& degree,
+                                         double defect, Field& lam) {
+  auto precondition = [&](const Field& r, Field& z) {
+    z = r.array().rowwise() / degree.transpose().array();
+  };
+  auto apply_laplacian = [&](const Field& l, Field& out) { laplacian(l, out); };
+  const PcgResult cg = pcg(apply_laplacian, precondition, b, lam, tolerance, max_iterations);
+  stats_.iterations = cg.iterations;
+  if (!cg.converged) {
+    std::ostringstream msg;
+    msg << "scheme.area = closed: the area-closure system did not converge (" << cg.iterations
+        << " CG iterations, residual " << cg.relative_residual
+        << " of the right-hand side; largest zeroth-moment defect " << defect
+        << "); the neighbour graph may be disconnected, use scheme.area = antisymmetric";
+    throw GeometryError(msg.str());
   }
+}
 
-  // delta_ij = l_i - l_j: the same bits, negated, in row j.
+// Step 4: delta_ij = l_i - l_j added to the Eq. 81 areas: the same bits, negated, in row j, so
+// the closed areas stay antisymmetric. The same pass measures the zeroth-moment defect left
+// (the check that the solve closed every row) and the largest change relative to the largest
+// area.
+template <int Dim>
+void AreaClosure<Dim>::apply_multipliers(const Eigen::VectorXd& volume, const Field& boundary_sum,
+                                         bool solved, const Field& lam, Real amax, Field& area) {
+  const NeighborList<Dim>& nl = *nl_;
+  const Index n = nl.size();
+  const Real d_exp = static_cast<Real>(Dim - 1) / Dim;
   double change = 0, after = 0;
 #pragma omp parallel for schedule(static) reduction(max : change, after)
   for (Index i = 0; i < n; ++i) {
     Vec<Dim> S = Vec<Dim>::Zero();
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       if (!live_[k]) continue;
-      if (solve) {
+      if (solved) {
         const Vec<Dim> d = lam.col(i) - lam.col(nl.neighbor(k));
         area.col(k) += d;
         change = std::max(change, d.norm());
@@ -364,6 +442,29 @@ void AreaClosure<Dim>::apply(const NeighborList<Dim>& nl, const Eigen::VectorXd&
   }
   stats_.defect_after = after;
   stats_.max_relative_change = amax > 0 ? change / amax : 0;
+}
+
+template <int Dim>
+void AreaClosure<Dim>::apply(const NeighborList<Dim>& nl, const Eigen::VectorXd& volume,
+                             const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& boundary_sum,
+                             Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area) {
+  nl_ = &nl;
+  const Index n = nl.size();
+  live_.assign(static_cast<std::size_t>(nl.pairs()), 0);
+  Field b;
+  Eigen::VectorXd degree;
+  const Scan scan = assemble(volume, boundary_sum, area, b, degree);
+  project_components(b);
+  ++stats_.solves;
+  stats_.defect_before = scan.defect;
+  stats_.iterations = 0;
+
+  Field lam = Field::Zero(Dim, n);
+  const double bnorm = b.norm();
+  const double bscale = scan.amax * std::sqrt(static_cast<double>(n));
+  const bool solve = bnorm > 1e-13 * bscale;  // lattices: the defect is round-off
+  if (solve) solve_multipliers(b, degree, scan.defect, lam);
+  apply_multipliers(volume, boundary_sum, solve, lam, scan.amax, area);
 }
 
 template class AreaClosure<2>;

@@ -76,6 +76,20 @@ class AreaCorrection {
   void apply_operator_closed(const Eigen::MatrixXd& lam, Eigen::MatrixXd& out) const;
   Vec<Dim> pair_delta(const Eigen::MatrixXd& lam, Index i, Index j, Index k) const;
 
+  // The steps of apply, in order.
+  struct Scan {          // what assemble finds on the uncorrected areas
+    double defect = 0;   // largest first-moment defect of the constrained rows
+    double zdefect = 0;  // largest zeroth-moment defect of the closed rows
+    Real amax = 0;       // max_k |A_k|
+  };
+  Scan assemble(const Box<Dim>& box, const Field& x, const Eigen::VectorXd& volume,
+                const Multipliers& boundary_moment, const Field& area, const Field& boundary_sum,
+                bool closing, Eigen::MatrixXd& b, Eigen::MatrixXd& block_inv);
+  void solve_multipliers(const Eigen::MatrixXd& b, const Eigen::MatrixXd& block_inv, bool closing,
+                         const Scan& scan, Eigen::MatrixXd& lam);
+  void apply_multipliers(const Eigen::VectorXd& volume, const Multipliers& boundary_moment,
+                         bool solved, const Eigen::MatrixXd& lam, Real amax, Field& area);
+
   const NeighborList<Dim>* nl_ = nullptr;
   std::vector<char> on_;
   std::vector<char> closed_;
@@ -110,6 +124,18 @@ class AreaClosure {
  private:
   using Field = Eigen::Matrix<Real, Dim, Eigen::Dynamic>;
   void laplacian(const Field& l, Field& out) const;
+
+  // The steps of apply, in order.
+  struct Scan {         // what assemble finds on the uncorrected areas
+    double defect = 0;  // largest zeroth-moment defect
+    Real amax = 0;      // max_k |A_k|
+  };
+  Scan assemble(const Eigen::VectorXd& volume, const Field& boundary_sum, const Field& area,
+                Field& b, Eigen::VectorXd& degree);
+  void project_components(Field& b);
+  void solve_multipliers(const Field& b, const Eigen::VectorXd& degree, double defect, Field& lam);
+  void apply_multipliers(const Eigen::VectorXd& volume, const Field& boundary_sum, bool solved,
+                         const Field& lam, Real amax, Field& area);
 
   const NeighborList<Dim>* nl_ = nullptr;
   std::vector<char> live_;
