@@ -15,8 +15,7 @@ class BoundaryTerm {
   using Model = Euler<Dim>;
   using State = typename Model::State;
 
-  explicit BoundaryTerm(const SchemeSettings& s)
-      : riemann_(s.riemann) {}
+  explicit BoundaryTerm(const SchemeSettings& s) : riemann_(s.riemann) {}
 
   // The boundary term into the V U block of ydot.
   void add(const TermContext<Dim>& c, Real* ydot) const;

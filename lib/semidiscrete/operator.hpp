@@ -15,6 +15,7 @@
 #include <optional>
 #include <string>
 
+#include "ode/ode_system.hpp"
 #include "particles/particle_set.hpp"
 #include "physics/euler.hpp"
 #include "semidiscrete/advective_term.hpp"
@@ -26,7 +27,6 @@
 #include "semidiscrete/motion_term.hpp"
 #include "semidiscrete/source_term.hpp"
 #include "semidiscrete/state_layout.hpp"
-#include "ode/ode_system.hpp"
 
 namespace mlsale {
 

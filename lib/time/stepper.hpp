@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "core/types.hpp"
-#include "time/integrator.hpp"
 #include "ode/ode_system.hpp"
+#include "time/integrator.hpp"
 
 namespace mlsale::stepping {
 
