@@ -31,4 +31,16 @@ void OdeSystem::preconditioner_solve(const Real*, Real*) {
   throw Error("OdeSystem::preconditioner_solve called on a system without a preconditioner");
 }
 
+const CsrMatrix& OdeSystem::steady_jacobian_pattern() const {
+  throw Error("OdeSystem::steady_jacobian_pattern called on a system without a steady Jacobian");
+}
+
+void OdeSystem::steady_jacobian(const Real*, CsrMatrix&) {
+  throw Error("OdeSystem::steady_jacobian called on a system without a steady Jacobian");
+}
+
+void OdeSystem::local_time_steps(const Real*, Real*) const {
+  throw Error("OdeSystem::local_time_steps called on a system without a steady Jacobian");
+}
+
 }  // namespace mlsale

@@ -64,6 +64,26 @@ class OdeSystem {
 
   // Throws NumericalError naming the cause, time and particle when y is unphysical.
   virtual void check_state(Real t, const Real* y) const {}
+
+  // Steady states (integrator.method = steady, lib/time/steady_stepper.cpp) solve
+  // R(y) = f_E(y) + f_I(y) = 0 by pseudo-transient Newton-Krylov: J v by differences of R, the
+  // preconditioner from KLU factors of diag(1/dtau) - P, P an approximate Jacobian of R.
+  // Whether steady_jacobian() and local_time_steps() are available (fixed clouds only).
+  virtual bool has_steady_jacobian() const { return false; }
+  // Pattern of P (diagonal always present), fixed for the life of the system.
+  virtual const CsrMatrix& steady_jacobian_pattern() const;
+  // P at y into J (pattern steady_jacobian_pattern()): the exact Jacobian of the first-order
+  // (unreconstructed) advective and boundary fluxes plus the exact d f_I / d y.
+  virtual void steady_jacobian(const Real* y, CsrMatrix& J);
+  // Local pseudo-time step of every unknown at CFL 1 (the smaller of the particle's advective
+  // and viscous limits), into dtau[0 .. size()).
+  virtual void local_time_steps(const Real* y, Real* dtau) const;
+  // Projects an update dy of y onto what the steady problem holds fixed (a closed domain: its
+  // total mass, which R = 0 alone does not determine). The default holds nothing.
+  virtual void project_update(Real* dy) const {}
+  // Unknowns per particle (equations of the residual history, particle-major state): the steady
+  // stepper reports the residual of each component separately.
+  virtual int residual_components() const { return 1; }
 };
 
 }  // namespace mlsale
