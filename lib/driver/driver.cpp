@@ -164,6 +164,7 @@ void declare_common_parameters(Params& p, long resolution, double t_end) {
   declare_scheme_parameters(p);
   // The struct's defaults are the declared ones (integrator_settings.hpp).
   integrator_settings_table().declare(p, IntegratorSettings{});
+  pseudo_transient_settings_table().declare(p, PseudoTransientSettings{});
   output_settings_table().declare(p, OutputSettings{});
 }
 

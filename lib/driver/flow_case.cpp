@@ -13,6 +13,7 @@
 #include "observers/conservation.hpp"
 #include "observers/progress.hpp"
 #include "observers/signal_checkpoint.hpp"
+#include "observers/steady_solve.hpp"
 
 namespace mlsale {
 
@@ -91,8 +92,15 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   const OutputSettings output = output_settings(P);
   const Real interval = output.interval;
   const SteadySettings steady_set = steady_settings(P);
+  // method = steady solves R = 0 (SteadySolve ends the run); time marching may stop at the
+  // steady-state criterion of steady.tolerance (SteadyState).
+  const bool steady_solve = is.method == IntegratorMethod::steady;
+  std::optional<SteadySolve<Dim>> solve;
+  if (steady_solve)
+    solve.emplace(ctx.name, output.progress_seconds, is.steady.residual_tolerance);
   std::optional<SteadyState<Dim>> steady;
-  if (steady_set.tolerance > 0) steady.emplace(steady_set.tolerance, steady_set.interval);
+  if (steady_set.tolerance > 0 && !steady_solve)
+    steady.emplace(steady_set.tolerance, steady_set.interval);
   Snapshots<Dim> snapshots(file, fc.physics.gas, interval, fc.exact);
   std::optional<ErrorHistory<Dim>> errors;
   if (fc.exact) errors.emplace(fc.exact, fc.physics.gas, interval, out);
@@ -102,21 +110,25 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
                          steady ? &*steady : nullptr);
   std::vector<Observer<Dim>*> observers;
   if (steady) observers.push_back(&*steady);
+  if (solve) observers.push_back(&*solve);
   for (const auto& o : fc.observers) observers.push_back(o.get());
   observers.push_back(&snapshots);
   if (errors) observers.push_back(&*errors);
-  observers.insert(observers.end(), {&conservation, &checkpoint, &progress});
+  observers.insert(observers.end(), {&conservation, &checkpoint});
+  if (!steady_solve) observers.push_back(&progress);
 
-  // Integrate.
+  // Integrate. A steady solve stands for the state at t_end (its t -> infinity limit: exact
+  // solutions and the last snapshot are taken there); its pseudo-time is not time.
   const Timer wall;
-  const Real t = integrate(ctx.name, op, integ, observers, snapshots, t0, t_end, steps_before);
+  Real t = integrate(ctx.name, op, integ, observers, snapshots, t0, t_end, steps_before);
+  if (steady_solve) t = t_end;
   const RunView<Dim> end(t, t_end, op, integ, steps_before);
   for (Observer<Dim>* o : observers) o->finish(end);
 
   // Summarise: the run's own record, then each observer's, then /summary.
   FlowResult<Dim> res;
   res.t_end = t;
-  res.steady = steady && steady->steady();
+  res.steady = (steady && steady->steady()) || (solve && solve->converged());
   res.steady_time = res.steady ? t : 0;
   res.conservation_drift = conservation.drift();
   res.steps = end.steps();

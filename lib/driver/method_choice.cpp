@@ -31,6 +31,7 @@ constexpr Real imex_min_explicit_steps_gmres = 30;
 IntegratorSettings integrator_settings(const Params& p) {
   IntegratorSettings s;
   integrator_settings_table().read_all(p, s);
+  pseudo_transient_settings_table().read_all(p, s.steady);
   return s;
 }
 
@@ -60,7 +61,10 @@ IntegratorSettings choose_method(DriverContext& ctx, SemiDiscreteOperator<Dim>& 
       if (explicit_steps > min_steps) method = IntegratorMethod::imex;
     }
   }
-  if (op.has_implicit()) {
+  if (method == IntegratorMethod::steady) {
+    // R = f_E + f_I whichever part holds the diffusion; the treatment only sets the stable step.
+    ctx.report() << "method: steady (pseudo-transient Newton-Krylov to R = 0, docs/steady.md)\n";
+  } else if (op.has_implicit()) {
     op.set_diffusion_treatment(method == IntegratorMethod::imex ? DiffusionTreatment::implicit
                                                                 : DiffusionTreatment::explicit_);
     // No Jacobian size here: building the two-ring pattern just to print it would cost what the

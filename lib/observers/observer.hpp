@@ -47,6 +47,8 @@ class RunView {
   const SemiDiscreteOperator<Dim>& op() const { return *op_; }
   const std::vector<Real>& state() const { return integ_->state(); }
   IntegratorStats stats() const { return integ_ ? integ_->stats() : IntegratorStats{}; }
+  // method = steady: where the solve stands (nullptr otherwise).
+  const SteadyReport* steady_report() const { return integ_ ? integ_->steady_report() : nullptr; }
   long steps_before() const { return steps_before_; }  // accepted before a restart
   long steps() const { return steps_before_ + stats().steps; }
 

@@ -32,5 +32,6 @@ Real Integrator::time() const { return impl_->stepper->time(); }
 IntegratorStats Integrator::stats() const { return impl_->stepper->stats(); }
 void Integrator::reset(Real t, const Real* y) { impl_->stepper->reset(t, y); }
 std::string Integrator::describe() const { return impl_->stepper->describe(); }
+const SteadyReport* Integrator::steady_report() const { return impl_->stepper->steady_report(); }
 
 }  // namespace mlsale

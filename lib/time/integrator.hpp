@@ -42,6 +42,24 @@ struct IntegratorStats {
   double prec_solve_seconds = 0;  // gmres: time applying the preconditioner
 };
 
+// Where a steady-state solve (method = steady) stands: its residual history and why it stopped.
+// Residuals are L2 norms over particles of each equation (the system's residual_components()),
+// each relative to its largest value so far; `residual` is the largest of them.
+struct SteadyReport {
+  enum class Outcome { running, converged, stalled, failed };
+  Outcome outcome = Outcome::running;
+  std::string reason;  // why it stopped (stalled, failed), empty while running or converged
+  long iterations = 0;
+  Real cfl = 0;       // CFL of the next iteration
+  Real residual = 1;  // max over equations of the relative residual
+  std::vector<Real> residuals;      // per equation, relative
+  std::vector<Real> max_residuals;  // per equation, the absolute L2 norm it is relative to
+  // One row per iteration: iteration, wall seconds, CFL, residual, per-equation relative
+  // residuals, GMRES iterations of that iteration's Newton solve.
+  std::vector<std::vector<double>> history;
+  bool done() const { return outcome != Outcome::running; }
+};
+
 // What integrator.linear_solver = auto resolves to for an IMEX run of sys: direct (KLU on the
 // exact Jacobian) while AMD estimates its factors small, gmres otherwise. When the estimate was
 // computed, *lu_per_row receives it (nnz(L + U) per unknown), else 0.
@@ -80,6 +98,11 @@ class Integrator {
 
   // One line naming method, tables, tolerances, step mode and linear solver, for run output.
   std::string describe() const;
+
+  // method = steady: the solve's report (nullptr for the time-marching methods). There
+  // advance_until makes one pseudo-time iteration per call (none once done()), time() stays
+  // at t0 and state() is the last accepted iterate.
+  const SteadyReport* steady_report() const;
 
   struct Impl;
 

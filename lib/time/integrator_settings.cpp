@@ -7,7 +7,8 @@ namespace {
 // The one name table of each enum (case files, --help, error messages, describe()).
 const EnumNames<IntegratorMethod> method_names{{IntegratorMethod::automatic, "auto"},
                                                {IntegratorMethod::explicit_, "explicit"},
-                                               {IntegratorMethod::imex, "imex"}};
+                                               {IntegratorMethod::imex, "imex"},
+                                               {IntegratorMethod::steady, "steady"}};
 const EnumNames<LinearSolverKind> linear_solver_names{{LinearSolverKind::automatic, "auto"},
                                                       {LinearSolverKind::direct, "direct"},
                                                       {LinearSolverKind::gmres, "gmres"}};
@@ -22,7 +23,8 @@ SettingsTable<IntegratorSettings> make_integrator_table() {
   using S = IntegratorSettings;
   return SettingsTable<S>("integrator")
       .choice("method", &S::method, method_names,
-              "explicit (ERK), imex (ARK), or auto (IMEX only where the viscous limit pays)")
+              "explicit (ERK), imex (ARK), steady (pseudo-transient Newton-Krylov to R = 0, "
+              "docs/steady.md), or auto (IMEX only where the viscous limit pays)")
       .integer("order", &S::order, "method order (0: 3 for imex, 3 for explicit; imex 2 is GKC21)",
                0, 5)
       .written_as(&S::effective_order)
@@ -70,6 +72,35 @@ const std::string& to_string(IntegratorMethod m) { return method_names.name(m); 
 const std::string& to_string(LinearSolverKind k) { return linear_solver_names.name(k); }
 const std::string& to_string(PreconditionerKind k) { return preconditioner_names.name(k); }
 const std::string& to_string(JacobianTimes j) { return jtimes_names.name(j); }
+
+const SettingsTable<PseudoTransientSettings>& pseudo_transient_settings_table() {
+  using S = PseudoTransientSettings;
+  static const SettingsTable<S> table =
+      SettingsTable<S>("steady")
+          .real("residual_tolerance", &S::residual_tolerance,
+                "method = steady: stop when every equation's residual is below this fraction of "
+                "its largest value",
+                1e-16, 1.0)
+          .real("cfl_initial", &S::cfl_initial, "method = steady: first pseudo-time CFL", 1e-3,
+                1e12)
+          .real("cfl_max", &S::cfl_max, "method = steady: largest pseudo-time CFL", 1e-3, 1e300)
+          .real("cfl_growth", &S::cfl_growth,
+                "method = steady: largest CFL growth factor per iteration", 1.0, 1e6)
+          .real("cfl_exponent", &S::cfl_exponent,
+                "method = steady: exponent of the switched evolution relaxation law", 0.0, 4.0)
+          .real("cfl_cut", &S::cfl_cut, "method = steady: CFL factor after a failed iteration",
+                1e-6, 0.9)
+          .integer("max_iterations", &S::max_iterations, "method = steady: iteration limit", 1,
+                   1L << 40)
+          .real("linear_tolerance", &S::linear_tolerance,
+                "method = steady: GMRES tolerance relative to the Newton residual", 1e-12, 0.9)
+          .integer("max_restarts", &S::max_restarts, "method = steady: GMRES restarts", 0, 1000)
+          .real("refactor_ratio", &S::refactor_ratio,
+                "method = steady: CFL change since the last factorisation that refactors the "
+                "preconditioner",
+                1.0, 1e300);
+  return table;
+}
 
 const SettingsTable<IntegratorSettings>& integrator_settings_table() {
   static const SettingsTable<IntegratorSettings> table = make_integrator_table();

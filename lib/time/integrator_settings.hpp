@@ -9,12 +9,13 @@
 
 namespace mlsale {
 
-// The steady (pseudo-transient Newton-Krylov) and acoustic-split IMEX steppers of the next
-// issues add their values here, with their names in the table of integrator_settings.cpp.
+// The acoustic-split IMEX stepper of a later issue adds its value here, with its name in the
+// table of integrator_settings.cpp.
 enum class IntegratorMethod {
   automatic,  // "auto": resolved by the driver (choose_method) before an Integrator is built
   explicit_,  // "explicit": ERKStep on f_E + f_I
   imex,       // "imex": ARKStep, f_E explicit, f_I implicit
+  steady,     // "steady": R = f_E + f_I = 0 by pseudo-transient Newton-Krylov (steady_stepper)
 };
 enum class LinearSolverKind { automatic, direct, gmres };
 enum class PreconditionerKind { automatic, jacobian, diffusion };
@@ -24,6 +25,30 @@ const std::string& to_string(IntegratorMethod m);
 const std::string& to_string(LinearSolverKind k);
 const std::string& to_string(PreconditionerKind k);
 const std::string& to_string(JacobianTimes j);
+
+// The steady.* keys of the pseudo-transient Newton-Krylov solver (method = steady,
+// lib/time/steady_stepper.cpp, docs/steady.md). Defaults are the measured ones; no case tunes
+// them.
+struct PseudoTransientSettings {
+  // Stop when every equation's residual L2 norm is below this fraction of its largest value
+  // so far.
+  Real residual_tolerance = 1e-8;
+  // CFL of the local pseudo-time steps dtau_i = CFL * min(advective, viscous limit of i):
+  // cfl_initial at the start, then switched evolution relaxation, CFL_{k+1} = CFL_k *
+  // clamp((r_{k-1} / r_k)^cfl_exponent, cfl_cut, cfl_growth), capped at cfl_max.
+  Real cfl_initial = 10;
+  Real cfl_max = 1e8;
+  Real cfl_growth = 4;  // largest factor per iteration
+  Real cfl_exponent = 1;
+  Real cfl_cut = 0.1;  // factor on a failed iteration (unphysical state, residual blow-up)
+  long max_iterations = 2000;
+  // GMRES: relative tolerance of each Newton solve, restarts.
+  Real linear_tolerance = 0.05;
+  int max_restarts = 2;
+  // The preconditioner (KLU factors of diag(1/dtau) - P) is refactored when the CFL moved by
+  // more than this factor since the last factorisation, or GMRES failed to converge.
+  Real refactor_ratio = 4;
+};
 
 struct IntegratorSettings {
   IntegratorMethod method = IntegratorMethod::automatic;
@@ -62,7 +87,8 @@ struct IntegratorSettings {
   // gmres only. dq: ARKODE's difference quotient of f_I (one f_I per product, current y).
   // assembled: J v with the CSR Jacobian of the last Jacobian evaluation.
   JacobianTimes jtimes = JacobianTimes::dq;
-  int krylov_dim = 20;  // gmres only: maximum Krylov subspace dimension
+  int krylov_dim = 20;  // gmres only: maximum Krylov subspace dimension (steady: 30 below 20)
+  PseudoTransientSettings steady;  // method = steady only
 
   // The one place order = 0 is resolved: 3 for either method (Bogacki-Shampine, ARK324L2SA).
   int effective_order() const { return order > 0 ? order : 3; }
@@ -70,5 +96,7 @@ struct IntegratorSettings {
 
 // The integrator.* keys, in the order `--help` and the TOML text list them.
 const SettingsTable<IntegratorSettings>& integrator_settings_table();
+// The steady.* keys of the steady-state solver.
+const SettingsTable<PseudoTransientSettings>& pseudo_transient_settings_table();
 
 }  // namespace mlsale

@@ -4,6 +4,7 @@
 #include "time/ark_stepper.hpp"
 #include "time/arkode_stepper.hpp"
 #include "time/erk_stepper.hpp"
+#include "time/steady_stepper.hpp"
 
 namespace mlsale::stepping {
 namespace {
@@ -27,9 +28,8 @@ void check_common(const OdeSystem& sys, const std::vector<Real>& y0,
 
 }  // namespace
 
-// The one place a method becomes a stepper. The next issues add theirs here, each a Stepper
-// (stepper.hpp) and a value of IntegratorMethod: steady (pseudo-transient Newton-Krylov to a
-// steady state) and an acoustic-split IMEX method.
+// The one place a method becomes a stepper: each a Stepper (stepper.hpp) and a value of
+// IntegratorMethod.
 std::unique_ptr<Stepper> make_stepper(OdeSystem& sys, Real t0, std::vector<Real> y0,
                                       const IntegratorSettings& set) {
   check_common(sys, y0, set);
@@ -38,12 +38,14 @@ std::unique_ptr<Stepper> make_stepper(OdeSystem& sys, Real t0, std::vector<Real>
       return std::make_unique<ArkStepper>(sys, t0, std::move(y0), set);
     case IntegratorMethod::explicit_:
       return std::make_unique<ErkStepper>(sys, t0, std::move(y0), set);
+    case IntegratorMethod::steady:
+      return std::make_unique<SteadyStepper>(sys, t0, std::move(y0), set);
     case IntegratorMethod::automatic:
       break;
   }
   throw ConfigError("integrator.method = '" + to_string(set.method) +
-                    "' is resolved by the driver (choose_method): an Integrator needs explicit "
-                    "or imex");
+                    "' is resolved by the driver (choose_method): an Integrator needs explicit, "
+                    "imex or steady");
 }
 
 }  // namespace mlsale::stepping

@@ -6,15 +6,13 @@
 //   "explicit"  ErkStepper   erk_stepper.cpp   ERKStep on f_E (+ f_I)
 //   "imex"      ArkStepper   ark_stepper.cpp   ARKStep, f_E explicit, f_I by Newton with a
 //                                              NewtonLinearSolver (linear_solver.cpp)
+//   "steady"    SteadyStepper steady_stepper.cpp R = f_E + f_I = 0, pseudo-transient
+//                                              Newton-Krylov (SPGMR, KLU-factored P)
 //
 // Both ARKODE steppers share tolerances, stop times, the step cap, statistics, failure reports
-// and resets through ArkodeStepper (arkode_stepper.hpp). The steppers the next issues add
-// implement this interface and get a line in make_stepper (stepper.cpp):
-//   - a steady-state stepper: pseudo-transient Newton-Krylov (KINSOL, or an own pseudo-time
-//     loop with SPGMR and the system's diffusion preconditioner), advance_until marching
-//     pseudo-time until the residual stops falling;
-//   - an acoustic-split IMEX stepper: ARKStep with the acoustic part of f_E moved into f_I,
-//     which would derive from ArkodeStepper like ArkStepper does.
+// and resets through ArkodeStepper (arkode_stepper.hpp). The acoustic-split IMEX stepper of a
+// later issue (ARKStep with the acoustic part of f_E moved into f_I) would derive from
+// ArkodeStepper like ArkStepper does, and get a line in make_stepper (stepper.cpp).
 // This header sees no SUNDIALS type, so a stepper on another library fits the same interface.
 #include <csignal>
 #include <memory>
@@ -40,6 +38,7 @@ class Stepper {
   virtual IntegratorStats stats() const = 0;
   virtual void reset(Real t, const Real* y) = 0;
   virtual std::string describe() const = 0;
+  virtual const SteadyReport* steady_report() const { return nullptr; }
 };
 
 // Validates the settings every stepper shares, then builds the stepper for settings.method.

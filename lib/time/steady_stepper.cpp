@@ -1,0 +1,374 @@
+// SteadyStepper (steady_stepper.hpp): pseudo-transient Newton-Krylov to R(y) = 0.
+#include "time/steady_stepper.hpp"
+
+#include <sunlinsol/sunlinsol_spgmr.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <utility>
+#include <sstream>
+
+#include "core/errors.hpp"
+#include "core/timer.hpp"
+#include "time/arkode_stepper.hpp"  // check_flag
+
+namespace mlsale::stepping {
+
+namespace {
+
+// A rejected iteration: a residual grew past this factor times its largest value so far.
+constexpr Real kBlowUp = 1e3;
+// Consecutive rejected iterations before the solve is declared failed.
+constexpr int kMaxFailures = 12;
+// GMRES's default subspace when integrator.krylov_dim keeps the IMEX default (20): the
+// Newton systems of large CFL are harder than IMEX stage systems.
+constexpr int kSteadyKrylovDim = 30;
+
+std::string fmt_g(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", x);
+  return b;
+}
+
+// No C++ exception crosses the SUNDIALS callbacks: it is kept and rethrown after the solve.
+int atimes_cb(void* data, N_Vector v, N_Vector z) {
+  auto* st = static_cast<SteadyStepper*>(data);
+  try {
+    st->apply_operator(N_VGetArrayPointer(v), N_VGetArrayPointer(z));
+    return 0;
+  } catch (...) {
+    st->store_failure(std::current_exception());
+    return -1;
+  }
+}
+
+int psolve_cb(void* data, N_Vector r, N_Vector z, realtype, int) {
+  auto* st = static_cast<SteadyStepper*>(data);
+  try {
+    st->apply_preconditioner(N_VGetArrayPointer(r), N_VGetArrayPointer(z));
+    return 0;
+  } catch (...) {
+    st->store_failure(std::current_exception());
+    return -1;
+  }
+}
+
+Real weighted_norm(const std::vector<Real>& v, const std::vector<Real>& w) {
+  Real s = 0;
+  for (std::size_t k = 0; k < v.size(); ++k) s += (v[k] * w[k]) * (v[k] * w[k]);
+  return std::sqrt(s);
+}
+
+}  // namespace
+
+SteadyStepper::SteadyStepper(OdeSystem& sys, Real t0, std::vector<Real> y0,
+                             const IntegratorSettings& set)
+    : sys_(sys), set_(set), t_(t0), n_(sys.size()), y_(std::move(y0)) {
+  const PseudoTransientSettings& s = set_.steady;
+  if (!sys_.has_steady_jacobian())
+    throw ConfigError(
+        "integrator.method = steady needs a fixed cloud (scheme.transport = eulerian): the "
+        "system has no steady Jacobian");
+  if (sys_.implicit_unknowns() != n_)
+    throw ConfigError("integrator.method = steady: the system has unknowns without a residual");
+  if (!(s.cfl_initial > 0) || !(s.cfl_max >= s.cfl_initial) || !(s.cfl_growth >= 1) ||
+      !(s.cfl_cut > 0 && s.cfl_cut < 1) || !(s.residual_tolerance > 0) ||
+      !(s.linear_tolerance > 0 && s.linear_tolerance < 1) || s.max_iterations <= 0)
+    throw ConfigError(
+        "steady: need 0 < cfl_initial <= cfl_max, cfl_growth >= 1, 0 < cfl_cut < 1, "
+        "residual_tolerance > 0, 0 < linear_tolerance < 1, max_iterations > 0");
+  ncomp_ = std::max(1, sys_.residual_components());
+  if (n_ % ncomp_ != 0)
+    throw ConfigError("integrator.method = steady: state size is not a multiple of the system's "
+                      "residual components");
+  const std::size_t n = static_cast<std::size_t>(n_);
+  r_.assign(n, 0);
+  dy_.assign(n, 0);
+  trial_.assign(n, 0);
+  r_trial_.assign(n, 0);
+  work_y_.assign(n, 0);
+  work_r_.assign(n, 0);
+  dtau_unit_.assign(n, 0);
+  inv_dtau_.assign(n, 0);
+  weight_.assign(n, 1);
+  cfl_ = s.cfl_initial;
+  report_.cfl = cfl_;
+
+  P_ = sys_.steady_jacobian_pattern();
+  M_ = P_;
+  diag_.assign(static_cast<std::size_t>(n_), -1);
+  for (Index r = 0; r < n_; ++r) {
+    diag_[static_cast<std::size_t>(r)] = M_.find(r, r);
+    if (diag_[static_cast<std::size_t>(r)] < 0)
+      throw Error("steady: the steady Jacobian pattern lacks the diagonal of row " +
+                  std::to_string(r));
+  }
+
+  x_nv_.reset(N_VNew_Serial(n_, context_.ctx));
+  b_nv_.reset(N_VNew_Serial(n_, context_.ctx));
+  w_nv_.reset(N_VMake_Serial(n_, weight_.data(), context_.ctx));
+  if (!x_nv_ || !b_nv_ || !w_nv_) throw NumericalError("steady: N_Vector allocation failed");
+  const int maxl = set_.krylov_dim == 20 ? kSteadyKrylovDim : set_.krylov_dim;
+  gmres_.reset(SUNLinSol_SPGMR(x_nv_.get(), SUN_PREC_RIGHT, maxl, context_.ctx));
+  if (!gmres_) throw NumericalError("steady: SUNLinSol_SPGMR failed");
+  check_flag(SUNLinSol_SPGMRSetMaxRestarts(gmres_.get(), s.max_restarts),
+             "SUNLinSol_SPGMRSetMaxRestarts");
+  check_flag(SUNLinSolSetATimes(gmres_.get(), this, atimes_cb), "SUNLinSolSetATimes");
+  check_flag(SUNLinSolSetPreconditioner(gmres_.get(), this, nullptr, psolve_cb),
+             "SUNLinSolSetPreconditioner");
+  check_flag(SUNLinSolSetScalingVectors(gmres_.get(), w_nv_.get(), w_nv_.get()),
+             "SUNLinSolSetScalingVectors");
+  check_flag(SUNLinSolInitialize(gmres_.get()), "SUNLinSolInitialize");
+}
+
+SteadyStepper::~SteadyStepper() = default;
+
+void SteadyStepper::residual(const Real* y, Real* r) {
+  sys_.rhs_explicit(t_, y, r);
+  if (sys_.has_implicit()) {
+    sys_.rhs_implicit(t_, y, work_r_.data());
+    for (Index k = 0; k < n_; ++k) r[k] += work_r_[static_cast<std::size_t>(k)];
+  }
+  ++rhs_evals_;
+}
+
+std::vector<Real> SteadyStepper::norms(const std::vector<Real>& r) const {
+  std::vector<Real> s(static_cast<std::size_t>(ncomp_), 0.0);
+  for (Index k = 0; k < n_; ++k) s[static_cast<std::size_t>(k % ncomp_)] += r[k] * r[k];
+  for (Real& x : s) x = std::sqrt(x);
+  return s;
+}
+
+// Scales of the unknowns for GMRES's norms and the difference quotient: the RMS of each
+// equation's unknowns over particles, floored at 1e-2 of the largest (a momentum at rest).
+bool SteadyStepper::update_scales() {
+  std::vector<Real> rms(static_cast<std::size_t>(ncomp_), 0.0);
+  for (Index k = 0; k < n_; ++k) rms[static_cast<std::size_t>(k % ncomp_)] += y_[k] * y_[k];
+  Real top = 0;
+  for (Real& x : rms) top = std::max(top, x = std::sqrt(x / (n_ / ncomp_)));
+  if (!(top > 0)) top = 1;
+  for (Index k = 0; k < n_; ++k)
+    weight_[k] = 1 / std::max(rms[static_cast<std::size_t>(k % ncomp_)], 1e-2 * top);
+  dq_scale_ = std::max<Real>(1, weighted_norm(y_, weight_));
+  return true;
+}
+
+void SteadyStepper::apply_operator(const Real* v, Real* z) {
+  Real vn = 0;
+  for (Index k = 0; k < n_; ++k) vn += (v[k] * weight_[k]) * (v[k] * weight_[k]);
+  vn = std::sqrt(vn);
+  if (!(vn > 0)) {
+    std::fill(z, z + n_, 0.0);
+    return;
+  }
+  // Forward difference with the step of KINSOL's and ARKODE's dq: sqrt(eps) relative.
+  const Real sigma = 1.4901161193847656e-8 * dq_scale_ / vn;
+  for (Index k = 0; k < n_; ++k) work_y_[k] = y_[k] + sigma * v[k];
+  residual(work_y_.data(), z);
+  for (Index k = 0; k < n_; ++k) z[k] = inv_dtau_[k] * v[k] - (z[k] - r_[k]) / sigma;
+}
+
+void SteadyStepper::apply_preconditioner(const Real* r, Real* z) {
+  const Timer clock;
+  std::copy(r, r + n_, z);
+  lu_.solve(z);
+  ++prec_solves_;
+  prec_seconds_ += clock.seconds();
+}
+
+void SteadyStepper::refactor() {
+  const Timer clock;
+  sys_.steady_jacobian(y_.data(), P_);
+  ++jac_evals_;
+  jac_seconds_ += clock.seconds();
+  const Timer factor_clock;
+  for (std::size_t k = 0; k < P_.val.size(); ++k) M_.val[k] = -P_.val[k];
+  for (Index r = 0; r < n_; ++r) M_.val[diag_[r]] += inv_dtau_[r];
+  lu_.factor(M_);
+  ++factorisations_;
+  factor_seconds_ += factor_clock.seconds();
+  factored_cfl_ = cfl_;
+  need_factor_ = false;
+}
+
+int SteadyStepper::solve_newton() {
+  N_Vector x = x_nv_.get(), b = b_nv_.get();
+  std::copy(r_.begin(), r_.end(), N_VGetArrayPointer(b));
+  N_VConst(0.0, x);
+  check_flag(SUNLinSolSetZeroGuess(gmres_.get(), SUNTRUE), "SUNLinSolSetZeroGuess");
+  const Real tol = set_.steady.linear_tolerance * weighted_norm(r_, weight_);
+  pending_ = nullptr;
+  const int flag = SUNLinSolSolve(gmres_.get(), nullptr, x, b, tol);
+  if (pending_) std::rethrow_exception(std::exchange(pending_, nullptr));
+  linear_iters_ += SUNLinSolNumIters(gmres_.get());
+  last_gmres_ = SUNLinSolNumIters(gmres_.get());
+  const Real* xs = N_VGetArrayPointer(x);
+  std::copy(xs, xs + n_, dy_.begin());
+  return flag;
+}
+
+void SteadyStepper::record(double gmres_iterations, double seconds) {
+  std::vector<double> row{static_cast<double>(report_.iterations), seconds, cfl_,
+                          report_.residual};
+  row.insert(row.end(), report_.residuals.begin(), report_.residuals.end());
+  row.push_back(gmres_iterations);
+  report_.history.push_back(std::move(row));
+}
+
+Real SteadyStepper::advance_until(Real, Real) {
+  if (report_.done()) return t_;
+  const Timer wall;
+  const PseudoTransientSettings& s = set_.steady;
+  // Every return adds this call's wall time (exceptions too: a failed solve reports it).
+  struct WallAdd {
+    const Timer& w;
+    double& total;
+    ~WallAdd() { total += w.seconds(); }
+  } add{wall, wall_seconds_};
+  auto now = [&] { return wall_seconds_ + wall.seconds(); };
+
+  // Relative residuals of the norms nr against the largest so far (updated here).
+  auto relative = [&](const std::vector<Real>& nr, bool update, std::vector<Real>& rel) {
+    rel.resize(nr.size());
+    Real worst = 0;
+    for (std::size_t c = 0; c < nr.size(); ++c) {
+      Real& top = report_.max_residuals[c];
+      if (update) top = std::max(top, nr[c]);
+      const Real ref = std::max(top, nr[c]);
+      rel[c] = ref > 0 ? nr[c] / ref : 0;
+      worst = std::max(worst, rel[c]);
+    }
+    return worst;
+  };
+
+  if (report_.history.empty()) {
+    sys_.check_state(t_, y_.data());
+    residual(y_.data(), r_.data());
+    last_norms_ = norms(r_);
+    report_.max_residuals.assign(last_norms_.size(), 0.0);
+    report_.residual = relative(last_norms_, true, report_.residuals);
+    last_r_ = report_.residual;
+    record(0, now());
+    bool zero = true;
+    for (Real x : last_norms_) zero = zero && !(x > 0);
+    if (zero) {
+      report_.outcome = SteadyReport::Outcome::converged;
+      return t_;
+    }
+  }
+
+  for (;;) {
+    if (stop_flag_ && *stop_flag_) return t_;
+    sys_.local_time_steps(y_.data(), dtau_unit_.data());
+    for (Index k = 0; k < n_; ++k) inv_dtau_[k] = 1 / (cfl_ * dtau_unit_[k]);
+    update_scales();
+    if (need_factor_ || std::max(cfl_ / factored_cfl_, factored_cfl_ / cfl_) > s.refactor_ratio)
+      refactor();
+    std::string why;
+    int flag = 0;
+    std::vector<Real> nr, rel;
+    try {
+      flag = solve_newton();
+      if (flag < 0) throw NumericalError("GMRES failed (SUNDIALS flag " + std::to_string(flag) + ")");
+      sys_.project_update(dy_.data());
+      for (Index k = 0; k < n_; ++k) trial_[k] = y_[k] + dy_[k];
+      sys_.check_state(t_, trial_.data());
+      residual(trial_.data(), r_trial_.data());
+      nr = norms(r_trial_);
+      for (std::size_t c = 0; c < nr.size(); ++c)
+        if (!std::isfinite(nr[c]) || nr[c] > kBlowUp * report_.max_residuals[c])
+          throw NumericalError("residual of equation " + std::to_string(c) + " grew to " +
+                               fmt_g(nr[c]) + " (largest before " +
+                               fmt_g(report_.max_residuals[c]) + ")");
+    } catch (const NumericalError& e) {
+      why = e.what();
+    }
+    if (!why.empty()) {
+      // Rejected: a smaller pseudo-time step stays closer to the last accepted state.
+      ++rejected_;
+      if (++consecutive_failures_ > kMaxFailures || cfl_ * s.cfl_cut < 1e-6 * s.cfl_initial) {
+        report_.outcome = SteadyReport::Outcome::failed;
+        report_.reason = "no acceptable iteration after " + std::to_string(consecutive_failures_) +
+                         " CFL cuts (CFL " + fmt_g(cfl_) + "): " + why;
+        throw NumericalError("steady: " + report_.reason + " (iteration " +
+                             std::to_string(report_.iterations + 1) + ")");
+      }
+      cfl_ *= s.cfl_cut;
+      need_factor_ = true;
+      continue;
+    }
+    consecutive_failures_ = 0;
+    if (flag != SUNLS_SUCCESS) need_factor_ = true;  // GMRES hit its limit: a fresher P helps
+
+    // Accepted.
+    y_.swap(trial_);
+    r_.swap(r_trial_);
+    ++report_.iterations;
+    last_norms_ = nr;
+    report_.residual = relative(nr, true, report_.residuals);
+    const Real r_now = report_.residual;
+    // Switched evolution relaxation on the largest relative residual.
+    const Real ratio = r_now > 0 ? last_r_ / r_now : s.cfl_growth;
+    cfl_ = std::min(s.cfl_max,
+                    cfl_ * std::clamp(std::pow(ratio, s.cfl_exponent), s.cfl_cut, s.cfl_growth));
+    last_r_ = r_now;
+    report_.cfl = cfl_;
+    record(last_gmres_, now());
+
+    if (r_now <= s.residual_tolerance) {
+      report_.outcome = SteadyReport::Outcome::converged;
+    } else if (report_.iterations >= s.max_iterations) {
+      report_.outcome = SteadyReport::Outcome::stalled;
+      report_.reason = "no convergence in " + std::to_string(report_.iterations) +
+                       " iterations (steady.max_iterations): residual " + fmt_g(r_now) +
+                       " > steady.residual_tolerance " + fmt_g(s.residual_tolerance);
+    }
+    return t_;
+  }
+}
+
+IntegratorStats SteadyStepper::stats() const {
+  IntegratorStats st;
+  st.steps = report_.iterations;
+  st.step_attempts = report_.iterations + rejected_;
+  st.error_test_fails = rejected_;
+  st.rhs_explicit_evals = rhs_evals_;
+  st.rhs_implicit_evals = sys_.has_implicit() ? rhs_evals_ : 0;
+  st.newton_iters = report_.iterations;
+  st.linear_iters = linear_iters_;
+  st.linear_setups = factorisations_;
+  st.jac_evals = jac_evals_;
+  st.prec_solves = prec_solves_;
+  st.wall_seconds = wall_seconds_;
+  st.jacobian_nnz = P_.nnz();
+  st.analysed_nnz = factorisations_ > 0 ? M_.nnz() : 0;
+  st.factor_seconds = factor_seconds_ + jac_seconds_;
+  st.prec_solve_seconds = prec_seconds_;
+  return st;
+}
+
+void SteadyStepper::reset(Real t, const Real* y) {
+  t_ = t;
+  std::copy(y, y + n_, y_.begin());
+  report_ = SteadyReport{};
+  cfl_ = set_.steady.cfl_initial;
+  report_.cfl = cfl_;
+  need_factor_ = true;
+  consecutive_failures_ = 0;
+}
+
+std::string SteadyStepper::describe() const {
+  const PseudoTransientSettings& s = set_.steady;
+  std::ostringstream o;
+  o << "method=steady (pseudo-transient Newton-Krylov: local dtau, SER CFL " << fmt_g(s.cfl_initial)
+    << " -> " << fmt_g(s.cfl_max) << ", growth <= " << fmt_g(s.cfl_growth)
+    << "), residual_tolerance=" << fmt_g(s.residual_tolerance) << ", linear=SPGMR(maxl="
+    << (set_.krylov_dim == 20 ? kSteadyKrylovDim : set_.krylov_dim)
+    << ", tol=" << fmt_g(s.linear_tolerance) << ") right-preconditioned by KLU of diag(1/dtau) - P"
+    << " (P: first-order advective + boundary + viscous Jacobian, nnz " << P_.nnz()
+    << ", refactored when the CFL moves by " << fmt_g(s.refactor_ratio) << "x)";
+  return o.str();
+}
+
+}  // namespace mlsale::stepping
