@@ -11,7 +11,6 @@
 #include <cmath>
 #include <limits>
 
-#include "riemann/low_mach.hpp"
 #include "semidiscrete/advective_term.hpp"
 
 namespace mlsale {
@@ -104,7 +103,6 @@ void AdvectiveTerm<Dim>::add(const TermContext<Dim>& c, const MotionTerm<Dim>& m
   const bool quad = scheme.reconstruction == Reconstruction::quadratic;
   const bool minus_fi = scheme.flux == FluxForm::g_minus_fi;
   const bool low_mach = scheme.low_mach != LowMachFix::none;
-  using Prim = Eigen::Matrix<Real, nvar, 1>;
 
   // Extrapolates q from particle a by the offset s (midpoint minus x_a), Eq. of the
   // reconstruction in docs/riemann.md: q_a + phi_a (grad q_a . s + 1/2 s^T H_a s).
@@ -134,9 +132,7 @@ void AdvectiveTerm<Dim>::add(const TermContext<Dim>& c, const MotionTerm<Dim>& m
       qR = prim.col(j);
     }
     const Vec<Dim> wij = motion.interface_velocity(i, j, nij);
-    if (low_mach) thornber_correct<Dim>(qL, qR, gas);  // riemann/low_mach.hpp
-    return State(Anorm * numerical_flux<Dim>(riemann_, Model::to_conserved(qL, gas),
-                                             Model::to_conserved(qR, gas), nij, wij, gas));
+    return State(Anorm * face_flux(qL, qR, nij, wij, gas, low_mach));
   };
   const bool halve = scheme.area != AreaForm::collocation;
   if (halve) {
@@ -185,23 +181,28 @@ void AdvectiveTerm<Dim>::add(const TermContext<Dim>& c, const MotionTerm<Dim>& m
 }
 
 template <int Dim>
-Real AdvectiveTerm<Dim>::stable_dt(const TermContext<Dim>& c, const Real* y) const {
+Real AdvectiveTerm<Dim>::particle_stable_dt(const TermContext<Dim>& c, const Real* y,
+                                            Index i) const {
   // Advective/acoustic CFL on the particle spacing V_i^(1/d), with the speed relative to the
   // particle's own motion.
   const StateLayout<Dim>& L = c.layout;
-  Real dt = std::numeric_limits<Real>::infinity();
   const IdealGas& gas = c.physics.gas;
-  for (Index i = 0; i < L.n; ++i) {
-    const Real V = L.moving ? y[L.volume(i)] : c.particles.volume[i];
-    State U;
-    for (int v = 0; v < nvar; ++v) U[v] = y[L.conserved(i, v)] / V;
-    const auto q = Model::to_primitive(U, gas);
-    if (!(q[0] > 0 && q[nvar - 1] > 0)) continue;  // check_state reports it
-    Vec<Dim> u = q.template segment<Dim>(1);
-    if (c.scheme.transport != Transport::eulerian) u -= c.w.col(i);
-    const Real s = u.norm() + gas.sound_speed(q[0], q[nvar - 1]);
-    dt = std::min(dt, std::pow(V, 1.0 / Dim) / s);
-  }
+  const Real V = L.moving ? y[L.volume(i)] : c.particles.volume[i];
+  State U;
+  for (int v = 0; v < nvar; ++v) U[v] = y[L.conserved(i, v)] / V;
+  const auto q = Model::to_primitive(U, gas);
+  if (!(q[0] > 0 && q[nvar - 1] > 0)) return std::numeric_limits<Real>::infinity();
+  Vec<Dim> u = q.template segment<Dim>(1);
+  if (c.scheme.transport != Transport::eulerian) u -= c.w.col(i);
+  const Real s = u.norm() + gas.sound_speed(q[0], q[nvar - 1]);
+  return std::pow(V, 1.0 / Dim) / s;
+}
+
+template <int Dim>
+Real AdvectiveTerm<Dim>::stable_dt(const TermContext<Dim>& c, const Real* y) const {
+  // min over particles; an inadmissible particle gives +inf, which leaves the minimum as it is
+  Real dt = std::numeric_limits<Real>::infinity();
+  for (Index i = 0; i < c.layout.n; ++i) dt = std::min(dt, particle_stable_dt(c, y, i));
   return dt;
 }
 

@@ -2,8 +2,11 @@
 // AdvectiveTerm: the advective part of Eq. 15, pair Riemann fluxes between reconstructed states,
 //   d(V_i U_i)/dt -= sum_j [G_ij - F_i] . A_ij   (flux = g_minus_fi)   or   sum_j G_ij . A_ij,
 // with the MLS reconstruction of the primitive variables (Eq. 97/98), the limiter, the low-Mach
-// fix, and the advective/acoustic stable step. advective_term.cpp.
+// fix, and the advective/acoustic stable step. advective_term.cpp; the Jacobian of its first-order
+// pair fluxes (the steady preconditioner's): advective_jacobian.cpp.
+#include "riemann/low_mach.hpp"
 #include "riemann/riemann.hpp"
+#include "semidiscrete/block_jacobian.hpp"
 #include "semidiscrete/motion_term.hpp"
 #include "semidiscrete/term_context.hpp"
 
@@ -15,6 +18,7 @@ class AdvectiveTerm {
   static constexpr int nvar = Dim + 2;
   using Model = Euler<Dim>;
   using State = typename Model::State;
+  using Prim = Eigen::Matrix<Real, nvar, 1>;
 
   AdvectiveTerm(const SchemeSettings& s, Index n);
 
@@ -24,6 +28,22 @@ class AdvectiveTerm {
   void add(const TermContext<Dim>& c, const MotionTerm<Dim>& motion, Real* ydot) const;
   // Advective/acoustic limit V_i^(1/d) / (|u - w| + c), minimised over particles.
   Real stable_dt(const TermContext<Dim>& c, const Real* y) const;
+  // The same limit of particle i alone (+inf where its state is not admissible: check_state
+  // reports that); stable_dt is its minimum over particles.
+  Real particle_stable_dt(const TermContext<Dim>& c, const Real* y, Index i) const;
+
+  // The Riemann flux G(q_L, q_R, n, w) of one face between primitive interface states, with the
+  // low-Mach correction when asked for: what the pair sum of Eq. 15 integrates.
+  State face_flux(Prim qL, Prim qR, const Vec<Dim>& n, const Vec<Dim>& w, const IdealGas& gas,
+                  bool low_mach) const {
+    if (low_mach) thornber_correct<Dim>(qL, qR, gas);  // riemann/low_mach.hpp
+    return numerical_flux<Dim>(riemann_, Model::to_conserved(qL, gas), Model::to_conserved(qR, gas),
+                               n, w, gas);
+  }
+  // Adds to P the Jacobian with respect to y of the first-order pair sum of Eq. 15 (q_L = q_i,
+  // q_R = q_j, no limiter), on a fixed cloud, at the primitive variables c.prim.
+  // advective_jacobian.cpp.
+  void add_jacobian(const TermContext<Dim>& c, BlockJacobian<Dim>& P) const;
 
  private:
   RiemannSolver riemann_;
@@ -31,6 +51,8 @@ class AdvectiveTerm {
   Eigen::Matrix<Real, nvar * Dim*(Dim + 1) / 2, Eigen::Dynamic> hess_;
   Eigen::Matrix<Real, nvar, Eigen::Dynamic> phi_;                 // limiter factors
   mutable Eigen::Matrix<Real, nvar, Eigen::Dynamic> pair_aflux_;  // |A_ij| G_ij, j > i
+  // add_jacobian: |A_ij| dG_ij/dq_i and |A_ij| dG_ij/dq_j per pair, j > i (column-major blocks)
+  mutable Eigen::Matrix<Real, 2 * nvar * nvar, Eigen::Dynamic> pair_dflux_;
 };
 
 }  // namespace mlsale

@@ -11,6 +11,65 @@
 namespace mlsale {
 
 template <int Dim>
+typename BoundaryTerm<Dim>::State BoundaryTerm<Dim>::point_flux(const Boundary<Dim>& b, Index q,
+                                                                const Prim& qb, const IdealGas& gas,
+                                                                bool low_mach_walls) const {
+  const Vec<Dim> n = b.normal[q];
+  const BoundaryCondition<Dim>& bc = b.conditions[b.condition[q]];
+  Prim qi = qb, ghost = qb;
+  const Vec<Dim> u = qb.template segment<Dim>(1);
+  const Vec<Dim> ub = b.velocity_at(q);
+  switch (bc.type) {
+    case BoundaryType::slip_wall:  // mirror the normal velocity relative to the wall
+      ghost.template segment<Dim>(1) = u - 2 * (u - ub).dot(n) * n;
+      break;
+    case BoundaryType::no_slip_wall:  // mirror the whole relative velocity
+      ghost.template segment<Dim>(1) = 2 * ub - u;
+      break;
+    case BoundaryType::inflow:  // subsonic: density and velocity in, pressure from inside
+      ghost[0] = bc.density;
+      ghost.template segment<Dim>(1) = ub;
+      break;
+    case BoundaryType::outflow:  // subsonic: pressure imposed, the rest from inside
+      ghost[nvar - 1] = bc.pressure;
+      break;
+    case BoundaryType::far_field:
+      ghost[0] = bc.density;
+      ghost.template segment<Dim>(1) = ub;
+      ghost[nvar - 1] = bc.pressure;
+      break;
+  }
+  // Walls: the mirror state's velocity jump is what the Riemann solver's acoustic
+  // dissipation acts on; without the low-Mach scaling it adds rho c (u - u_wall) . n to the
+  // wall pressure, a term that grows as 1/M against the dynamic pressure (docs/riemann.md).
+  // The far field and the inflow/outflow conditions keep their characteristic fluxes.
+  const bool wall = bc.type == BoundaryType::slip_wall || bc.type == BoundaryType::no_slip_wall;
+  if (low_mach_walls && wall) thornber_correct<Dim>(qi, ghost, gas);
+  return numerical_flux<Dim>(riemann_, Model::to_conserved(qi, gas),
+                             Model::to_conserved(ghost, gas), n, Vec<Dim>::Zero(), gas);
+}
+
+template <int Dim>
+Index BoundaryTerm<Dim>::interpolate(const Geometry<Dim>& geom,
+                                     const Eigen::Matrix<Real, nvar, Eigen::Dynamic>& prim, Index q,
+                                     Prim& qb) {
+  qb.setZero();
+  for (Index a = geom.bq_begin(q); a < geom.bq_end(q); ++a)
+    qb += geom.bq_value(a) * prim.col(geom.bq_particle(a));
+  if (qb[0] > 0 && qb[nvar - 1] > 0) return -1;
+  // MLS overshoot next to a strong gradient: the state of the particle with the largest N_j
+  Index nearest = geom.bq_particle(geom.bq_begin(q));
+  Real best = -1;
+  for (Index a = geom.bq_begin(q); a < geom.bq_end(q); ++a)
+    if (geom.bq_value(a) > best) {
+      best = geom.bq_value(a);
+      nearest = geom.bq_particle(a);
+    }
+  qb = prim.col(nearest);
+  return nearest;
+}
+
+template <int Dim>
 void BoundaryTerm<Dim>::add(const TermContext<Dim>& c, Real* ydot) const {
   const Geometry<Dim>& geom = c.geom;
   const Boundary<Dim>& b = geom.boundary();
@@ -20,54 +79,11 @@ void BoundaryTerm<Dim>::add(const TermContext<Dim>& c, Real* ydot) const {
   const bool low_mach_walls = c.scheme.low_mach == LowMachFix::thornber;
   const auto& prim = c.prim;
   const StateLayout<Dim>& L = c.layout;
-  using Prim = Eigen::Matrix<Real, nvar, 1>;
   for (Index q = 0; q < b.size(); ++q) {
-    Prim qb = Prim::Zero();
-    for (Index a = geom.bq_begin(q); a < geom.bq_end(q); ++a)
-      qb += geom.bq_value(a) * prim.col(geom.bq_particle(a));
-    if (!(qb[0] > 0 && qb[nvar - 1] > 0)) {  // MLS overshoot next to a strong gradient
-      Index nearest = geom.bq_particle(geom.bq_begin(q));
-      Real best = -1;
-      for (Index a = geom.bq_begin(q); a < geom.bq_end(q); ++a)
-        if (geom.bq_value(a) > best) {
-          best = geom.bq_value(a);
-          nearest = geom.bq_particle(a);
-        }
-      qb = prim.col(nearest);
-    }
+    Prim qb;
+    interpolate(geom, prim, q, qb);
     const Vec<Dim> n = b.normal[q];
-    const BoundaryCondition<Dim>& bc = b.conditions[b.condition[q]];
-    Prim ghost = qb;
-    const Vec<Dim> u = qb.template segment<Dim>(1);
-    const Vec<Dim> ub = b.velocity_at(q);
-    switch (bc.type) {
-      case BoundaryType::slip_wall:  // mirror the normal velocity relative to the wall
-        ghost.template segment<Dim>(1) = u - 2 * (u - ub).dot(n) * n;
-        break;
-      case BoundaryType::no_slip_wall:  // mirror the whole relative velocity
-        ghost.template segment<Dim>(1) = 2 * ub - u;
-        break;
-      case BoundaryType::inflow:  // subsonic: density and velocity in, pressure from inside
-        ghost[0] = bc.density;
-        ghost.template segment<Dim>(1) = ub;
-        break;
-      case BoundaryType::outflow:  // subsonic: pressure imposed, the rest from inside
-        ghost[nvar - 1] = bc.pressure;
-        break;
-      case BoundaryType::far_field:
-        ghost[0] = bc.density;
-        ghost.template segment<Dim>(1) = ub;
-        ghost[nvar - 1] = bc.pressure;
-        break;
-    }
-    // Walls: the mirror state's velocity jump is what the Riemann solver's acoustic
-    // dissipation acts on; without the low-Mach scaling it adds rho c (u - u_wall) . n to the
-    // wall pressure, a term that grows as 1/M against the dynamic pressure (docs/riemann.md).
-    // The far field and the inflow/outflow conditions keep their characteristic fluxes.
-    const bool wall = bc.type == BoundaryType::slip_wall || bc.type == BoundaryType::no_slip_wall;
-    if (low_mach_walls && wall) thornber_correct<Dim>(qb, ghost, gas);
-    const State Gb = numerical_flux<Dim>(riemann_, Model::to_conserved(qb, gas),
-                                         Model::to_conserved(ghost, gas), n, Vec<Dim>::Zero(), gas);
+    const State Gb = point_flux(b, q, qb, gas, low_mach_walls);
     for (Index a = geom.bq_begin(q); a < geom.bq_end(q); ++a) {
       const Index j = geom.bq_particle(a);
       const Real wN = b.weight[q] * geom.bq_value(a);

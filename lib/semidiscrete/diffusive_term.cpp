@@ -192,31 +192,38 @@ void DiffusiveTerm<Dim>::add_walls(const TermContext<Dim>& c, Real* ydot) const 
 }
 
 template <int Dim>
-Real DiffusiveTerm<Dim>::stable_dt(const TermContext<Dim>& c, const Real* y) const {
+Real DiffusiveTerm<Dim>::particle_stable_dt(const TermContext<Dim>& c, const Real* y,
+                                            Index i) const {
   const FlowPhysics<Dim>& phys = c.physics;
   const auto vc = coefficients<Dim>(phys);
   const Real factor = std::max(4.0 / 3.0 + phys.bulk_ratio, phys.gas.gamma / phys.prandtl);
   const Real cv = phys.gas.cv();
   const StateLayout<Dim>& L = c.layout;
   const Eigen::VectorXd& volume = c.particles.volume;
+  const Real T = temperature_of_conserved<Dim>(y + L.conserved(i), cv);
+  if (!(T > 0)) return std::numeric_limits<Real>::infinity();  // check_state reports it
+  const Real rho = y[L.conserved(i)] / volume[i];
+  const Real nu = factor * viscosity<Real, Dim>(T, vc) / rho;
+  return viscous_dt_coefficient * std::pow(volume[i], 2.0 / Dim) / nu;
+}
+
+template <int Dim>
+Real DiffusiveTerm<Dim>::stable_dt(const TermContext<Dim>& c, const Real* y) const {
+  // min over particles; an inadmissible particle gives +inf, which leaves the minimum as it is
   Real dt = std::numeric_limits<Real>::infinity();
-  for (Index i = 0; i < L.n; ++i) {
-    const Real T = temperature_of_conserved<Dim>(y + L.conserved(i), cv);
-    if (!(T > 0)) continue;  // check_state reports it
-    const Real rho = y[L.conserved(i)] / volume[i];
-    const Real nu = factor * viscosity<Real, Dim>(T, vc) / rho;
-    dt = std::min(dt, viscous_dt_coefficient * std::pow(volume[i], 2.0 / Dim) / nu);
-  }
+  for (Index i = 0; i < c.layout.n; ++i) dt = std::min(dt, particle_stable_dt(c, y, i));
   return dt;
 }
 
-#define MLSALE_INSTANTIATE(D)                                                    \
-  template DiffusiveTerm<D>::DiffusiveTerm(const Geometry<D>&, Index);           \
-  template void DiffusiveTerm<D>::prepare(const TermContext<D>&, const Real*);   \
-  template void DiffusiveTerm<D>::add(const TermContext<D>&, Real*) const;       \
-  template void DiffusiveTerm<D>::add_pairs(const TermContext<D>&, Real*) const; \
-  template void DiffusiveTerm<D>::add_walls(const TermContext<D>&, Real*) const; \
-  template Real DiffusiveTerm<D>::stable_dt(const TermContext<D>&, const Real*) const;
+#define MLSALE_INSTANTIATE(D)                                                                   \
+  template DiffusiveTerm<D>::DiffusiveTerm(const Geometry<D>&, Index);                          \
+  template void DiffusiveTerm<D>::prepare(const TermContext<D>&, const Real*);                  \
+  template void DiffusiveTerm<D>::add(const TermContext<D>&, Real*) const;                      \
+  template void DiffusiveTerm<D>::add_pairs(const TermContext<D>&, Real*) const;                \
+  template void DiffusiveTerm<D>::add_walls(const TermContext<D>&, Real*) const;                \
+  template Real DiffusiveTerm<D>::stable_dt(const TermContext<D>&, const Real*) const;          \
+  template Real DiffusiveTerm<D>::particle_stable_dt(const TermContext<D>&, const Real*, Index) \
+      const;
 MLSALE_INSTANTIATE(2)
 MLSALE_INSTANTIATE(3)
 #undef MLSALE_INSTANTIATE

@@ -30,6 +30,8 @@ class DiffusiveTerm {
   // Explicit viscous limit min_i viscous_dt_coefficient * dx_i^2 / nu_eff,i, with nu_eff the
   // largest diffusivity of the system (longitudinal (4/3 + mu_v/mu) nu, thermal gamma nu / Pr).
   Real stable_dt(const TermContext<Dim>& c, const Real* y) const;
+  // The same limit of particle i alone (+inf where its temperature is not positive).
+  Real particle_stable_dt(const TermContext<Dim>& c, const Real* y, Index i) const;
   // dt * lambda_max of the MLS diffusion operator, lambda_max = nu_eff / (C dx^2), with the
   // margin of an ERK stability interval ~2: power iteration gave lambda_max ~ 5.5 nu_eff/dx^2
   // on a 10x10 lattice, compact flux, h = 1.3 dx (tests/test_viscous_jacobian.cpp).

@@ -118,6 +118,13 @@ void SemiDiscreteOperator<Dim>::fail_state(Real t, Index i, const std::string& w
 
 template <int Dim>
 void SemiDiscreteOperator<Dim>::prepare_states(Real t, const Real* y) {
+  unpack_states(t, y);
+  if (layout_.moving) motion_.update(context());
+  advective_.reconstruct(context());
+}
+
+template <int Dim>
+void SemiDiscreteOperator<Dim>::unpack_states(Real t, const Real* y) {
   const IdealGas& gas = phys_.gas;
   for (Index i = 0; i < layout_.n; ++i) {
     State U;
@@ -129,8 +136,6 @@ void SemiDiscreteOperator<Dim>::prepare_states(Real t, const Real* y) {
       fail_state(t, i, "non-positive or non-finite pressure");
     prim_.col(i) = q;
   }
-  if (layout_.moving) motion_.update(context());
-  advective_.reconstruct(context());
 }
 
 template <int Dim>
@@ -229,6 +234,112 @@ void SemiDiscreteOperator<Dim>::check_state(Real t, const Real* y) const {
     if (!(U[0] > 0)) fail_state(t, i, "negative density");
     if (!(Model::pressure(U, gas) > 0)) fail_state(t, i, "negative pressure");
   }
+}
+
+template <int Dim>
+void SemiDiscreteOperator<Dim>::require_fixed(const char* what) const {
+  if (layout_.moving)
+    throw Error(std::string(what) +
+                ": not available on a moving cloud (steady states need scheme.transport = "
+                "eulerian)");
+}
+
+template <int Dim>
+const CsrMatrix& SemiDiscreteOperator<Dim>::steady_jacobian_pattern() const {
+  require_fixed("steady_jacobian_pattern");
+  if (!steady_pattern_.row_ptr.empty()) return steady_pattern_;
+  // Particle ring: R_i reads the one-ring (pair fluxes), the two-ring (diffusive fluxes through
+  // the gradients) and, at every boundary quadrature point whose support holds i, the whole
+  // support (the interpolated state q_b, Eq. 13).
+  const StateLayout<Dim>& L = layout_;
+  const Index n = L.n;
+  const auto& nl = geom_.neighbors();
+  std::vector<std::vector<Index>> ring(static_cast<std::size_t>(n));
+  for (Index i = 0; i < n; ++i) {
+    ring[i].push_back(i);
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) ring[i].push_back(nl.neighbor(k));
+  }
+  const CsrMatrix* diffusive = diffusive_ ? &diffusive_->pattern(context()) : nullptr;
+  if (diffusive)  // its momentum rows hold its whole ring (mass rows: the diagonal only)
+    for (Index i = 0; i < n; ++i) {
+      const Index r = L.conserved(i, 1);
+      for (Index s = diffusive->row_ptr[r]; s < diffusive->row_ptr[r + 1]; ++s)
+        if (diffusive->col[s] % nvar == 0) ring[i].push_back(diffusive->col[s] / nvar);
+    }
+  const Boundary<Dim>& b = geom_.boundary();
+  for (Index q = 0; q < b.size(); ++q)
+    for (Index a = geom_.bq_begin(q); a < geom_.bq_end(q); ++a)
+      for (Index a2 = geom_.bq_begin(q); a2 < geom_.bq_end(q); ++a2)
+        ring[geom_.bq_particle(a)].push_back(geom_.bq_particle(a2));
+  steady_ring_ = csr_pattern(ring, n);
+  // Every row of particle i: the nvar x nvar blocks of its ring (BlockJacobian's layout).
+  steady_pattern_ =
+      csr_pattern(L.conserved_size(), L.conserved_size(), [&](Index row, std::vector<Index>& cols) {
+        const Index i = row / nvar;
+        for (Index s = steady_ring_.row_ptr[i]; s < steady_ring_.row_ptr[i + 1]; ++s)
+          for (int u = 0; u < nvar; ++u) cols.push_back(L.conserved(steady_ring_.col[s], u));
+      });
+  if (diffusive) {
+    steady_diffusive_slot_.resize(diffusive->col.size());
+    for (Index r = 0; r < diffusive->rows; ++r)
+      for (Index s = diffusive->row_ptr[r]; s < diffusive->row_ptr[r + 1]; ++s)
+        steady_diffusive_slot_[s] = steady_pattern_.find(r, diffusive->col[s]);
+  }
+  return steady_pattern_;
+}
+
+template <int Dim>
+void SemiDiscreteOperator<Dim>::steady_jacobian(const Real* y, CsrMatrix& J) {
+  require_fixed("steady_jacobian");
+  const CsrMatrix& P = steady_jacobian_pattern();
+  if (J.row_ptr != P.row_ptr || J.col.size() != P.col.size()) J = P;
+  std::fill(J.val.begin(), J.val.end(), 0.0);
+  unpack_states(std::numeric_limits<Real>::quiet_NaN(), y);
+  const TermContext<Dim> c = context();
+  BlockJacobian<Dim> B{steady_ring_, J, layout_};
+  advective_.add_jacobian(c, B);
+  boundary_.add_jacobian(c, B);
+  source_.add_jacobian(c, B);
+  if (diffusive_) {
+    diffusive_->jacobian(c, y, steady_diffusive_);
+    for (std::size_t s = 0; s < steady_diffusive_slot_.size(); ++s)
+      J.val[steady_diffusive_slot_[s]] += steady_diffusive_.val[s];
+  }
+}
+
+template <int Dim>
+void SemiDiscreteOperator<Dim>::local_time_steps(const Real* y, Real* dtau) const {
+  require_fixed("local_time_steps");
+  const TermContext<Dim> c = context();
+  for (Index i = 0; i < layout_.n; ++i) {
+    Real dt = advective_.particle_stable_dt(c, y, i);
+    if (diffusive_) dt = std::min(dt, diffusive_->particle_stable_dt(c, y, i));
+    for (int v = 0; v < nvar; ++v) dtau[layout_.conserved(i, v)] = dt;
+  }
+}
+
+template <int Dim>
+bool SemiDiscreteOperator<Dim>::closed_domain() const {
+  const Boundary<Dim>& b = geom_.boundary();
+  for (Index q = 0; q < b.size(); ++q) {
+    const BoundaryType t = b.conditions[b.condition[q]].type;
+    if (t == BoundaryType::inflow || t == BoundaryType::outflow || t == BoundaryType::far_field)
+      return false;
+  }
+  return true;
+}
+
+template <int Dim>
+void SemiDiscreteOperator<Dim>::project_update(Real* dy) const {
+  require_fixed("project_update");
+  // Nothing enters or leaves a closed domain, so R = 0 leaves its total mass undetermined (and
+  // P singular or nearly so along it): the update keeps sum_i V_i rho_i instead.
+  if (!closed_domain()) return;
+  const Index n = layout_.n;
+  Real sum = 0;
+  for (Index i = 0; i < n; ++i) sum += dy[layout_.conserved(i)];
+  const Real mean = sum / static_cast<Real>(n);
+  for (Index i = 0; i < n; ++i) dy[layout_.conserved(i)] -= mean;
 }
 
 template class SemiDiscreteOperator<2>;

@@ -97,6 +97,25 @@ class SemiDiscreteOperator : public OdeSystem {
   bool after_step(Real t, Real* y) override;
   void check_state(Real t, const Real* y) const override;
 
+  // Steady states (OdeSystem's contract; fixed clouds only, the others throw Error on a moving
+  // cloud). P = the exact Jacobian of the first-order (unreconstructed, unlimited) advective pair
+  // fluxes of Eq. 15 and of the boundary fluxes of Eq. 13 (advective_jacobian.cpp), plus the
+  // sources' and the exact diffusive Jacobian (viscous flow), on the union of the diffusive
+  // two-ring, the one-ring blocks and the couplings within each boundary quadrature point's
+  // support, built on first use.
+  bool has_steady_jacobian() const override { return !moving(); }
+  const CsrMatrix& steady_jacobian_pattern() const override;
+  void steady_jacobian(const Real* y, CsrMatrix& J) override;
+  // dtau_i = min(advective limit V_i^(1/d) / (|u_i| + c_i), viscous limit of particle i) in all
+  // nvar entries of particle i: min_i dtau_i = min(advective_stable_dt, viscous_stable_dt).
+  void local_time_steps(const Real* y, Real* dtau) const override;
+  // A closed domain (closed_domain()) holds its total mass: the mass entries of dy lose their
+  // mean. An open one holds nothing.
+  void project_update(Real* dy) const override;
+  int residual_components() const override { return nvar; }
+  // No boundary condition of type inflow, outflow or far_field (periodic and walled domains).
+  bool closed_domain() const;
+
   // Initial ODE state from the particle set.
   std::vector<Real> initial_state() const;
   // Particle data (positions, volumes, conserved variables) of an ODE state.
@@ -117,6 +136,9 @@ class SemiDiscreteOperator : public OdeSystem {
   void sync_geometry(const Real* y);
   // Primitive variables from V U, then the terms' per-state data (motion, reconstruction).
   void prepare_states(Real t, const Real* y);
+  // Only the first step of prepare_states: U and the primitive variables of every particle.
+  void unpack_states(Real t, const Real* y);
+  void require_fixed(const char* what) const;
   [[noreturn]] void fail_state(Real t, Index i, const std::string& what) const;
 
   StateLayout<Dim> layout_;
@@ -135,6 +157,13 @@ class SemiDiscreteOperator : public OdeSystem {
   SourceTerm<Dim> source_;
   std::optional<DiffusiveTerm<Dim>> diffusive_;  // viscous flow only
   DiffusionPreconditioner<Dim> preconditioner_;
+
+  // Steady Jacobian (built on first use): its particle ring, its pattern, the diffusive
+  // Jacobian's values and where each of them goes in the pattern.
+  mutable CsrMatrix steady_ring_;
+  mutable CsrMatrix steady_pattern_;
+  mutable std::vector<Index> steady_diffusive_slot_;
+  CsrMatrix steady_diffusive_;
 };
 
 }  // namespace mlsale

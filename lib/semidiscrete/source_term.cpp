@@ -25,6 +25,20 @@ void SourceTerm<Dim>::add(const TermContext<Dim>& c, Real t, const Real* y, Real
   }
 }
 
+template <int Dim>
+void SourceTerm<Dim>::add_jacobian(const TermContext<Dim>& c, BlockJacobian<Dim>& P) const {
+  const Vec<Dim> f = c.physics.body_force;
+  if (!(f.squaredNorm() > 0)) return;
+  // m f and m f . u = f . (m u) with m = V_i rho_i: d/d(V rho) = f in the momentum rows, and
+  // d/d(V rho u) = f^T in the energy row (m f . u does not depend on m at fixed m u).
+  typename BlockJacobian<Dim>::Block B = BlockJacobian<Dim>::Block::Zero();
+  for (int a = 0; a < Dim; ++a) {
+    B(1 + a, 0) = f[a];
+    B(nvar - 1, 1 + a) = f[a];
+  }
+  for (Index i = 0; i < c.layout.n; ++i) P.add(i, i, B);
+}
+
 template class SourceTerm<2>;
 template class SourceTerm<3>;
 
