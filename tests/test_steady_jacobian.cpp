@@ -344,6 +344,8 @@ TEST_CASE("local time steps: positive, and their minimum is the stable step", "[
 }
 
 TEST_CASE("project_update keeps the total mass of a closed domain", "[steady]") {
+  // The mass change leaves as a uniform relative change of the state (fixed velocity and
+  // temperature): dy -= eps y with sum of the mass entries 0.
   std::mt19937_64 gen(3);
   std::uniform_real_distribution<Real> U(-1, 1);
   for (CloudKind kind : {CloudKind::cavity, CloudKind::periodic, CloudKind::open}) {
@@ -351,21 +353,25 @@ TEST_CASE("project_update keeps the total mass of a closed domain", "[steady]") 
     SemiDiscreteOperator<2> op(cl.p, cl.box, cl.b, SchemeSettings{}, physics2(false));
     CHECK(op.residual_components() == 4);
     CHECK(op.closed_domain() == (kind != CloudKind::open));
+    const auto y = op.initial_state();
     std::vector<Real> dy(op.size());
     for (Real& d : dy) d = U(gen) + 0.3;  // a nonzero mean
     const std::vector<Real> before = dy;
-    op.project_update(dy.data());
-    Real sum = 0, mag = 0;
+    op.project_update(y.data(), dy.data());
+    Real sum = 0, mag = 0, sum0 = 0, mass = 0;
     for (Index i = 0; i < op.particles(); ++i) {
       sum += dy[4 * i];
+      sum0 += before[4 * i];
+      mass += y[4 * i];
       mag += std::abs(before[4 * i]);
-      for (int v = 1; v < 4; ++v) CHECK(dy[4 * i + v] == before[4 * i + v]);
     }
     if (kind == CloudKind::open) {
       CHECK(dy == before);
     } else {
       INFO(name(kind) << ": sum of the projected mass updates " << sum << " against " << mag);
       CHECK(std::abs(sum) < 1e-14 * mag);
+      const Real eps = sum0 / mass;
+      for (std::size_t k = 0; k < dy.size(); ++k) CHECK(dy[k] == Approx(before[k] - eps * y[k]));
     }
   }
 }
@@ -382,5 +388,5 @@ TEST_CASE("moving clouds have no steady Jacobian", "[steady]") {
   CHECK_THROWS_AS(op.steady_jacobian_pattern(), Error);
   CHECK_THROWS_AS(op.steady_jacobian(y.data(), J), Error);
   CHECK_THROWS_AS(op.local_time_steps(y.data(), d.data()), Error);
-  CHECK_THROWS_AS(op.project_update(d.data()), Error);
+  CHECK_THROWS_AS(op.project_update(y.data(), d.data()), Error);
 }

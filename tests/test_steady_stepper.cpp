@@ -59,7 +59,7 @@ class CubicChain : public OdeSystem {
   void local_time_steps(const Real*, Real* dtau) const override {
     for (Index k = 0; k < size(); ++k) dtau[k] = 1 / (2 + d_);
   }
-  void project_update(Real* dy) const override {
+  void project_update(const Real*, Real* dy) const override {
     if (!periodic_) return;
     for (int v = 0; v < 2; ++v) {
       Real s = 0;

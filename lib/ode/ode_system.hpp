@@ -80,7 +80,7 @@ class OdeSystem {
   virtual void local_time_steps(const Real* y, Real* dtau) const;
   // Projects an update dy of y onto what the steady problem holds fixed (a closed domain: its
   // total mass, which R = 0 alone does not determine). The default holds nothing.
-  virtual void project_update(Real* dy) const {}
+  virtual void project_update(const Real* y, Real* dy) const {}
   // Unknowns per particle (equations of the residual history, particle-major state): the steady
   // stepper reports the residual of each component separately.
   virtual int residual_components() const { return 1; }

@@ -330,16 +330,23 @@ bool SemiDiscreteOperator<Dim>::closed_domain() const {
 }
 
 template <int Dim>
-void SemiDiscreteOperator<Dim>::project_update(Real* dy) const {
+void SemiDiscreteOperator<Dim>::project_update(const Real* y, Real* dy) const {
   require_fixed("project_update");
   // Nothing enters or leaves a closed domain, so R = 0 leaves its total mass undetermined (and
-  // P singular or nearly so along it): the update keeps sum_i V_i rho_i instead.
+  // P singular or nearly so along it): the update keeps sum_i V_i rho_i instead. The mass change
+  // is taken out as a uniform relative change of the whole state, dy -= eps y (density scaled at
+  // fixed velocity and temperature): subtracting it from the densities alone would change every
+  // temperature, and an isothermal wall's stiff heat-flux rows would see a residual the next
+  // Newton step must undo (measured: the 16^2 cavity stalled at 5.7e-3).
   if (!closed_domain()) return;
   const Index n = layout_.n;
-  Real sum = 0;
-  for (Index i = 0; i < n; ++i) sum += dy[layout_.conserved(i)];
-  const Real mean = sum / static_cast<Real>(n);
-  for (Index i = 0; i < n; ++i) dy[layout_.conserved(i)] -= mean;
+  Real sum = 0, mass = 0;
+  for (Index i = 0; i < n; ++i) {
+    sum += dy[layout_.conserved(i)];
+    mass += y[layout_.conserved(i)];
+  }
+  const Real eps = sum / mass;
+  for (Index k = 0; k < layout_.conserved_size(); ++k) dy[k] -= eps * y[k];
 }
 
 template class SemiDiscreteOperator<2>;

@@ -111,7 +111,7 @@ class SemiDiscreteOperator : public OdeSystem {
   void local_time_steps(const Real* y, Real* dtau) const override;
   // A closed domain (closed_domain()) holds its total mass: the mass entries of dy lose their
   // mean. An open one holds nothing.
-  void project_update(Real* dy) const override;
+  void project_update(const Real* y, Real* dy) const override;
   int residual_components() const override { return nvar; }
   // No boundary condition of type inflow, outflow or far_field (periodic and walled domains).
   bool closed_domain() const;

@@ -44,7 +44,8 @@ struct IntegratorStats {
 
 // Where a steady-state solve (method = steady) stands: its residual history and why it stopped.
 // Residuals are L2 norms over particles of each equation (the system's residual_components()),
-// each relative to its largest value so far; `residual` is the largest of them.
+// scaled by the RMS of that equation's unknowns at the initial state, relative to the largest
+// such scaled norm of any equation so far; `residual` is the largest of them.
 struct SteadyReport {
   enum class Outcome { running, converged, stalled, failed };
   Outcome outcome = Outcome::running;
@@ -53,7 +54,7 @@ struct SteadyReport {
   Real cfl = 0;       // CFL of the next iteration
   Real residual = 1;  // max over equations of the relative residual
   std::vector<Real> residuals;      // per equation, relative
-  std::vector<Real> max_residuals;  // per equation, the absolute L2 norm it is relative to
+  std::vector<Real> max_residuals;  // per equation, the absolute L2 norm relative 1 stands for
   // One row per iteration: iteration, wall seconds, CFL, residual, per-equation relative
   // residuals, GMRES iterations of that iteration's Newton solve.
   std::vector<std::vector<double>> history;

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <utility>
 #include <sstream>
@@ -228,25 +230,30 @@ Real SteadyStepper::advance_until(Real, Real) {
   } add{wall, wall_seconds_};
   auto now = [&] { return wall_seconds_ + wall.seconds(); };
 
-  // Relative residuals of the norms nr against the largest so far (updated here).
+  // Relative residuals: each equation's L2 norm in units of its unknowns' scale (eq_weight_,
+  // fixed at the initial state), over the largest scaled norm of any equation so far
+  // (reference_, updated here). An equation that stays at round-off (the mass of a parallel
+  // channel flow) stays small instead of being measured against its own noise.
   auto relative = [&](const std::vector<Real>& nr, bool update, std::vector<Real>& rel) {
+    Real top = 0;
+    for (std::size_t c = 0; c < nr.size(); ++c) top = std::max(top, nr[c] * eq_weight_[c]);
+    if (update) reference_ = std::max(reference_, top);
+    const Real ref = std::max(reference_, top);
     rel.resize(nr.size());
-    Real worst = 0;
-    for (std::size_t c = 0; c < nr.size(); ++c) {
-      Real& top = report_.max_residuals[c];
-      if (update) top = std::max(top, nr[c]);
-      const Real ref = std::max(top, nr[c]);
-      rel[c] = ref > 0 ? nr[c] / ref : 0;
-      worst = std::max(worst, rel[c]);
-    }
-    return worst;
+    for (std::size_t c = 0; c < nr.size(); ++c) rel[c] = ref > 0 ? nr[c] * eq_weight_[c] / ref : 0;
+    report_.max_residuals.resize(nr.size());
+    for (std::size_t c = 0; c < nr.size(); ++c) report_.max_residuals[c] = ref / eq_weight_[c];
+    return ref > 0 ? top / ref : 0;
   };
 
   if (report_.history.empty()) {
     sys_.check_state(t_, y_.data());
+    update_scales();
+    eq_weight_.assign(static_cast<std::size_t>(ncomp_), 1.0);
+    for (int c = 0; c < ncomp_ && c < n_; ++c) eq_weight_[c] = weight_[c];
+    reference_ = 0;
     residual(y_.data(), r_.data());
     last_norms_ = norms(r_);
-    report_.max_residuals.assign(last_norms_.size(), 0.0);
     report_.residual = relative(last_norms_, true, report_.residuals);
     last_r_ = report_.residual;
     record(0, now());
@@ -271,16 +278,16 @@ Real SteadyStepper::advance_until(Real, Real) {
     try {
       flag = solve_newton();
       if (flag < 0) throw NumericalError("GMRES failed (SUNDIALS flag " + std::to_string(flag) + ")");
-      sys_.project_update(dy_.data());
+      if (!std::getenv("MLSALE_NOPROJ")) sys_.project_update(y_.data(), dy_.data());
       for (Index k = 0; k < n_; ++k) trial_[k] = y_[k] + dy_[k];
       sys_.check_state(t_, trial_.data());
       residual(trial_.data(), r_trial_.data());
       nr = norms(r_trial_);
       for (std::size_t c = 0; c < nr.size(); ++c)
-        if (!std::isfinite(nr[c]) || nr[c] > kBlowUp * report_.max_residuals[c])
+        if (!std::isfinite(nr[c]) || nr[c] * eq_weight_[c] > kBlowUp * reference_)
           throw NumericalError("residual of equation " + std::to_string(c) + " grew to " +
-                               fmt_g(nr[c]) + " (largest before " +
-                               fmt_g(report_.max_residuals[c]) + ")");
+                               fmt_g(nr[c] * eq_weight_[c] / reference_) +
+                               " times the largest so far");
     } catch (const NumericalError& e) {
       why = e.what();
     }
@@ -301,6 +308,24 @@ Real SteadyStepper::advance_until(Real, Real) {
     consecutive_failures_ = 0;
     if (flag != SUNLS_SUCCESS) need_factor_ = true;  // GMRES hit its limit: a fresher P helps
 
+    if (std::getenv("MLSALE_STEADY_DEBUG")) {
+      Real sm = 0, am = 0;
+      for (Index k = 0; k < n_; k += ncomp_) sm += r_[k], am += std::abs(r_[k]);
+      std::fprintf(stderr, "dbg mass sum %.3e abs %.3e\n", sm, am);
+      std::fprintf(stderr, "dbg it %ld flag %d gmres %ld |R|w %.3e |dy|w %.3e |Rnew|w %.3e resnorm %.3e rejected %ld\n",
+                   report_.iterations, flag, last_gmres_, weighted_norm(r_, weight_),
+                   weighted_norm(dy_, weight_), weighted_norm(r_trial_, weight_),
+                   SUNLinSolResNorm(gmres_.get()), rejected_);
+    }
+    if (std::getenv("MLSALE_STEADY_DEBUG") && report_.iterations == 13) {
+      std::vector<std::pair<Real, Index>> top;
+      for (Index k = 0; k < n_; ++k) top.push_back({std::abs(r_trial_[k] * weight_[k]), k});
+      std::sort(top.rbegin(), top.rend());
+      for (int q = 0; q < 12; ++q)
+        std::fprintf(stderr, "dbg top %ld (particle %ld comp %ld) %.3e dy %.3e dtau %.3e\n", (long)top[q].second,
+                     (long)(top[q].second / ncomp_), (long)(top[q].second % ncomp_), top[q].first,
+                     dy_[top[q].second] * weight_[top[q].second], 1 / inv_dtau_[top[q].second]);
+    }
     // Accepted.
     y_.swap(trial_);
     r_.swap(r_trial_);

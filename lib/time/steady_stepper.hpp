@@ -66,6 +66,8 @@ class SteadyStepper : public Stepper {
   std::vector<Real> dtau_unit_, inv_dtau_;  // local steps at CFL 1; 1 / dtau of this iteration
   std::vector<Real> weight_;                // 1 / scale of every unknown (GMRES norms, dq)
   Real dq_scale_ = 1;                       // ||y||_weight for the difference quotient
+  std::vector<Real> eq_weight_;  // per equation: weight_ at the initial state (residual units)
+  Real reference_ = 0;           // largest scaled residual norm of any equation so far
   SteadyReport report_;
   std::vector<Real> last_norms_;
   Real last_r_ = 1;  // the SER residual of the last accepted iterate

@@ -2,6 +2,8 @@
 //   snapshot_tool readback FILE [MIN_COUNT]   every complete snapshot's fields read back
 //   snapshot_tool compare A B RTOL [FIELD..]  last snapshots of A and B: same time and, per
 //                                             field, max |a - b| <= RTOL * max |a| (0: bitwise)
+//   snapshot_tool compare_states A B RTOL [FIELD..]  the same at any times (two runs to one
+//                                             steady state: a steady solve, a time march)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -35,7 +37,7 @@ int readback(const std::string& path, long min_count) {
 }
 
 int compare(const std::string& a, const std::string& b, double rtol,
-            std::vector<std::string> fields) {
+            std::vector<std::string> fields, bool same_time = true) {
   SnapshotReader ra(a), rb(b);
   if (ra.count() == 0 || rb.count() == 0) {
     std::printf("no complete snapshots\n");
@@ -43,7 +45,7 @@ int compare(const std::string& a, const std::string& b, double rtol,
   }
   const std::size_t ia = ra.count() - 1, ib = rb.count() - 1;
   int rc = 0;
-  if (ra.time(ia) != rb.time(ib)) {
+  if (same_time && ra.time(ia) != rb.time(ib)) {
     std::printf("times differ: %.17g vs %.17g\n", ra.time(ia), rb.time(ib));
     rc = 1;
   }
@@ -77,10 +79,14 @@ int main(int argc, char** argv) {
     if (argc >= 5 && std::string(argv[1]) == "compare")
       return compare(argv[2], argv[3], std::atof(argv[4]),
                      std::vector<std::string>(argv + 5, argv + argc));
+    if (argc >= 5 && std::string(argv[1]) == "compare_states")
+      return compare(argv[2], argv[3], std::atof(argv[4]),
+                     std::vector<std::string>(argv + 5, argv + argc), false);
   } catch (const std::exception& e) {
     std::printf("error: %s\n", e.what());
     return 2;
   }
-  std::printf("usage: snapshot_tool readback FILE [MIN] | compare A B RTOL [FIELD...]\n");
+  std::printf("usage: snapshot_tool readback FILE [MIN] | compare A B RTOL [FIELD...] | "
+              "compare_states A B RTOL [FIELD...]\n");
   return 2;
 }
