@@ -6,12 +6,12 @@
 //   R_i = - sum_j |A_ij| G(q_i, q_j, n_ij) [+ |S_i| F_w(U_i) . S_i / |S_i|,  S_i = sum_j A_ij]
 // Boundary integral (Eq. 13), row j of every point q of its support:
 //   R_j -= w_q N_j(x_q) (G_b(q_b) [- F_w(U_j) . n_q]),   q_b = sum_m N_m(x_q) q_m.
-// The Riemann fluxes are differentiated by central differences in their primitive inputs (each
+// The Riemann fluxes are differentiated by forward differences in their primitive inputs (each
 // of them is a few hundred flops; every solver, the low-Mach correction and the boundary states
 // come for free and stay the code the right-hand side runs); F_w is differentiated analytically
 // (Euler::ale_flux_jacobian), and the chain rule dq/dU (primitive_jacobian), U = y / V, is done by
 // hand. Away from the solvers' switches (wave-speed maxima, HLLC's star regions, the entropy fix)
-// the result is the exact Jacobian of those fluxes to ~1e-9 relative.
+// the result is the exact Jacobian of those fluxes to ~1e-8 relative.
 #include <algorithm>
 #include <cmath>
 
@@ -22,12 +22,15 @@ namespace mlsale {
 
 namespace {
 
-// Relative step of the central differences. The solvers' switches (wave-speed maxima, HLLC's
-// star regions, |u_n| in Roe's dissipation, the low-Mach factor's min/max) make the fluxes only
-// piecewise smooth, and a difference across a switch mixes two branches: the step is kept well
-// below the optimum of a smooth function (eps^(1/3) ~ 5e-6, which crossed a Rusanov switch in
-// tests/test_steady_jacobian.cpp). Cancellation then costs ~1e-9 relative.
-constexpr Real fd_step = 1e-7;
+// Relative step of the forward differences: near sqrt(eps), where truncation (h f'') and
+// cancellation (eps f / h) errors are both ~1e-8 relative. One-sided differences cost nvar + 1
+// flux evaluations per input state instead of 2 nvar (the pair's base flux is shared by both
+// states), which keeps P at ~10 right-hand sides. A small step also matters because the solvers'
+// switches (wave-speed maxima, HLLC's star regions, |u_n| in Roe's dissipation, the low-Mach
+// factor's min/max) make the fluxes only piecewise smooth, and a difference across a switch
+// mixes two branches: a relative step of 5e-6 crossed a Rusanov switch in
+// tests/test_steady_jacobian.cpp.
+constexpr Real fd_step = 1e-8;
 
 // Step of primitive variable v of q: relative to rho and p, relative to max(|u_v|, c) for the
 // velocity components (a velocity near zero has no magnitude of its own).
@@ -38,17 +41,17 @@ Real primitive_step(const Prim& q, int v, Real sound_speed) {
   return fd_step * std::max(std::abs(q[v]), sound_speed);
 }
 
-// Central differences of flux(q) (R^nvar -> R^nvar) at q into the columns of D.
-template <int Dim, class Prim, class Flux, class Block>
-void central_difference(const Prim& q, Real sound_speed, const Flux& flux, Block& D) {
+// Forward differences of flux(q) (R^nvar -> R^nvar) at q, where flux(q) = f0, into the columns
+// of D.
+template <int Dim, class Prim, class State, class Flux, class Block>
+void forward_difference(const Prim& q, Real sound_speed, const State& f0, const Flux& flux,
+                        Block& D) {
   constexpr int nvar = Dim + 2;
   for (int v = 0; v < nvar; ++v) {
-    const Real h = primitive_step<Dim>(q, v, sound_speed);
-    Prim qp = q, qm = q;
-    qp[v] += h;
-    qm[v] -= h;
-    // the steps actually taken (q +- h rounded), not h: no representation error in the quotient
-    D.col(v) = (flux(qp) - flux(qm)) / (qp[v] - qm[v]);
+    Prim qp = q;
+    qp[v] += primitive_step<Dim>(q, v, sound_speed);
+    // the step actually taken (q + h rounded), not h: no representation error in the quotient
+    D.col(v) = (flux(qp) - f0) / (qp[v] - q[v]);
   }
 }
 
@@ -79,10 +82,13 @@ void AdvectiveTerm<Dim>::add_jacobian(const TermContext<Dim>& c, BlockJacobian<D
     const Prim qi = prim.col(i), qj = prim.col(j);
     const Real ci = gas.sound_speed(qi[0], qi[nvar - 1]);
     const Real cj = gas.sound_speed(qj[0], qj[nvar - 1]);
-    central_difference<Dim>(
-        qi, ci, [&](const Prim& q) { return State(face_flux(q, qj, nij, w0, gas, low_mach)); }, DL);
-    central_difference<Dim>(
-        qj, cj, [&](const Prim& q) { return State(face_flux(qi, q, nij, w0, gas, low_mach)); }, DR);
+    const State G = face_flux(qi, qj, nij, w0, gas, low_mach);
+    forward_difference<Dim>(
+        qi, ci, G, [&](const Prim& q) { return State(face_flux(q, qj, nij, w0, gas, low_mach)); },
+        DL);
+    forward_difference<Dim>(
+        qj, cj, G, [&](const Prim& q) { return State(face_flux(qi, q, nij, w0, gas, low_mach)); },
+        DR);
     DL *= Anorm;
     DR *= Anorm;
   };
@@ -160,8 +166,8 @@ void BoundaryTerm<Dim>::add_jacobian(const TermContext<Dim>& c, BlockJacobian<Di
     Prim qb;
     const Index nearest = interpolate(geom, prim, q, qb);
     Block D;  // d G_b / d q_b
-    central_difference<Dim>(
-        qb, gas.sound_speed(qb[0], qb[nvar - 1]),
+    forward_difference<Dim>(
+        qb, gas.sound_speed(qb[0], qb[nvar - 1]), point_flux(b, q, qb, gas, low_mach_walls),
         [&](const Prim& s) { return point_flux(b, q, s, gas, low_mach_walls); }, D);
     // q_b = sum_m N_m q_m, or the nearest particle's state (the overshoot fallback)
     dm.assign(static_cast<std::size_t>(a1 - a0), Block::Zero());

@@ -279,11 +279,15 @@ const CsrMatrix& SemiDiscreteOperator<Dim>::steady_jacobian_pattern() const {
         for (Index s = steady_ring_.row_ptr[i]; s < steady_ring_.row_ptr[i + 1]; ++s)
           for (int u = 0; u < nvar; ++u) cols.push_back(L.conserved(steady_ring_.col[s], u));
       });
-  if (diffusive) {
+  if (diffusive) {  // both rows sorted, the diffusive one a subset: one merge per row
     steady_diffusive_slot_.resize(diffusive->col.size());
-    for (Index r = 0; r < diffusive->rows; ++r)
-      for (Index s = diffusive->row_ptr[r]; s < diffusive->row_ptr[r + 1]; ++s)
-        steady_diffusive_slot_[s] = steady_pattern_.find(r, diffusive->col[s]);
+    for (Index r = 0; r < diffusive->rows; ++r) {
+      Index t = steady_pattern_.row_ptr[r];
+      for (Index s = diffusive->row_ptr[r]; s < diffusive->row_ptr[r + 1]; ++s) {
+        while (steady_pattern_.col[t] != diffusive->col[s]) ++t;
+        steady_diffusive_slot_[s] = t;
+      }
+    }
   }
   return steady_pattern_;
 }
@@ -293,7 +297,10 @@ void SemiDiscreteOperator<Dim>::steady_jacobian(const Real* y, CsrMatrix& J) {
   require_fixed("steady_jacobian");
   const CsrMatrix& P = steady_jacobian_pattern();
   if (J.row_ptr != P.row_ptr || J.col.size() != P.col.size()) J = P;
-  std::fill(J.val.begin(), J.val.end(), 0.0);
+  const Index rows = P.rows;
+#pragma omp parallel for schedule(static)
+  for (Index r = 0; r < rows; ++r)
+    std::fill(J.val.begin() + J.row_ptr[r], J.val.begin() + J.row_ptr[r + 1], 0.0);
   unpack_states(std::numeric_limits<Real>::quiet_NaN(), y);
   const TermContext<Dim> c = context();
   BlockJacobian<Dim> B{steady_ring_, J, layout_};
@@ -302,8 +309,12 @@ void SemiDiscreteOperator<Dim>::steady_jacobian(const Real* y, CsrMatrix& J) {
   source_.add_jacobian(c, B);
   if (diffusive_) {
     diffusive_->jacobian(c, y, steady_diffusive_);
-    for (std::size_t s = 0; s < steady_diffusive_slot_.size(); ++s)
-      J.val[steady_diffusive_slot_[s]] += steady_diffusive_.val[s];
+    const CsrMatrix& D = steady_diffusive_;
+    // each diffusive row lands in the same row of P: rows are independent
+#pragma omp parallel for schedule(static)
+    for (Index r = 0; r < rows; ++r)
+      for (Index s = D.row_ptr[r]; s < D.row_ptr[r + 1]; ++s)
+        J.val[steady_diffusive_slot_[s]] += D.val[s];
   }
 }
 
