@@ -73,8 +73,16 @@ void AdvectiveTerm<Dim>::add_jacobian(const TermContext<Dim>& c, BlockJacobian<D
   // Fixed clouds: the interface velocities are zero (MotionTerm::interface_velocity of w = 0).
   const Vec<Dim> w0 = Vec<Dim>::Zero();
 
-  // |A| dG/dq_i and |A| dG/dq_j of the face (i, j) stored at k, into DL and DR.
-  auto pair_derivatives = [&](Index i, Index k, Block& DL, Block& DR) {
+  // Chain rule of every particle, d q_m / d y_m = (d q / d U)(q_m) / V_m.
+  if (jac_chain_.cols() != n) jac_chain_.resize(nvar * nvar, n);
+#pragma omp parallel for schedule(static)
+  for (Index m = 0; m < n; ++m)
+    jac_chain_.col(m) =
+        (primitive_jacobian<Dim>(Prim(prim.col(m)), gas.gamma) / p.volume[m]).reshaped();
+  auto chain = [&](Index m) { return jac_chain_.col(m).reshaped(nvar, nvar); };
+
+  // |A| dG/dy_i and |A| dG/dy_j of the face (i, j) stored at k, into EL and ER.
+  auto pair_derivatives = [&](Index i, Index k, Block& EL, Block& ER) {
     const Index j = nl.neighbor(k);
     const Vec<Dim> A = c.geom.area(k);
     const Real Anorm = A.norm();
@@ -83,65 +91,73 @@ void AdvectiveTerm<Dim>::add_jacobian(const TermContext<Dim>& c, BlockJacobian<D
     const Real ci = gas.sound_speed(qi[0], qi[nvar - 1]);
     const Real cj = gas.sound_speed(qj[0], qj[nvar - 1]);
     const State G = face_flux(qi, qj, nij, w0, gas, low_mach);
+    Block DL, DR;
     forward_difference<Dim>(
         qi, ci, G, [&](const Prim& q) { return State(face_flux(q, qj, nij, w0, gas, low_mach)); },
         DL);
     forward_difference<Dim>(
         qj, cj, G, [&](const Prim& q) { return State(face_flux(qi, q, nij, w0, gas, low_mach)); },
         DR);
-    DL *= Anorm;
-    DR *= Anorm;
+    EL = Anorm * DL * chain(i);
+    ER = Anorm * DR * chain(j);
   };
 
-  // Antisymmetric areas: each face once, by the row of the smaller index (as add() does).
+  // Antisymmetric areas: each face once, by the row of the smaller index (as add() does), into
+  // one column per face j > i (jac_face_ numbers them).
   if (halve) {
-    if (pair_dflux_.cols() != nl.pairs()) pair_dflux_.resize(2 * nvar * nvar, nl.pairs());
+    if (static_cast<Index>(jac_face_.size()) != nl.pairs()) {
+      jac_face_.assign(static_cast<std::size_t>(nl.pairs()), -1);
+      Index faces = 0;
+      for (Index i = 0; i < n; ++i)
+        for (Index k = nl.begin(i); k < nl.end(i); ++k)
+          if (nl.neighbor(k) > i) jac_face_[k] = faces++;
+      pair_dflux_.resize(2 * nvar * nvar, faces);
+    }
 #pragma omp parallel for schedule(dynamic, 64)
     for (Index i = 0; i < n; ++i)
       for (Index k = nl.begin(i); k < nl.end(i); ++k) {
         if (nl.neighbor(k) <= i || !(c.geom.area(k).norm() > 0)) continue;
-        Block DL, DR;
-        pair_derivatives(i, k, DL, DR);
-        pair_dflux_.col(k).template head<nvar * nvar>() = DL.reshaped();
-        pair_dflux_.col(k).template tail<nvar * nvar>() = DR.reshaped();
+        Block EL, ER;
+        pair_derivatives(i, k, EL, ER);
+        pair_dflux_.col(jac_face_[k]).template head<nvar * nvar>() = EL.reshaped();
+        pair_dflux_.col(jac_face_[k]).template tail<nvar * nvar>() = ER.reshaped();
       }
   }
 
   // Rows gather independently: no write conflicts, the same bits on any number of threads.
 #pragma omp parallel for schedule(dynamic, 64)
   for (Index i = 0; i < n; ++i) {
-    Block Dii = Block::Zero();  // d R_i / d q_i
+    Block Bii = Block::Zero();  // d R_i / d y_i
     Vec<Dim> A_sum = Vec<Dim>::Zero();
-    const Real Vi = p.volume[i];
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       const Index j = nl.neighbor(k);
       if (j == i) continue;
       const Vec<Dim> A = c.geom.area(k);
       if (!(A.norm() > 0)) continue;
       A_sum += A;
-      Block DL, DR;  // derivatives of row i's flux with respect to q_i (DL) and q_j (DR)
+      Block Ei, Ej;  // d/dy_i and d/dy_j of row i's term of this face
       if (!halve) {
-        pair_derivatives(i, k, DL, DR);
-        DL = -DL;
-        DR = -DR;
-      } else if (j > i) {
-        DL = -pair_dflux_.col(k).template head<nvar * nvar>().reshaped(nvar, nvar);
-        DR = -pair_dflux_.col(k).template tail<nvar * nvar>().reshaped(nvar, nvar);
+        pair_derivatives(i, k, Ei, Ej);
+        Ei = -Ei;
+        Ej = -Ej;
+      } else if (j > i) {  // - |A| G(q_i, q_j, n_ij)
+        const auto f = pair_dflux_.col(jac_face_[k]);
+        Ei = -f.template head<nvar * nvar>().reshaped(nvar, nvar);
+        Ej = -f.template tail<nvar * nvar>().reshaped(nvar, nvar);
       } else {  // face (j, i): + |A| G(q_j, q_i, n_ji), q_i its right state
-        const Index r = nl.reverse(k);
-        DL = pair_dflux_.col(r).template tail<nvar * nvar>().reshaped(nvar, nvar);
-        DR = pair_dflux_.col(r).template head<nvar * nvar>().reshaped(nvar, nvar);
+        const auto f = pair_dflux_.col(jac_face_[nl.reverse(k)]);
+        Ei = f.template tail<nvar * nvar>().reshaped(nvar, nvar);
+        Ej = f.template head<nvar * nvar>().reshaped(nvar, nvar);
       }
-      Dii += DL;
-      const Prim qj = prim.col(j);
-      P.add_at(i, P.slot(i, j), Block(DR * primitive_jacobian<Dim>(qj, gas.gamma) / p.volume[j]));
+      Bii += Ei;
+      P.add_at(i, P.slot(i, j), Ej);
     }
-    Block Bii = Dii * primitive_jacobian<Dim>(Prim(prim.col(i)), gas.gamma) / Vi;
     if (minus_fi) {
       // + F_w(U_i) . S_i: linear in S_i, its Jacobian |S_i| dF_w/dU (S_i / |S_i|), w_i = 0
       const Real An = A_sum.norm();
       if (An > 0)
-        Bii += An * Model::ale_flux_jacobian(State(p.U.col(i)), Vec<Dim>(A_sum / An), w0, gas) / Vi;
+        Bii += An * Model::ale_flux_jacobian(State(p.U.col(i)), Vec<Dim>(A_sum / An), w0, gas) /
+               p.volume[i];
     }
     P.add_at(i, P.slot(i, i), Bii);
   }

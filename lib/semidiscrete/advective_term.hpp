@@ -51,8 +51,11 @@ class AdvectiveTerm {
   Eigen::Matrix<Real, nvar * Dim*(Dim + 1) / 2, Eigen::Dynamic> hess_;
   Eigen::Matrix<Real, nvar, Eigen::Dynamic> phi_;                 // limiter factors
   mutable Eigen::Matrix<Real, nvar, Eigen::Dynamic> pair_aflux_;  // |A_ij| G_ij, j > i
-  // add_jacobian: |A_ij| dG_ij/dq_i and |A_ij| dG_ij/dq_j per pair, j > i (column-major blocks)
+  // add_jacobian's work arrays: |A_ij| dG_ij/dy_i and |A_ij| dG_ij/dy_j per face (column-major
+  // blocks), the face number of each pair (i, j > i; -1 otherwise), and dq_m/dy_m per particle
   mutable Eigen::Matrix<Real, 2 * nvar * nvar, Eigen::Dynamic> pair_dflux_;
+  mutable std::vector<Index> jac_face_;
+  mutable Eigen::Matrix<Real, nvar * nvar, Eigen::Dynamic> jac_chain_;
 };
 
 }  // namespace mlsale
