@@ -21,8 +21,8 @@ class BoundaryTerm {
 
   // The boundary term into the V U block of ydot.
   void add(const TermContext<Dim>& c, Real* ydot) const;
-  // Adds to P the exact Jacobian of the boundary term with respect to y on a fixed cloud (G_b
-  // differentiated by central differences in the interpolated state, the chain rule through the
+  // Adds to P the Jacobian of the boundary term with respect to y on a fixed cloud (G_b
+  // differentiated by forward differences in the interpolated state, the chain rule through the
   // MLS interpolation by hand). advective_jacobian.cpp.
   void add_jacobian(const TermContext<Dim>& c, BlockJacobian<Dim>& P) const;
 

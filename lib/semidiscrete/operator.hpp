@@ -1,7 +1,8 @@
 #pragma once
 // SemiDiscreteOperator: the MLS-SPH-ALE semi-discrete system (Eq. 13, 15, 16, 20) as an
 // OdeSystem. It only assembles the state and dispatches to the terms, each in its own files:
-//   AdvectiveTerm      advective_term.*     Eq. 15, pair Riemann fluxes with reconstruction
+//   AdvectiveTerm      advective_term.*     Eq. 15, pair Riemann fluxes with reconstruction;
+//                      advective_jacobian   with BoundaryTerm's, the Jacobian of the steady P
 //   DiffusiveTerm      diffusive_term.*,    Eq. 15 with the diffusive flux D (Eq. 1), the
 //                      diffusive_jacobian   implicit part, its exact Jacobian
 //   DiffusionPreconditioner                 the diffusion preconditioner's matrix
@@ -98,11 +99,12 @@ class SemiDiscreteOperator : public OdeSystem {
   void check_state(Real t, const Real* y) const override;
 
   // Steady states (OdeSystem's contract; fixed clouds only, the others throw Error on a moving
-  // cloud). P = the exact Jacobian of the first-order (unreconstructed, unlimited) advective pair
-  // fluxes of Eq. 15 and of the boundary fluxes of Eq. 13 (advective_jacobian.cpp), plus the
-  // sources' and the exact diffusive Jacobian (viscous flow), on the union of the diffusive
-  // two-ring, the one-ring blocks and the couplings within each boundary quadrature point's
-  // support, built on first use.
+  // cloud). P = the Jacobian of the first-order (unreconstructed, unlimited) advective pair
+  // fluxes of Eq. 15 and of the boundary fluxes of Eq. 13 (advective_jacobian.cpp: forward
+  // differences of the Riemann fluxes, ~1e-8 relative), plus the sources' and the exact
+  // diffusive Jacobian (viscous flow), on the union of the diffusive two-ring, the one-ring
+  // blocks and the couplings within each boundary quadrature point's support, built on first
+  // use. Costs ~9 rhs_explicit (64^2 cavity, inviscid; bench/bench_steady_jacobian.cpp).
   bool has_steady_jacobian() const override { return !moving(); }
   const CsrMatrix& steady_jacobian_pattern() const override;
   void steady_jacobian(const Real* y, CsrMatrix& J) override;
