@@ -17,7 +17,8 @@
 // angle (sign change of the wall shear on the upper surface, degrees from the rear stagnation
 // point). Unsteady runs: strouhal (lift zero crossings over the second half of the run), mean cd
 // and cl_amplitude over the same window.
-// --check: cd within check.cd_tolerance of check.cd_expected (when expected > 0).
+// --check: cd within check.cd_tolerance of check.cd_expected (when expected > 0), and a steady
+// solve (integrator.method = steady) converged.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -354,11 +355,13 @@ int main(int argc, char** argv) {
                               rc.r_face.size() - 1});
     fc.observers.push_back(forces);
     const FlowResult<2> r = run_flow_case<2>(ctx, fc);
-    (void)r;
+    // A steady solve (integrator.method = steady) passes only when it converged.
+    const bool solved = p.get_string("integrator.method") != "steady" || r.steady;
+    if (!solved) ctx.report() << "check: the steady solve did not converge\n";
     const Real expected = p.get_real("check.cd_expected"), tol = p.get_real("check.cd_tolerance");
-    if (expected <= 0) return true;
+    if (expected <= 0) return solved;
     const Real cd_final = forces->cd();
-    const bool ok = std::abs(cd_final - expected) <= tol;
+    const bool ok = solved && std::abs(cd_final - expected) <= tol;
     ctx.report() << "check: cd " << cd_final << (ok ? " within " : " not within ") << tol << " of "
                  << expected << "\n";
     return ok;

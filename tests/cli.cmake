@@ -110,3 +110,14 @@ add_test(NAME cli_cylinder COMMAND bash ${MLSALE_CLI}/cylinder.sh ${PROJECT_BINA
   ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/cylinder)
 set_tests_properties(cli_cylinder PROPERTIES LABELS "regression;cli"
   ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+
+# The steady solve equals the time-marched steady state of the same small cavity (docs/steady.md).
+add_test(NAME steady_sameness_cavity COMMAND bash ${MLSALE_CLI}/steady_sameness.sh
+  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/steady_sameness)
+set_tests_properties(steady_sameness_cavity PROPERTIES LABELS "regression;cli"
+  ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+# A steady solve that cannot converge says why: the default areas leak mass through the cavity's
+# walls (no steady state at fixed mass), and the hint names the fix.
+mlsale_cli_test(cli_steady_plateau 7 "steady state NOT reached \\(stalled\\): residual plateau.*hint: .*scheme.area = \"closed\"" ""
+  ${PROJECT_BINARY_DIR}/bin/cavity --case ${PROJECT_SOURCE_DIR}/cases/cavity/ci.toml --check
+  --set integrator.method=steady)

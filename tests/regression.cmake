@@ -88,6 +88,15 @@ mlsale_driver_test(driver_ns_manufactured ns_manufactured ci)
 # 0.005. The code before the low-Mach wall correction gave cd 0.077 higher at resolution 20.
 mlsale_driver_test(driver_cylinder_steady cylinder ci --set t_end=60 --set steady.tolerance=1e-3
   --set check.cd_expected=2.05 --set check.cd_tolerance=0.03)
+# Steady solves (integrator.method = steady, docs/steady.md), from the impulsive start with the
+# default CFL law. Cavity 16^2 with the closed areas (the consistent ones leak mass through the
+# walls, so no steady state of the initial mass exists): measured ghia_max_deviation 1.66e-2
+# (ci.toml bound 2.5e-2), converged to 1e-8 in 11 iterations, 0.4 CPU s. Cylinder resolution 10,
+# Re 20: cd 2.0417 in 11 iterations, 3.3 CPU s, against the same 2.05 +- 0.03 as the march.
+mlsale_driver_test(driver_cavity_steady cavity ci --set integrator.method=steady
+  --set scheme.area=closed)
+mlsale_driver_test(driver_cylinder_steady_solve cylinder ci --set integrator.method=steady
+  --set check.cd_expected=2.05 --set check.cd_tolerance=0.03)
 # Observed order on a lattice over 24 -> 32 (measured: density 1.93, velocity 2.74, pressure 1.92
 # in L2): every error measure at least 1.8, the issue's target for MLS degree 1. Velocity error
 # measured 9.55e-3 at 24, 4.34e-3 at 32 (bound at every rung).

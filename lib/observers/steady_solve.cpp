@@ -85,7 +85,18 @@ void SteadySolve<Dim>::write_results(const RunView<Dim>& end, RunOutputs& out) {
   else
     std::snprintf(buf, sizeof buf, "steady state NOT reached (%s): ", to_string(r.outcome));
   out.report << buf;
-  if (!converged()) out.report << r.reason << "\n";
+  if (!converged()) {
+    out.report << r.reason << "\n";
+    // The one known cause of a plateau: a closed domain whose discrete operator does not
+    // conserve mass has no steady state at the fixed mass the solve holds (docs/steady.md).
+    const SchemeSettings& sc = end.op().scheme();
+    if (r.outcome == SteadyReport::Outcome::stalled && end.op().closed_domain() &&
+        sc.flux == FluxForm::g_minus_fi && sc.area != AreaForm::closed)
+      out.report << "  hint: in this closed domain the g_minus_fi flux with scheme.area = '"
+                 << to_string(sc.area)
+                 << "' does not conserve mass at the walls, so no steady state of the initial "
+                    "mass exists; scheme.area = \"closed\" conserves it (docs/steady.md)\n";
+  }
   out.metrics.push_back({"steady_iterations", static_cast<double>(r.iterations)});
   if (out.writer && !r.history.empty()) {
     std::vector<std::string> cols{"iteration", "wall_seconds", "cfl", "residual"};

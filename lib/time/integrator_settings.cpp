@@ -98,7 +98,11 @@ const SettingsTable<PseudoTransientSettings>& pseudo_transient_settings_table() 
           .real("refactor_ratio", &S::refactor_ratio,
                 "method = steady: CFL change since the last factorisation that refactors the "
                 "preconditioner",
-                1.0, 1e300);
+                1.0, 1e300)
+          .real("drop_tolerance", &S::drop_tolerance,
+                "method = steady: particle blocks of the approximate Jacobian below this "
+                "fraction of their row's largest are left out of the KLU factors (0: keep all)",
+                0.0, 1.0);
   return table;
 }
 

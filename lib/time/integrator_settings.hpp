@@ -48,6 +48,9 @@ struct PseudoTransientSettings {
   // The preconditioner (KLU factors of diag(1/dtau) - P) is refactored when the CFL moved by
   // more than this factor since the last factorisation, or GMRES failed to converge.
   Real refactor_ratio = 4;
+  // Particle blocks of P below this fraction of their row's largest block (scaled unknowns) are
+  // left out of the factored matrix (0: keep all).
+  Real drop_tolerance = 0.05;
 };
 
 struct IntegratorSettings {

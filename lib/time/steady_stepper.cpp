@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <utility>
 #include <sstream>
@@ -23,6 +22,9 @@ namespace {
 constexpr Real kBlowUp = 1e3;
 // Consecutive rejected iterations before the solve is declared failed.
 constexpr int kMaxFailures = 12;
+// A solve whose residual has not halved in this many iterations has stalled (a limit cycle, or
+// a residual the update cannot remove).
+constexpr long kStallIterations = 200;
 // GMRES's default subspace when integrator.krylov_dim keeps the IMEX default (20): the
 // Newton systems of large CFL are harder than IMEX stage systems.
 constexpr int kSteadyKrylovDim = 30;
@@ -98,14 +100,10 @@ SteadyStepper::SteadyStepper(OdeSystem& sys, Real t0, std::vector<Real> y0,
   report_.cfl = cfl_;
 
   P_ = sys_.steady_jacobian_pattern();
-  M_ = P_;
-  diag_.assign(static_cast<std::size_t>(n_), -1);
-  for (Index r = 0; r < n_; ++r) {
-    diag_[static_cast<std::size_t>(r)] = M_.find(r, r);
-    if (diag_[static_cast<std::size_t>(r)] < 0)
+  for (Index r = 0; r < n_; ++r)
+    if (P_.find(r, r) < 0)
       throw Error("steady: the steady Jacobian pattern lacks the diagonal of row " +
                   std::to_string(r));
-  }
 
   x_nv_.reset(N_VNew_Serial(n_, context_.ctx));
   b_nv_.reset(N_VNew_Serial(n_, context_.ctx));
@@ -179,13 +177,58 @@ void SteadyStepper::apply_preconditioner(const Real* r, Real* z) {
   prec_seconds_ += clock.seconds();
 }
 
+// The factored matrix keeps only P's strong couplings: the particle blocks (i, j) whose norm,
+// in the scaled unknowns, is at least drop_tolerance times the largest block of row i. On MLS
+// clouds P couples every pair within the kernel support and, through the viscous gradients,
+// their neighbours (~80 particle blocks per row in 2D); KLU's fill on that pattern makes a 64^2
+// cavity factorisation take seconds, while the near pairs carry most of the operator (measured,
+// docs/steady.md). The pattern is chosen once, from the first P, so KLU's symbolic analysis
+// is reused; the diagonal blocks always stay.
+void SteadyStepper::build_compact_pattern() {
+  const Index np = n_ / ncomp_;
+  std::vector<Real> block(static_cast<std::size_t>(np), 0.0);
+  std::vector<Index> touched;
+  std::vector<std::vector<Index>> kept(static_cast<std::size_t>(np));
+  for (Index i = 0; i < np; ++i) {
+    touched.clear();
+    for (Index r = i * ncomp_; r < (i + 1) * ncomp_; ++r)
+      for (Index k = P_.row_ptr[r]; k < P_.row_ptr[r + 1]; ++k) {
+        const Index c = P_.col[k], j = c / ncomp_;
+        const Real a = P_.val[k] * weight_[r] / weight_[c];
+        if (block[j] == 0) touched.push_back(j);
+        block[j] += a * a + 1e-300;  // touched blocks stay nonzero
+      }
+    Real top = 0;
+    for (Index j : touched) top = std::max(top, block[j]);
+    const Real tol2 = set_.steady.drop_tolerance * set_.steady.drop_tolerance * top;
+    for (Index j : touched) {
+      if (j == i || block[j] >= tol2) kept[i].push_back(j);
+      block[j] = 0;
+    }
+    std::sort(kept[i].begin(), kept[i].end());
+  }
+  M_ = csr_pattern(n_, n_, [&](Index r, std::vector<Index>& out) {
+    for (Index j : kept[r / ncomp_])
+      for (Index v = 0; v < ncomp_; ++v) out.push_back(j * ncomp_ + v);
+  });
+  // Where each kept entry sits in P (P's rows hold every column M's rows hold, or explicit 0).
+  from_p_.assign(M_.col.size(), -1);
+  for (Index r = 0; r < n_; ++r)
+    for (Index k = M_.row_ptr[r]; k < M_.row_ptr[r + 1]; ++k)
+      from_p_[k] = P_.find(r, M_.col[k]);
+  diag_.assign(static_cast<std::size_t>(n_), -1);
+  for (Index r = 0; r < n_; ++r) diag_[r] = M_.find(r, r);
+}
+
 void SteadyStepper::refactor() {
   const Timer clock;
   sys_.steady_jacobian(y_.data(), P_);
   ++jac_evals_;
   jac_seconds_ += clock.seconds();
   const Timer factor_clock;
-  for (std::size_t k = 0; k < P_.val.size(); ++k) M_.val[k] = -P_.val[k];
+  if (M_.rows == 0) build_compact_pattern();
+  for (std::size_t k = 0; k < M_.val.size(); ++k)
+    M_.val[k] = from_p_[k] >= 0 ? -P_.val[from_p_[k]] : 0.0;
   for (Index r = 0; r < n_; ++r) M_.val[diag_[r]] += inv_dtau_[r];
   lu_.factor(M_);
   ++factorisations_;
@@ -278,7 +321,7 @@ Real SteadyStepper::advance_until(Real, Real) {
     try {
       flag = solve_newton();
       if (flag < 0) throw NumericalError("GMRES failed (SUNDIALS flag " + std::to_string(flag) + ")");
-      if (!std::getenv("MLSALE_NOPROJ")) sys_.project_update(y_.data(), dy_.data());
+      sys_.project_update(y_.data(), dy_.data());
       for (Index k = 0; k < n_; ++k) trial_[k] = y_[k] + dy_[k];
       sys_.check_state(t_, trial_.data());
       residual(trial_.data(), r_trial_.data());
@@ -308,24 +351,6 @@ Real SteadyStepper::advance_until(Real, Real) {
     consecutive_failures_ = 0;
     if (flag != SUNLS_SUCCESS) need_factor_ = true;  // GMRES hit its limit: a fresher P helps
 
-    if (std::getenv("MLSALE_STEADY_DEBUG")) {
-      Real sm = 0, am = 0;
-      for (Index k = 0; k < n_; k += ncomp_) sm += r_[k], am += std::abs(r_[k]);
-      std::fprintf(stderr, "dbg mass sum %.3e abs %.3e\n", sm, am);
-      std::fprintf(stderr, "dbg it %ld flag %d gmres %ld |R|w %.3e |dy|w %.3e |Rnew|w %.3e resnorm %.3e rejected %ld\n",
-                   report_.iterations, flag, last_gmres_, weighted_norm(r_, weight_),
-                   weighted_norm(dy_, weight_), weighted_norm(r_trial_, weight_),
-                   SUNLinSolResNorm(gmres_.get()), rejected_);
-    }
-    if (std::getenv("MLSALE_STEADY_DEBUG") && report_.iterations == 13) {
-      std::vector<std::pair<Real, Index>> top;
-      for (Index k = 0; k < n_; ++k) top.push_back({std::abs(r_trial_[k] * weight_[k]), k});
-      std::sort(top.rbegin(), top.rend());
-      for (int q = 0; q < 12; ++q)
-        std::fprintf(stderr, "dbg top %ld (particle %ld comp %ld) %.3e dy %.3e dtau %.3e\n", (long)top[q].second,
-                     (long)(top[q].second / ncomp_), (long)(top[q].second % ncomp_), top[q].first,
-                     dy_[top[q].second] * weight_[top[q].second], 1 / inv_dtau_[top[q].second]);
-    }
     // Accepted.
     y_.swap(trial_);
     r_.swap(r_trial_);
@@ -341,8 +366,18 @@ Real SteadyStepper::advance_until(Real, Real) {
     report_.cfl = cfl_;
     record(last_gmres_, now());
 
+    if (r_now < 0.5 * best_residual_) {
+      best_residual_ = r_now;
+      best_iteration_ = report_.iterations;
+    }
     if (r_now <= s.residual_tolerance) {
       report_.outcome = SteadyReport::Outcome::converged;
+    } else if (report_.iterations - best_iteration_ >= kStallIterations) {
+      report_.outcome = SteadyReport::Outcome::stalled;
+      report_.reason = "residual plateau: not halved in the " + std::to_string(kStallIterations) +
+                       " iterations since iteration " + std::to_string(best_iteration_) +
+                       " (residual then " + fmt_g(best_residual_) + ", now " + fmt_g(r_now) +
+                       ", CFL " + fmt_g(cfl_) + ")";
     } else if (report_.iterations >= s.max_iterations) {
       report_.outcome = SteadyReport::Outcome::stalled;
       report_.reason = "no convergence in " + std::to_string(report_.iterations) +
@@ -367,7 +402,7 @@ IntegratorStats SteadyStepper::stats() const {
   st.prec_solves = prec_solves_;
   st.wall_seconds = wall_seconds_;
   st.jacobian_nnz = P_.nnz();
-  st.analysed_nnz = factorisations_ > 0 ? M_.nnz() : 0;
+  st.analysed_nnz = M_.nnz();
   st.factor_seconds = factor_seconds_ + jac_seconds_;
   st.prec_solve_seconds = prec_seconds_;
   return st;
@@ -377,6 +412,8 @@ void SteadyStepper::reset(Real t, const Real* y) {
   t_ = t;
   std::copy(y, y + n_, y_.begin());
   report_ = SteadyReport{};
+  best_residual_ = 2;
+  best_iteration_ = 0;
   cfl_ = set_.steady.cfl_initial;
   report_.cfl = cfl_;
   need_factor_ = true;
@@ -392,6 +429,7 @@ std::string SteadyStepper::describe() const {
     << (set_.krylov_dim == 20 ? kSteadyKrylovDim : set_.krylov_dim)
     << ", tol=" << fmt_g(s.linear_tolerance) << ") right-preconditioned by KLU of diag(1/dtau) - P"
     << " (P: first-order advective + boundary + viscous Jacobian, nnz " << P_.nnz()
+    << ", blocks below " << fmt_g(s.drop_tolerance) << " of the row's largest dropped"
     << ", refactored when the CFL moves by " << fmt_g(s.refactor_ratio) << "x)";
   return o.str();
 }

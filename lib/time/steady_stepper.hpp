@@ -11,7 +11,8 @@
 // so the step grows without bound as the residual falls and the iteration becomes Newton's
 // method. An iteration whose update is unphysical (the system's check_state or R throws a
 // NumericalError) or blows up a residual is rejected: CFL *= cfl_cut, refactor, retry.
-// P and its factors are refreshed only when the CFL moved by more than refactor_ratio since
+// M keeps P's strong particle blocks only (steady.drop_tolerance). P and its factors are
+// refreshed only when the CFL moved by more than refactor_ratio since
 // the last factorisation, or GMRES did not converge.
 #include <exception>
 #include <memory>
@@ -52,6 +53,7 @@ class SteadyStepper : public Stepper {
   std::vector<Real> norms(const std::vector<Real>& r) const;
   void record(double gmres_iterations, double seconds);
   void refactor();
+  void build_compact_pattern();
   // Newton solve of iteration k into dy_; returns the GMRES flag.
   int solve_newton();
   bool update_scales();
@@ -72,6 +74,8 @@ class SteadyStepper : public Stepper {
   std::vector<Real> last_norms_;
   Real last_r_ = 1;  // the SER residual of the last accepted iterate
   Real cfl_ = 0;
+  Real best_residual_ = 2;  // stall detection: last residual that halved the best before
+  long best_iteration_ = 0;
   Real factored_cfl_ = 0;
   bool need_factor_ = true;
   int consecutive_failures_ = 0;
@@ -79,7 +83,8 @@ class SteadyStepper : public Stepper {
 
   // P's pattern and the matrix factored: diag(1/dtau) - P, with the diagonal's positions.
   CsrMatrix P_, M_;
-  std::vector<Index> diag_;
+  std::vector<Index> diag_;    // of M_
+  std::vector<Index> from_p_;  // M_'s entries in P_ (-1: explicit zero)
   SparseLu lu_;
 
   // Counters.
