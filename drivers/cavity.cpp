@@ -327,7 +327,9 @@ int main(int argc, char** argv) {
         CavityResults::Setup{fc.box, L, U, re, regularized, scheme_from_parameters(p), gu, gv});
     fc.observers.push_back(results);
     const FlowResult<2> r = run_flow_case<2>(ctx, fc);
-    if (!r.steady)
+    if (!r.steady && r.steady_solve)
+      ctx.report() << "check: the steady solve did not converge (see its report above)\n";
+    else if (!r.steady)
       ctx.report() << "check: steady state not reached by t_end = " << r.t_end
                    << " (raise t_end or steady.tolerance)\n";
     if (!have_ghia) return r.steady;

@@ -356,7 +356,7 @@ int main(int argc, char** argv) {
     fc.observers.push_back(forces);
     const FlowResult<2> r = run_flow_case<2>(ctx, fc);
     // A steady solve (integrator.method = steady) passes only when it converged.
-    const bool solved = p.get_string("integrator.method") != "steady" || r.steady;
+    const bool solved = !r.steady_solve || r.steady;
     if (!solved) ctx.report() << "check: the steady solve did not converge\n";
     const Real expected = p.get_real("check.cd_expected"), tol = p.get_real("check.cd_tolerance");
     if (expected <= 0) return solved;

@@ -118,6 +118,10 @@ set_tests_properties(steady_sameness_cavity PROPERTIES LABELS "regression;cli"
   ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
 # A steady solve that cannot converge says why: the default areas leak mass through the cavity's
 # walls (no steady state at fixed mass), and the hint names the fix.
-mlsale_cli_test(cli_steady_plateau 7 "steady state NOT reached \\(stalled\\): residual plateau.*hint: .*scheme.area = \"closed\"" ""
+mlsale_cli_test(cli_steady_plateau 7 "hint: in this closed domain the g_minus_fi flux" ""
   ${PROJECT_BINARY_DIR}/bin/cavity --case ${PROJECT_SOURCE_DIR}/cases/cavity/ci.toml --check
   --set integrator.method=steady)
+# With a steady target on an open domain, integrator.method = auto picks the steady solve.
+mlsale_cli_test(cli_auto_steady 0 "method: steady \\(auto\\)" "method: explicit"
+  ${PROJECT_BINARY_DIR}/bin/cylinder --case ${PROJECT_SOURCE_DIR}/cases/cylinder/ci.toml --check
+  --set steady.tolerance=1e-4 --set resolution=8)

@@ -87,7 +87,7 @@ mlsale_driver_test(driver_ns_manufactured ns_manufactured ci)
 # field gives 2.075, so the bound is 1.2x that spread of the measured cd, 0.03, not 1.3x the
 # 0.005. The code before the low-Mach wall correction gave cd 0.077 higher at resolution 20.
 mlsale_driver_test(driver_cylinder_steady cylinder ci --set t_end=60 --set steady.tolerance=1e-3
-  --set check.cd_expected=2.05 --set check.cd_tolerance=0.03)
+  --set check.cd_expected=2.05 --set check.cd_tolerance=0.03 --set integrator.method=explicit)
 # Steady solves (integrator.method = steady, docs/steady.md), from the impulsive start with the
 # default CFL law. Cavity 16^2 with the closed areas (the consistent ones leak mass through the
 # walls, so no steady state of the initial mass exists): measured ghia_max_deviation 1.66e-2
@@ -95,7 +95,8 @@ mlsale_driver_test(driver_cylinder_steady cylinder ci --set t_end=60 --set stead
 # Re 20: cd 2.0417 in 11 iterations, 3.3 CPU s, against the same 2.05 +- 0.03 as the march.
 mlsale_driver_test(driver_cavity_steady cavity ci --set integrator.method=steady
   --set scheme.area=closed)
-mlsale_driver_test(driver_cylinder_steady_solve cylinder ci --set integrator.method=steady
+# With a steady target, auto picks the steady solve for the cylinder (open domain).
+mlsale_driver_test(driver_cylinder_steady_solve cylinder ci --set steady.tolerance=1e-4
   --set check.cd_expected=2.05 --set check.cd_tolerance=0.03)
 # Observed order on a lattice over 24 -> 32 (measured: density 1.93, velocity 2.74, pressure 1.92
 # in L2): every error measure at least 1.8, the issue's target for MLS degree 1. Velocity error

@@ -96,8 +96,7 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   // steady-state criterion of steady.tolerance (SteadyState).
   const bool steady_solve = is.method == IntegratorMethod::steady;
   std::optional<SteadySolve<Dim>> solve;
-  if (steady_solve)
-    solve.emplace(ctx.name, output.progress_seconds, is.steady.residual_tolerance);
+  if (steady_solve) solve.emplace(ctx.name, output.progress_seconds, is.steady.residual_tolerance);
   std::optional<SteadyState<Dim>> steady;
   if (steady_set.tolerance > 0 && !steady_solve)
     steady.emplace(steady_set.tolerance, steady_set.interval);
@@ -129,6 +128,7 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   FlowResult<Dim> res;
   res.t_end = t;
   res.steady = (steady && steady->steady()) || (solve && solve->converged());
+  res.steady_solve = steady_solve;
   res.steady_time = res.steady ? t : 0;
   res.conservation_drift = conservation.drift();
   res.steps = end.steps();
@@ -176,7 +176,10 @@ bool check_relative_velocity_error(DriverContext& ctx, const FlowCase<Dim>& fc,
   ctx.report() << "relative L2 velocity error " << rel << " (x " << std::sqrt(comp[0] / norm)
                << ", y " << std::sqrt(comp[Dim - 1] / norm) << ")\ncheck: " << rel
                << (rel <= tol ? " <= " : " > ") << tol << "\n";
-  return rel <= tol;
+  // A steady solve is measured against the exact solution at t_end only when it converged.
+  if (r.steady_solve && !r.steady)
+    ctx.report() << "check: the steady solve did not converge (see its report above)\n";
+  return rel <= tol && (!r.steady_solve || r.steady);
 }
 
 template bool check_relative_velocity_error<2>(DriverContext&, const FlowCase<2>&,

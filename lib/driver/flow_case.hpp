@@ -47,6 +47,7 @@ struct FlowResult {
   // when; the run stops there.
   bool steady = false;
   Real steady_time = 0;
+  bool steady_solve = false;     // integrator.method resolved to steady; then steady = converged
   ParticleSet<Dim> final_state;  // particles at t_end (for driver-specific error measures)
 };
 

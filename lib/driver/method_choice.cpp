@@ -22,6 +22,24 @@ namespace {
 //   GMRES + diffusion preconditioner (periodic clouds): Taylor-Green, Re 1: 16^2, 36 steps
 //   0.099 / 0.114, 72 steps 0.159 / 0.166; 24^2, 20 steps 0.112 / 0.114, 41 steps 0.174 / 0.140;
 //   32^2, 36 steps 0.243 / 0.172, 144 steps 0.803 / 0.303. A few dozen suffice.
+// integrator.method = auto picks the steady solve (docs/steady.md) for a case that declares a
+// steady target (steady.tolerance > 0) on a fixed cloud, where it was measured to win by one to
+// two orders of magnitude in CPU (22 Dec 2026, one thread; march against solve): cylinder Re 20,
+// resolution 30, far field 40 D: 1960 s against 9.1 s; Re 40, resolution 20: 128 s against 2.1
+// s; the CI cylinder (resolution 10): 19 s against 3.3 s; the 16^2 closed-area cavity 11.1 s
+// against 0.40 s. Not where a closed domain's discrete operator loses mass (the g_minus_fi flux
+// with areas other than closed leaks through walls): there no steady state of the initial mass
+// exists (the 16^2 cavity with the default consistent areas plateaus at 7e-4), and marching to
+// the velocity criterion is what still works.
+template <int Dim>
+bool steady_solve_applies(const Params& P, const SemiDiscreteOperator<Dim>& op) {
+  if (!P.is_declared("steady.tolerance") || !(P.get_real("steady.tolerance") > 0)) return false;
+  if (op.moving() || !op.has_steady_jacobian()) return false;
+  const SchemeSettings& sc = op.scheme();
+  const bool conserves = sc.flux == FluxForm::g || sc.area == AreaForm::closed;
+  return !op.closed_domain() || conserves;
+}
+
 constexpr Real imex_pays_below = 0.5;                 // dt_visc < 0.5 dt_adv
 constexpr Real imex_min_explicit_steps_direct = 300;  // t_span / (cfl dt_visc) above this
 constexpr Real imex_min_explicit_steps_gmres = 30;
@@ -49,7 +67,9 @@ IntegratorSettings choose_method(DriverContext& ctx, SemiDiscreteOperator<Dim>& 
   const Real explicit_steps = t_span / (s.cfl_safety * std::min(dt_adv, dt_visc));
   Real min_steps = imex_min_explicit_steps_direct;
   std::optional<LinearSolverKind> linear_solver;  // the one auto would use, when it asked
-  if (method == IntegratorMethod::automatic) {
+  if (method == IntegratorMethod::automatic && steady_solve_applies(P, op)) {
+    method = IntegratorMethod::steady;
+  } else if (method == IntegratorMethod::automatic) {
     method = IntegratorMethod::explicit_;
     if (op.has_implicit() && dt_visc < imex_pays_below * dt_adv) {
       IntegratorSettings probe = s;
@@ -63,7 +83,8 @@ IntegratorSettings choose_method(DriverContext& ctx, SemiDiscreteOperator<Dim>& 
   }
   if (method == IntegratorMethod::steady) {
     // R = f_E + f_I whichever part holds the diffusion; the treatment only sets the stable step.
-    ctx.report() << "method: steady (pseudo-transient Newton-Krylov to R = 0, docs/steady.md)\n";
+    ctx.report() << "method: steady" << (asked == IntegratorMethod::automatic ? " (auto)" : "")
+                 << " (pseudo-transient Newton-Krylov to R = 0, docs/steady.md)\n";
   } else if (op.has_implicit()) {
     op.set_diffusion_treatment(method == IntegratorMethod::imex ? DiffusionTreatment::implicit
                                                                 : DiffusionTreatment::explicit_);

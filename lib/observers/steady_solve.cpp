@@ -43,10 +43,12 @@ void SteadySolve<Dim>::line(const SteadyReport& r, const IntegratorStats& st) co
   for (std::size_t c = 0; c < r.residuals.size(); ++c)
     std::fprintf(stderr, "%s%s %.2e", c ? ", " : "", c < names.size() ? names[c].c_str() : "?",
                  r.residuals[c]);
-  std::fprintf(stderr, "; stop below %.1e), CFL %.3g, GMRES %.1f per iteration, %ld factorisations, wall %.1f s\n",
-               tolerance_, r.cfl,
-               r.iterations > 0 ? static_cast<double>(st.linear_iters) / r.iterations : 0.0,
-               st.linear_setups, wall_.seconds());
+  std::fprintf(
+      stderr,
+      "; stop below %.1e), CFL %.3g, GMRES %.1f per iteration, %ld factorisations, wall %.1f s\n",
+      tolerance_, r.cfl,
+      r.iterations > 0 ? static_cast<double>(st.linear_iters) / r.iterations : 0.0,
+      st.linear_setups, wall_.seconds());
 }
 
 template <int Dim>

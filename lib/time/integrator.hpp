@@ -51,8 +51,8 @@ struct SteadyReport {
   Outcome outcome = Outcome::running;
   std::string reason;  // why it stopped (stalled, failed), empty while running or converged
   long iterations = 0;
-  Real cfl = 0;       // CFL of the next iteration
-  Real residual = 1;  // max over equations of the relative residual
+  Real cfl = 0;                     // CFL of the next iteration
+  Real residual = 1;                // max over equations of the relative residual
   std::vector<Real> residuals;      // per equation, relative
   std::vector<Real> max_residuals;  // per equation, the absolute L2 norm relative 1 stands for
   // One row per iteration: iteration, wall seconds, CFL, residual, per-equation relative

@@ -102,7 +102,11 @@ const SettingsTable<PseudoTransientSettings>& pseudo_transient_settings_table() 
           .real("drop_tolerance", &S::drop_tolerance,
                 "method = steady: particle blocks of the approximate Jacobian below this "
                 "fraction of their row's largest are left out of the KLU factors (0: keep all)",
-                0.0, 1.0);
+                0.0, 1.0)
+          .real("max_update", &S::max_update,
+                "method = steady: largest change of an unknown per iteration, as a fraction of "
+                "its equation's scale (0: undamped)",
+                0.0, 1e6);
   return table;
 }
 

@@ -51,6 +51,9 @@ struct PseudoTransientSettings {
   // Particle blocks of P below this fraction of their row's largest block (scaled unknowns) are
   // left out of the factored matrix (0: keep all).
   Real drop_tolerance = 0.05;
+  // An update moving some unknown by more than this fraction of its equation's scale (RMS of
+  // that equation's unknowns) is scaled down to it (0: no damping).
+  Real max_update = 0.05;
 };
 
 struct IntegratorSettings {

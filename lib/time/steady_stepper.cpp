@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
-#include <utility>
 #include <sstream>
+#include <utility>
 
 #include "core/errors.hpp"
 #include "core/timer.hpp"
@@ -84,8 +84,9 @@ SteadyStepper::SteadyStepper(OdeSystem& sys, Real t0, std::vector<Real> y0,
         "residual_tolerance > 0, 0 < linear_tolerance < 1, max_iterations > 0");
   ncomp_ = std::max(1, sys_.residual_components());
   if (n_ % ncomp_ != 0)
-    throw ConfigError("integrator.method = steady: state size is not a multiple of the system's "
-                      "residual components");
+    throw ConfigError(
+        "integrator.method = steady: state size is not a multiple of the system's "
+        "residual components");
   const std::size_t n = static_cast<std::size_t>(n_);
   r_.assign(n, 0);
   dy_.assign(n, 0);
@@ -214,8 +215,7 @@ void SteadyStepper::build_compact_pattern() {
   // Where each kept entry sits in P (P's rows hold every column M's rows hold, or explicit 0).
   from_p_.assign(M_.col.size(), -1);
   for (Index r = 0; r < n_; ++r)
-    for (Index k = M_.row_ptr[r]; k < M_.row_ptr[r + 1]; ++k)
-      from_p_[k] = P_.find(r, M_.col[k]);
+    for (Index k = M_.row_ptr[r]; k < M_.row_ptr[r + 1]; ++k) from_p_[k] = P_.find(r, M_.col[k]);
   diag_.assign(static_cast<std::size_t>(n_), -1);
   for (Index r = 0; r < n_; ++r) diag_[r] = M_.find(r, r);
 }
@@ -254,8 +254,7 @@ int SteadyStepper::solve_newton() {
 }
 
 void SteadyStepper::record(double gmres_iterations, double seconds) {
-  std::vector<double> row{static_cast<double>(report_.iterations), seconds, cfl_,
-                          report_.residual};
+  std::vector<double> row{static_cast<double>(report_.iterations), seconds, cfl_, report_.residual};
   row.insert(row.end(), report_.residuals.begin(), report_.residuals.end());
   row.push_back(gmres_iterations);
   report_.history.push_back(std::move(row));
@@ -320,8 +319,19 @@ Real SteadyStepper::advance_until(Real, Real) {
     std::vector<Real> nr, rel;
     try {
       flag = solve_newton();
-      if (flag < 0) throw NumericalError("GMRES failed (SUNDIALS flag " + std::to_string(flag) + ")");
+      if (flag < 0)
+        throw NumericalError("GMRES failed (SUNDIALS flag " + std::to_string(flag) + ")");
       sys_.project_update(y_.data(), dy_.data());
+      // Damping: no unknown moves by more than max_update of its equation's scale in one
+      // iteration. Far from the steady state (the impulsive start) a full step at a large CFL can
+      // land in the basin of another root of R, a discrete solution the march never reaches.
+      Real worst = 0;
+      for (Index k = 0; k < n_; ++k) worst = std::max(worst, std::abs(dy_[k]) * weight_[k]);
+      if (s.max_update > 0 && worst > s.max_update) {
+        const Real a = s.max_update / worst;
+        for (Real& d : dy_) d *= a;
+        ++damped_;
+      }
       for (Index k = 0; k < n_; ++k) trial_[k] = y_[k] + dy_[k];
       sys_.check_state(t_, trial_.data());
       residual(trial_.data(), r_trial_.data());
@@ -350,6 +360,7 @@ Real SteadyStepper::advance_until(Real, Real) {
     }
     consecutive_failures_ = 0;
     if (flag != SUNLS_SUCCESS) need_factor_ = true;  // GMRES hit its limit: a fresher P helps
+    const Real cfl_before = cfl_;
 
     // Accepted.
     y_.swap(trial_);
@@ -362,6 +373,10 @@ Real SteadyStepper::advance_until(Real, Real) {
     const Real ratio = r_now > 0 ? last_r_ / r_now : s.cfl_growth;
     cfl_ = std::min(s.cfl_max,
                     cfl_ * std::clamp(std::pow(ratio, s.cfl_exponent), s.cfl_cut, s.cfl_growth));
+    // GMRES missed its tolerance: the first-order P no longer approximates the Newton matrix
+    // well at this CFL (the pseudo-time term is what keeps them close), so the CFL does not grow
+    // and is halved instead.
+    if (flag != SUNLS_SUCCESS) cfl_ = std::min(cfl_, 0.5 * cfl_before);
     last_r_ = r_now;
     report_.cfl = cfl_;
     record(last_gmres_, now());
@@ -425,8 +440,8 @@ std::string SteadyStepper::describe() const {
   std::ostringstream o;
   o << "method=steady (pseudo-transient Newton-Krylov: local dtau, SER CFL " << fmt_g(s.cfl_initial)
     << " -> " << fmt_g(s.cfl_max) << ", growth <= " << fmt_g(s.cfl_growth)
-    << "), residual_tolerance=" << fmt_g(s.residual_tolerance) << ", linear=SPGMR(maxl="
-    << (set_.krylov_dim == 20 ? kSteadyKrylovDim : set_.krylov_dim)
+    << "), residual_tolerance=" << fmt_g(s.residual_tolerance)
+    << ", linear=SPGMR(maxl=" << (set_.krylov_dim == 20 ? kSteadyKrylovDim : set_.krylov_dim)
     << ", tol=" << fmt_g(s.linear_tolerance) << ") right-preconditioned by KLU of diag(1/dtau) - P"
     << " (P: first-order advective + boundary + viscous Jacobian, nnz " << P_.nnz()
     << ", blocks below " << fmt_g(s.drop_tolerance) << " of the row's largest dropped"

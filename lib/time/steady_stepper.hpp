@@ -58,7 +58,6 @@ class SteadyStepper : public Stepper {
   int solve_newton();
   bool update_scales();
 
-
   OdeSystem& sys_;
   IntegratorSettings set_;
   Real t_ = 0;
@@ -89,7 +88,7 @@ class SteadyStepper : public Stepper {
 
   // Counters.
   long rhs_evals_ = 0, linear_iters_ = 0, factorisations_ = 0, jac_evals_ = 0, rejected_ = 0;
-  long prec_solves_ = 0;
+  long prec_solves_ = 0, damped_ = 0;
   double wall_seconds_ = 0, factor_seconds_ = 0, prec_seconds_ = 0, jac_seconds_ = 0;
 
   // Declaration order is destruction order reversed: the context goes last.

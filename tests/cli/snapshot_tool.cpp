@@ -86,7 +86,8 @@ int main(int argc, char** argv) {
     std::printf("error: %s\n", e.what());
     return 2;
   }
-  std::printf("usage: snapshot_tool readback FILE [MIN] | compare A B RTOL [FIELD...] | "
-              "compare_states A B RTOL [FIELD...]\n");
+  std::printf(
+      "usage: snapshot_tool readback FILE [MIN] | compare A B RTOL [FIELD...] | "
+      "compare_states A B RTOL [FIELD...]\n");
   return 2;
 }
