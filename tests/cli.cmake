@@ -125,3 +125,8 @@ mlsale_cli_test(cli_steady_plateau 7 "hint: in this closed domain the g_minus_fi
 mlsale_cli_test(cli_auto_steady 0 "method: steady \\(auto\\)" "method: explicit"
   ${PROJECT_BINARY_DIR}/bin/cylinder --case ${PROJECT_SOURCE_DIR}/cases/cylinder/ci.toml --check
   --set steady.tolerance=1e-4 --set resolution=8)
+# Grid sequencing (initial_from) with the steady solve.
+add_test(NAME steady_sequencing_cavity COMMAND bash ${MLSALE_CLI}/steady_sequencing.sh
+  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/steady_sequencing)
+set_tests_properties(steady_sequencing_cavity PROPERTIES LABELS "regression;cli"
+  ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")

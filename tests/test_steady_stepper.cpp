@@ -92,9 +92,12 @@ class CubicChain : public OdeSystem {
   CsrMatrix pattern_;
 };
 
+// Undamped: these systems start at y = 0, where the damping's scales (the RMS of the unknowns)
+// are zero; its own test starts elsewhere.
 IntegratorSettings steady_settings() {
   IntegratorSettings s;
   s.method = IntegratorMethod::steady;
+  s.steady.max_update = 0;
   return s;
 }
 
@@ -203,4 +206,22 @@ TEST_CASE("steady stepper: configuration errors", "[steady]") {
   IntegratorSettings bad = steady_settings();
   bad.steady.cfl_max = 1;  // below cfl_initial
   CHECK_THROWS_AS(Integrator(sys, 0.0, std::vector<Real>(8, 0.0), bad), ConfigError);
+}
+
+TEST_CASE("steady stepper: damped updates take more iterations to the same state", "[steady]") {
+  auto run = [](Real max_update, long& iterations) {
+    CubicChain sys(30, 0.1, 2.0, false);
+    IntegratorSettings set = steady_settings();
+    set.steady.max_update = max_update;
+    set.steady.residual_tolerance = 1e-10;
+    Integrator integ(sys, 0.0, std::vector<Real>(60, 1.0), set);
+    const SteadyReport rep = solve(integ);
+    REQUIRE(rep.outcome == SteadyReport::Outcome::converged);
+    iterations = rep.iterations;
+    return integ.state();
+  };
+  long undamped = 0, damped = 0;
+  const std::vector<Real> a = run(0, undamped), b = run(0.05, damped);
+  CHECK(damped > undamped);
+  for (std::size_t k = 0; k < a.size(); ++k) CHECK(b[k] == Approx(a[k]).epsilon(1e-8));
 }

@@ -9,7 +9,7 @@ set -euo pipefail
 bin=$1 src=$2 work=$3
 rm -rf "$work" && mkdir -p "$work/march" "$work/steady"
 common=(--case "$src/cases/cavity/ci.toml" --set scheme.area=closed --check --force)
-"$bin/bin/cavity" "${common[@]}" --set steady.tolerance=1e-8 --set t_end=200 \
+"$bin/bin/cavity" "${common[@]}" --set steady.tolerance=1e-8 --set t_end=200 --set integrator.method=explicit \
   --out "$work/march" >"$work/march.log" 2>&1
 "$bin/bin/cavity" "${common[@]}" --set integrator.method=steady \
   --out "$work/steady" >"$work/steady.log" 2>&1
