@@ -111,14 +111,17 @@ add_test(NAME cli_cylinder COMMAND bash ${MLSALE_CLI}/cylinder.sh ${PROJECT_BINA
 set_tests_properties(cli_cylinder PROPERTIES LABELS "regression;cli"
   ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
 
-# The steady solve equals the time-marched steady state of the same small cavity (docs/steady.md).
-add_test(NAME steady_sameness_cavity COMMAND bash ${MLSALE_CLI}/steady_sameness.sh
-  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/steady_sameness)
-set_tests_properties(steady_sameness_cavity PROPERTIES LABELS "regression;cli"
-  ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+# The steady solve equals the time-marched steady state of the same small cavity and cylinder
+# (docs/steady.md).
+foreach(case cavity cylinder)
+  add_test(NAME steady_sameness_${case} COMMAND bash ${MLSALE_CLI}/steady_sameness.sh
+    ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/steady_sameness_${case} ${case})
+  set_tests_properties(steady_sameness_${case} PROPERTIES LABELS "regression;cli"
+    ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+endforeach()
 # A steady solve that cannot converge says why: the default areas leak mass through the cavity's
 # walls (no steady state at fixed mass), and the hint names the fix.
-mlsale_cli_test(cli_steady_plateau 7 "hint: in this closed domain the g_minus_fi flux" ""
+mlsale_cli_test(cli_steady_plateau 7 "hint: the mass residual is a net leak.*in this closed domain the g_minus_fi flux" ""
   ${PROJECT_BINARY_DIR}/bin/cavity --case ${PROJECT_SOURCE_DIR}/cases/cavity/ci.toml --check
   --set integrator.method=steady)
 # With a steady target on an open domain, integrator.method = auto picks the steady solve.

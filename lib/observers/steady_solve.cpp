@@ -93,8 +93,11 @@ void SteadySolve<Dim>::write_results(const RunView<Dim>& end, RunOutputs& out) {
     // conserve mass has no steady state at the fixed mass the solve holds (docs/steady.md).
     const SchemeSettings& sc = end.op().scheme();
     if (r.outcome == SteadyReport::Outcome::stalled && end.op().closed_domain() &&
-        sc.flux == FluxForm::g_minus_fi && sc.area != AreaForm::closed)
-      out.report << "  hint: in this closed domain the g_minus_fi flux with scheme.area = '"
+        r.first_equation_imbalance > 0.5 && sc.flux == FluxForm::g_minus_fi &&
+        sc.area != AreaForm::closed)
+      out.report << "  hint: the mass residual is a net leak (|sum| / sum|.| = "
+                 << r.first_equation_imbalance
+                 << "): in this closed domain the g_minus_fi flux with scheme.area = '"
                  << to_string(sc.area)
                  << "' does not conserve mass at the walls, so no steady state of the initial "
                     "mass exists; scheme.area = \"closed\" conserves it (docs/steady.md)\n";

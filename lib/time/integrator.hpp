@@ -55,6 +55,9 @@ struct SteadyReport {
   Real residual = 1;                // max over equations of the relative residual
   std::vector<Real> residuals;      // per equation, relative
   std::vector<Real> max_residuals;  // per equation, the absolute L2 norm relative 1 stands for
+  // |sum_i R_i,0| / sum_i |R_i,0| of the last iterate: near 1 when the first equation's residual
+  // is a net source (a closed domain whose discrete operator does not conserve it).
+  Real first_equation_imbalance = 0;
   // One row per iteration: iteration, wall seconds, CFL, residual, per-equation relative
   // residuals, GMRES iterations of that iteration's Newton solve.
   std::vector<std::vector<double>> history;

@@ -368,6 +368,11 @@ Real SteadyStepper::advance_until(Real, Real) {
     ++report_.iterations;
     last_norms_ = nr;
     report_.residual = relative(nr, true, report_.residuals);
+    {
+      Real net = 0, gross = 0;
+      for (Index k = 0; k < n_; k += ncomp_) net += r_[k], gross += std::abs(r_[k]);
+      report_.first_equation_imbalance = gross > 0 ? std::abs(net) / gross : 0;
+    }
     const Real r_now = report_.residual;
     // Switched evolution relaxation on the largest relative residual.
     const Real ratio = r_now > 0 ? last_r_ / r_now : s.cfl_growth;
