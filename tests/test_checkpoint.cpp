@@ -91,6 +91,25 @@ TEST_CASE("snapshot attributes round trip; reserved names are refused", "[checkp
   CHECK_THROWS_WITH(read_restart<2>(file.string()), Contains("restart"));
 }
 
+TEST_CASE("a step count outside long's range is a bad restart attribute", "[checkpoint]") {
+  // Found by the fuzzer: converting -1.45e308 to long was undefined behaviour.
+  for (double steps : {-1.45253e308, 1e300, 2.5, -1.0}) {
+    const fs::path file = tmp_dir() / "bad_steps.h5";
+    fs::remove(file);
+    fs::remove(fs::path(file).replace_extension(".xdmf"));
+    {
+      SnapshotWriter w(file.string(), RootAttributes{}, false);
+      SnapshotData s;
+      s.fields.push_back({"volume", {1.0, 2.0}, 1});
+      s.attributes["last_dt"] = 0.125;
+      s.attributes["steps"] = steps;
+      w.write_snapshot(0.5, s);
+    }
+    INFO("steps = " << steps);
+    CHECK_THROWS_WITH(read_restart<2>(file.string()), Contains("bad restart attributes"));
+  }
+}
+
 TEST_CASE("Params::load_string reads back to_toml", "[checkpoint]") {
   Params p;
   p.declare_real("t_end", 1.0, "t");

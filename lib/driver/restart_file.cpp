@@ -80,11 +80,15 @@ RestartPoint<Dim> read_restart(const std::string& spec) {
   p.time = r.time(p.index);
   if (!r.has_attribute(p.index, "steps") || !r.has_attribute(p.index, "last_dt"))
     throw IoError(where + " has no restart data (attributes steps, last_dt)");
-  p.steps = static_cast<long>(r.attribute(p.index, "steps"));
+  // The step count is stored as a double: check it is a count before converting (a corrupt
+  // value outside long's range would make the conversion undefined; found by the fuzzer).
+  const double steps = r.attribute(p.index, "steps");
   p.last_dt = r.attribute(p.index, "last_dt");
-  if (!std::isfinite(p.time) || !(p.last_dt >= 0) || !std::isfinite(p.last_dt) || p.steps < 0)
+  const bool steps_ok = steps >= 0 && steps <= 9007199254740992.0 && std::floor(steps) == steps;
+  if (!std::isfinite(p.time) || !(p.last_dt >= 0) || !std::isfinite(p.last_dt) || !steps_ok)
     throw IoError(where + ": bad restart attributes (time " + fmt(p.time) + ", last_dt " +
-                  fmt(p.last_dt) + ", steps " + std::to_string(p.steps) + ")");
+                  fmt(p.last_dt) + ", steps " + fmt(steps) + ")");
+  p.steps = static_cast<long>(steps);
 
   const auto names = r.field_names(p.index);
   auto has = [&](const std::string& n) {
