@@ -28,7 +28,8 @@ for run in "${runs[@]}"; do
     esac
   done
   args=(--case cases/cylinder/default.toml --set "re=$re" --set "resolution=$n"
-        --set forces.interval=0.25 --out "out/validation/cylinder-$run" --force --summary-json)
+        --set forces.interval=0.25 --out "out/validation/cylinder-$run" --force --summary-json
+        --set integrator.method=explicit)  # the marched rows; bench/steady/ has the steady solves
   [[ -z "$ff" ]] || args+=(--set "far_field_radius=${ff#ff}")
   [[ -z "$mach" ]] || args+=(--set "mach=$mach")
   if (( ${re%.*} > 50 )); then
