@@ -2,8 +2,9 @@
 # bench/steady/steady.sh [RUN...]: the steady solves of docs/steady.md, one thread each, run back
 # to back; prints one line per run (iterations, GMRES per Newton step, factorisations, CPU s,
 # the case's accuracy measure) and draws docs/img/steady_history.png from the runs it made.
-#   runs: cav16 cav64 cav128 cav256 cav400 cav400thornber cav1000-64 cav1000-128 cyl10 cyl20-40
-#         cyl20-30 cyl40-30 couette poiseuille  (default: all but cav256)
+#   runs: cav16 cav64 cav128 cav256 cav316 cav400 cav400thornber cav1000-64 cav1000-128 cyl10
+#         cyl20-40 cyl20-30 cyl40-30 couette poiseuille  (default: all but cav256 and cav316,
+#         which take about 9 and 22 minutes and 7 and 11 GB)
 # Outputs go to out/steady/<run>/. Timings are CPU seconds (user) from /usr/bin/time.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -17,6 +18,7 @@ declare -A cmd=(
   [cav64]="cavity --case cases/cavity/steady.toml"
   [cav128]="cavity --case cases/cavity/steady.toml --set resolution=128"
   [cav256]="cavity --case cases/cavity/steady.toml --set resolution=256"
+  [cav316]="cavity --case cases/cavity/steady.toml --set resolution=316"
   [cav400]="cavity --case cases/cavity/steady.toml --set re=400 --set scheme.low_mach=thornber_pairs"
   [cav400thornber]="cavity --case cases/cavity/steady.toml --set re=400"
   [cav1000-64]="cavity --case cases/cavity/steady.toml --set re=1000 --set scheme.low_mach=thornber_pairs"
