@@ -58,10 +58,14 @@ int psolve_cb(void* data, N_Vector r, N_Vector z, realtype, int) {
   }
 }
 
-Real weighted_norm(const std::vector<Real>& v, const std::vector<Real>& w) {
+Real weighted_norm(const Real* v, const Real* w, Index n) {
   Real s = 0;
-  for (std::size_t k = 0; k < v.size(); ++k) s += (v[k] * w[k]) * (v[k] * w[k]);
+  for (Index k = 0; k < n; ++k) s += (v[k] * w[k]) * (v[k] * w[k]);
   return std::sqrt(s);
+}
+
+Real weighted_norm(const std::vector<Real>& v, const std::vector<Real>& w) {
+  return weighted_norm(v.data(), w.data(), static_cast<Index>(v.size()));
 }
 
 }  // namespace
@@ -143,7 +147,7 @@ std::vector<Real> SteadyStepper::norms(const std::vector<Real>& r) const {
 
 // Scales of the unknowns for GMRES's norms and the difference quotient: the RMS of each
 // equation's unknowns over particles, floored at 1e-2 of the largest (a momentum at rest).
-bool SteadyStepper::update_scales() {
+void SteadyStepper::update_scales() {
   std::vector<Real> rms(static_cast<std::size_t>(ncomp_), 0.0);
   for (Index k = 0; k < n_; ++k) rms[static_cast<std::size_t>(k % ncomp_)] += y_[k] * y_[k];
   Real top = 0;
@@ -152,13 +156,10 @@ bool SteadyStepper::update_scales() {
   for (Index k = 0; k < n_; ++k)
     weight_[k] = 1 / std::max(rms[static_cast<std::size_t>(k % ncomp_)], 1e-2 * top);
   dq_scale_ = std::max<Real>(1, weighted_norm(y_, weight_));
-  return true;
 }
 
 void SteadyStepper::apply_operator(const Real* v, Real* z) {
-  Real vn = 0;
-  for (Index k = 0; k < n_; ++k) vn += (v[k] * weight_[k]) * (v[k] * weight_[k]);
-  vn = std::sqrt(vn);
+  const Real vn = weighted_norm(v, weight_.data(), n_);
   if (!(vn > 0)) {
     std::fill(z, z + n_, 0.0);
     return;
@@ -260,53 +261,114 @@ void SteadyStepper::record(double gmres_iterations, double seconds) {
   report_.history.push_back(std::move(row));
 }
 
+// Relative residuals: each equation's L2 norm in units of its unknowns' scale (eq_weight_, fixed
+// at the initial state), over the largest scaled norm of any equation so far (reference_,
+// updated here). An equation that stays at round-off (the mass of a parallel channel flow) stays
+// small instead of being measured against its own noise. Returns the largest.
+Real SteadyStepper::update_residuals(const std::vector<Real>& r) {
+  const std::vector<Real> nr = norms(r);
+  Real top = 0;
+  for (std::size_t c = 0; c < nr.size(); ++c) top = std::max(top, nr[c] * eq_weight_[c]);
+  reference_ = std::max(reference_, top);
+  report_.residuals.resize(nr.size());
+  report_.max_residuals.resize(nr.size());
+  for (std::size_t c = 0; c < nr.size(); ++c) {
+    report_.residuals[c] = reference_ > 0 ? nr[c] * eq_weight_[c] / reference_ : 0;
+    report_.max_residuals[c] = reference_ / eq_weight_[c];
+  }
+  Real net = 0, gross = 0;
+  for (Index k = 0; k < n_; k += ncomp_) net += r[k], gross += std::abs(r[k]);
+  report_.first_equation_imbalance = gross > 0 ? std::abs(net) / gross : 0;
+  return report_.residual = reference_ > 0 ? top / reference_ : 0;
+}
+
+void SteadyStepper::start(double seconds) {
+  sys_.check_state(t_, y_.data());
+  update_scales();
+  eq_weight_.assign(static_cast<std::size_t>(ncomp_), 1.0);
+  for (int c = 0; c < ncomp_ && c < n_; ++c) eq_weight_[c] = weight_[c];
+  reference_ = 0;
+  residual(y_.data(), r_.data());
+  last_r_ = update_residuals(r_);
+  record(0, seconds);
+  if (!(reference_ > 0)) report_.outcome = SteadyReport::Outcome::converged;  // R = 0 already
+}
+
+// One trial: the Newton update at the current CFL, projected and damped, into trial_ and its
+// residual into r_trial_. Returns GMRES's flag; a NumericalError means the trial is rejected.
+int SteadyStepper::trial() {
+  const PseudoTransientSettings& s = set_.steady;
+  const int flag = solve_newton();
+  if (flag < 0) throw NumericalError("GMRES failed (SUNDIALS flag " + std::to_string(flag) + ")");
+  sys_.project_update(y_.data(), dy_.data());
+  // Damping: no unknown moves by more than max_update of its equation's scale in one iteration.
+  // Far from the steady state (the impulsive start) a full step at a large CFL can land in the
+  // basin of another root of R, a discrete solution the march never reaches.
+  Real worst = 0;
+  for (Index k = 0; k < n_; ++k) worst = std::max(worst, std::abs(dy_[k]) * weight_[k]);
+  if (s.max_update > 0 && worst > s.max_update)
+    for (Real& d : dy_) d *= s.max_update / worst;
+  for (Index k = 0; k < n_; ++k) trial_[k] = y_[k] + dy_[k];
+  sys_.check_state(t_, trial_.data());
+  residual(trial_.data(), r_trial_.data());
+  const std::vector<Real> nr = norms(r_trial_);
+  for (std::size_t c = 0; c < nr.size(); ++c)
+    if (!std::isfinite(nr[c]) || nr[c] * eq_weight_[c] > kBlowUp * reference_)
+      throw NumericalError("residual of equation " + std::to_string(c) + " grew to " +
+                           fmt_g(nr[c] * eq_weight_[c] / reference_) + " times the largest so far");
+  return flag;
+}
+
+// After an accepted iteration at the residual r_now: the next CFL and whether the solve is done.
+void SteadyStepper::after_accepted(Real r_now, bool gmres_converged) {
+  const PseudoTransientSettings& s = set_.steady;
+  // Switched evolution relaxation on the largest relative residual.
+  const Real cfl_before = cfl_;
+  const Real ratio = r_now > 0 ? last_r_ / r_now : s.cfl_growth;
+  cfl_ = std::min(s.cfl_max,
+                  cfl_ * std::clamp(std::pow(ratio, s.cfl_exponent), s.cfl_cut, s.cfl_growth));
+  // GMRES missed its tolerance: the first-order P no longer approximates the Newton matrix well
+  // at this CFL (the pseudo-time term is what keeps them close), so the CFL does not grow and
+  // is halved instead.
+  if (!gmres_converged) cfl_ = std::min(cfl_, 0.5 * cfl_before);
+  last_r_ = r_now;
+  report_.cfl = cfl_;
+  if (r_now < 0.5 * best_residual_) {
+    best_residual_ = r_now;
+    best_iteration_ = report_.iterations;
+  }
+  if (r_now <= s.residual_tolerance) {
+    report_.outcome = SteadyReport::Outcome::converged;
+  } else if (report_.iterations - best_iteration_ >= kStallIterations) {
+    report_.outcome = SteadyReport::Outcome::stalled;
+    report_.reason = "residual plateau: not halved in the " + std::to_string(kStallIterations) +
+                     " iterations since iteration " + std::to_string(best_iteration_) +
+                     " (residual then " + fmt_g(best_residual_) + ", now " + fmt_g(r_now) +
+                     ", CFL " + fmt_g(cfl_) + ")";
+  } else if (report_.iterations >= s.max_iterations) {
+    report_.outcome = SteadyReport::Outcome::stalled;
+    report_.reason = "no convergence in " + std::to_string(report_.iterations) +
+                     " iterations (steady.max_iterations): residual " + fmt_g(r_now) +
+                     " > steady.residual_tolerance " + fmt_g(s.residual_tolerance);
+  }
+}
+
 Real SteadyStepper::advance_until(Real, Real) {
   if (report_.done()) return t_;
   const Timer wall;
-  const PseudoTransientSettings& s = set_.steady;
+  const double before = wall_seconds_;
   // Every return adds this call's wall time (exceptions too: a failed solve reports it).
   struct WallAdd {
     const Timer& w;
     double& total;
-    ~WallAdd() { total += w.seconds(); }
-  } add{wall, wall_seconds_};
-  auto now = [&] { return wall_seconds_ + wall.seconds(); };
-
-  // Relative residuals: each equation's L2 norm in units of its unknowns' scale (eq_weight_,
-  // fixed at the initial state), over the largest scaled norm of any equation so far
-  // (reference_, updated here). An equation that stays at round-off (the mass of a parallel
-  // channel flow) stays small instead of being measured against its own noise.
-  auto relative = [&](const std::vector<Real>& nr, bool update, std::vector<Real>& rel) {
-    Real top = 0;
-    for (std::size_t c = 0; c < nr.size(); ++c) top = std::max(top, nr[c] * eq_weight_[c]);
-    if (update) reference_ = std::max(reference_, top);
-    const Real ref = std::max(reference_, top);
-    rel.resize(nr.size());
-    for (std::size_t c = 0; c < nr.size(); ++c) rel[c] = ref > 0 ? nr[c] * eq_weight_[c] / ref : 0;
-    report_.max_residuals.resize(nr.size());
-    for (std::size_t c = 0; c < nr.size(); ++c) report_.max_residuals[c] = ref / eq_weight_[c];
-    return ref > 0 ? top / ref : 0;
-  };
-
+    double base;
+    ~WallAdd() { total = base + w.seconds(); }
+  } add{wall, wall_seconds_, before};
+  const PseudoTransientSettings& s = set_.steady;
   if (report_.history.empty()) {
-    sys_.check_state(t_, y_.data());
-    update_scales();
-    eq_weight_.assign(static_cast<std::size_t>(ncomp_), 1.0);
-    for (int c = 0; c < ncomp_ && c < n_; ++c) eq_weight_[c] = weight_[c];
-    reference_ = 0;
-    residual(y_.data(), r_.data());
-    last_norms_ = norms(r_);
-    report_.residual = relative(last_norms_, true, report_.residuals);
-    last_r_ = report_.residual;
-    record(0, now());
-    bool zero = true;
-    for (Real x : last_norms_) zero = zero && !(x > 0);
-    if (zero) {
-      report_.outcome = SteadyReport::Outcome::converged;
-      return t_;
-    }
+    start(before + wall.seconds());
+    if (report_.done()) return t_;
   }
-
   for (;;) {
     if (stop_flag_ && *stop_flag_) return t_;
     sys_.local_time_steps(y_.data(), dtau_unit_.data());
@@ -314,43 +376,16 @@ Real SteadyStepper::advance_until(Real, Real) {
     update_scales();
     if (need_factor_ || std::max(cfl_ / factored_cfl_, factored_cfl_ / cfl_) > s.refactor_ratio)
       refactor();
-    std::string why;
     int flag = 0;
-    std::vector<Real> nr, rel;
     try {
-      flag = solve_newton();
-      if (flag < 0)
-        throw NumericalError("GMRES failed (SUNDIALS flag " + std::to_string(flag) + ")");
-      sys_.project_update(y_.data(), dy_.data());
-      // Damping: no unknown moves by more than max_update of its equation's scale in one
-      // iteration. Far from the steady state (the impulsive start) a full step at a large CFL can
-      // land in the basin of another root of R, a discrete solution the march never reaches.
-      Real worst = 0;
-      for (Index k = 0; k < n_; ++k) worst = std::max(worst, std::abs(dy_[k]) * weight_[k]);
-      if (s.max_update > 0 && worst > s.max_update) {
-        const Real a = s.max_update / worst;
-        for (Real& d : dy_) d *= a;
-        ++damped_;
-      }
-      for (Index k = 0; k < n_; ++k) trial_[k] = y_[k] + dy_[k];
-      sys_.check_state(t_, trial_.data());
-      residual(trial_.data(), r_trial_.data());
-      nr = norms(r_trial_);
-      for (std::size_t c = 0; c < nr.size(); ++c)
-        if (!std::isfinite(nr[c]) || nr[c] * eq_weight_[c] > kBlowUp * reference_)
-          throw NumericalError("residual of equation " + std::to_string(c) + " grew to " +
-                               fmt_g(nr[c] * eq_weight_[c] / reference_) +
-                               " times the largest so far");
+      flag = trial();
     } catch (const NumericalError& e) {
-      why = e.what();
-    }
-    if (!why.empty()) {
       // Rejected: a smaller pseudo-time step stays closer to the last accepted state.
       ++rejected_;
       if (++consecutive_failures_ > kMaxFailures || cfl_ * s.cfl_cut < 1e-6 * s.cfl_initial) {
         report_.outcome = SteadyReport::Outcome::failed;
         report_.reason = "no acceptable iteration after " + std::to_string(consecutive_failures_) +
-                         " CFL cuts (CFL " + fmt_g(cfl_) + "): " + why;
+                         " CFL cuts (CFL " + fmt_g(cfl_) + "): " + e.what();
         throw NumericalError("steady: " + report_.reason + " (iteration " +
                              std::to_string(report_.iterations + 1) + ")");
       }
@@ -360,50 +395,11 @@ Real SteadyStepper::advance_until(Real, Real) {
     }
     consecutive_failures_ = 0;
     if (flag != SUNLS_SUCCESS) need_factor_ = true;  // GMRES hit its limit: a fresher P helps
-    const Real cfl_before = cfl_;
-
-    // Accepted.
     y_.swap(trial_);
     r_.swap(r_trial_);
     ++report_.iterations;
-    last_norms_ = nr;
-    report_.residual = relative(nr, true, report_.residuals);
-    {
-      Real net = 0, gross = 0;
-      for (Index k = 0; k < n_; k += ncomp_) net += r_[k], gross += std::abs(r_[k]);
-      report_.first_equation_imbalance = gross > 0 ? std::abs(net) / gross : 0;
-    }
-    const Real r_now = report_.residual;
-    // Switched evolution relaxation on the largest relative residual.
-    const Real ratio = r_now > 0 ? last_r_ / r_now : s.cfl_growth;
-    cfl_ = std::min(s.cfl_max,
-                    cfl_ * std::clamp(std::pow(ratio, s.cfl_exponent), s.cfl_cut, s.cfl_growth));
-    // GMRES missed its tolerance: the first-order P no longer approximates the Newton matrix
-    // well at this CFL (the pseudo-time term is what keeps them close), so the CFL does not grow
-    // and is halved instead.
-    if (flag != SUNLS_SUCCESS) cfl_ = std::min(cfl_, 0.5 * cfl_before);
-    last_r_ = r_now;
-    report_.cfl = cfl_;
-    record(last_gmres_, now());
-
-    if (r_now < 0.5 * best_residual_) {
-      best_residual_ = r_now;
-      best_iteration_ = report_.iterations;
-    }
-    if (r_now <= s.residual_tolerance) {
-      report_.outcome = SteadyReport::Outcome::converged;
-    } else if (report_.iterations - best_iteration_ >= kStallIterations) {
-      report_.outcome = SteadyReport::Outcome::stalled;
-      report_.reason = "residual plateau: not halved in the " + std::to_string(kStallIterations) +
-                       " iterations since iteration " + std::to_string(best_iteration_) +
-                       " (residual then " + fmt_g(best_residual_) + ", now " + fmt_g(r_now) +
-                       ", CFL " + fmt_g(cfl_) + ")";
-    } else if (report_.iterations >= s.max_iterations) {
-      report_.outcome = SteadyReport::Outcome::stalled;
-      report_.reason = "no convergence in " + std::to_string(report_.iterations) +
-                       " iterations (steady.max_iterations): residual " + fmt_g(r_now) +
-                       " > steady.residual_tolerance " + fmt_g(s.residual_tolerance);
-    }
+    after_accepted(update_residuals(r_), flag == SUNLS_SUCCESS);
+    record(last_gmres_, before + wall.seconds());
     return t_;
   }
 }

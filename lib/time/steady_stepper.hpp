@@ -52,11 +52,17 @@ class SteadyStepper : public Stepper {
   // Per-equation L2 norms of r.
   std::vector<Real> norms(const std::vector<Real>& r) const;
   void record(double gmres_iterations, double seconds);
+  // The pieces of advance_until: the initial residual, one trial update, the CFL law and stop
+  // tests after an accepted one, the relative residuals of the report.
+  void start(double seconds);
+  int trial();
+  void after_accepted(Real r_now, bool gmres_converged);
+  Real update_residuals(const std::vector<Real>& r);
   void refactor();
   void build_compact_pattern();
   // Newton solve of iteration k into dy_; returns the GMRES flag.
   int solve_newton();
-  bool update_scales();
+  void update_scales();
 
   OdeSystem& sys_;
   IntegratorSettings set_;
@@ -70,7 +76,6 @@ class SteadyStepper : public Stepper {
   std::vector<Real> eq_weight_;  // per equation: weight_ at the initial state (residual units)
   Real reference_ = 0;           // largest scaled residual norm of any equation so far
   SteadyReport report_;
-  std::vector<Real> last_norms_;
   Real last_r_ = 1;  // the SER residual of the last accepted iterate
   Real cfl_ = 0;
   Real best_residual_ = 2;  // stall detection: last residual that halved the best before
@@ -88,7 +93,7 @@ class SteadyStepper : public Stepper {
 
   // Counters.
   long rhs_evals_ = 0, linear_iters_ = 0, factorisations_ = 0, jac_evals_ = 0, rejected_ = 0;
-  long prec_solves_ = 0, damped_ = 0;
+  long prec_solves_ = 0;
   double wall_seconds_ = 0, factor_seconds_ = 0, prec_seconds_ = 0, jac_seconds_ = 0;
 
   // Declaration order is destruction order reversed: the context goes last.
