@@ -91,8 +91,8 @@ mlsale_driver_test(driver_cylinder_steady cylinder ci --set t_end=60 --set stead
 # Steady solves (integrator.method = steady, docs/steady.md), from the impulsive start with the
 # default CFL law. Cavity 16^2 with the closed areas (the consistent ones leak mass through the
 # walls, so no steady state of the initial mass exists): measured ghia_max_deviation 1.66e-2
-# (ci.toml bound 2.5e-2), converged to 1e-8 in 11 iterations, 0.4 CPU s. Cylinder resolution 10,
-# Re 20: cd 2.0417 in 11 iterations, 3.3 CPU s, against the same 2.05 +- 0.03 as the march.
+# (ci.toml bound 2.5e-2), converged to 1e-8 in 16 iterations, 0.21 CPU s. Cylinder resolution 10,
+# Re 20: cd 2.0417 in 17 iterations, 0.49 CPU s, against the same 2.05 +- 0.03 as the march.
 mlsale_driver_test(driver_cavity_steady cavity ci --set integrator.method=steady
   --set scheme.area=closed)
 # With a steady target, auto picks the steady solve for the cylinder (open domain).

@@ -24,13 +24,13 @@ namespace {
 //   32^2, 36 steps 0.243 / 0.172, 144 steps 0.803 / 0.303. A few dozen suffice.
 // integrator.method = auto picks the steady solve (docs/steady.md) for a case that declares a
 // steady target (steady.tolerance > 0) on a fixed cloud, where it was measured to win by one to
-// two orders of magnitude in CPU (22 Dec 2026, one thread; march against solve): cylinder Re 20,
-// resolution 30, far field 40 D: 1960 s against 9.1 s; Re 40, resolution 20: 128 s against 2.1
-// s; the CI cylinder (resolution 10): 19 s against 3.3 s; the 16^2 closed-area cavity 11.1 s
-// against 0.40 s. Not where a closed domain's discrete operator loses mass (the g_minus_fi flux
-// with areas other than closed leaks through walls): there no steady state of the initial mass
-// exists (the 16^2 cavity with the default consistent areas plateaus at 7e-4), and marching to
-// the velocity criterion is what still works.
+// two orders of magnitude in CPU (22 Dec 2026, one thread, march to its criterion against the
+// solve, back to back): cylinder Re 40, resolution 20: 123.6 s against 3.0 s; cylinder Re 20,
+// resolution 10, far field 6.6 D, march to 1e-8: 11.5 s against 0.3 s; the 16^2 closed-area
+// cavity, march to 1e-8: 11.1 s against 0.2 s. Not where a closed domain's discrete operator loses
+// mass (the g_minus_fi flux with areas other than closed leaks through walls): there no steady
+// state of the initial mass exists (the 16^2 cavity with the default consistent areas plateaus at
+// 7e-4), and marching to the velocity criterion is what still works.
 template <int Dim>
 bool steady_solve_applies(const Params& P, const SemiDiscreteOperator<Dim>& op) {
   if (!P.is_declared("steady.tolerance") || !(P.get_real("steady.tolerance") > 0)) return false;

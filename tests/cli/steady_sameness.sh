@@ -5,7 +5,7 @@
 # than 1e-8 of itself per unit time. Measured 22 Dec 2026, largest differences over the largest
 # value:
 #   cavity    16^2, Re 100, closed areas: velocity 8.0e-9, density 1.3e-10, pressure 7.4e-9
-#             (march: 7677 steps to t = 34.2, 11 CPU s; solve: 16 iterations, 0.2 s)
+#             (march: 7677 steps to t = 34.2, 11.1 CPU s; solve: 16 iterations, 0.21 s)
 #   cylinder  resolution 10, Re 20, far field 6.6 D (434 particles): velocity 1.6e-8, density
 #             1.1e-7, pressure 2.4e-8 (march: 4537 steps to t = 37.1, 11.5 CPU s; solve: 30
 #             iterations)
