@@ -83,15 +83,30 @@ mlsale_cli_test(cli_cavity_re1000_case 0 "low_mach = \"thornber_pairs\"" "warnin
   --set resolution=16 --set t_end=0.02)
 
 # Viscous flow with MLS degree 1 on a jittered cloud warns (its error floor, docs/viscous.md);
-# degree 2, or degree-2 viscous gradients alone, do not.
+# degree 2, or degree-2 viscous gradients alone, do not. By default the jittered cloud is
+# measured irregular and gets degree 2 (scheme.irregular_degree), a lattice keeps degree 1.
 mlsale_cli_test(cli_viscous_degree1_jitter_warning 0 "warning: MLS degree 1 viscous.*viscous_degree=2" ""
+  ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set jitter=0.25 --set t_end=0.001
+  --set scheme.degree=1)
+mlsale_cli_test(cli_irregular_cloud_degree2 0 "cloud irregularity 0.0[0-9]+ over 144 interior particles > 0.018: MLS degree 2" "warning"
   ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set jitter=0.25 --set t_end=0.001)
+mlsale_cli_test(cli_irregular_cloud_h 0 "^h_over_dx = 1.60*1?$" ""
+  ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set jitter=0.25 --set t_end=0.001)
+mlsale_cli_test(cli_regular_cloud_degree1 0 "<= 0.018: MLS degree 1 " "warning"
+  ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set t_end=0.001)
+# The degree is chosen once from the initial cloud: a moving cloud cannot ask for it.
+mlsale_cli_test(cli_irregular_degree_moving 2 "scheme.irregular_degree = 2 needs .*fixed cloud" "particles"
+  ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set scheme.transport=lagrangian
+  --set scheme.irregular_degree=2)
+# Inviscid flow is second order on jittered clouds at degree 1: nothing is measured or raised.
+mlsale_cli_test(cli_irregular_cloud_inviscid 0 "^degree = 1$" "cloud irregularity"
+  ${PROJECT_BINARY_DIR}/bin/isentropic_vortex --set resolution=12 --set jitter=0.25 --set t_end=0.001)
 mlsale_cli_test(cli_viscous_degree2_jitter_quiet 0 "velocity" "warning"
   ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set jitter=0.25 --set t_end=0.001
   --set scheme.degree=2)
 mlsale_cli_test(cli_viscous_gradient_degree2_jitter_quiet 0 "^viscous_degree = 2$" "warning"
   ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set jitter=0.25 --set t_end=0.001
-  --set scheme.viscous_degree=2)
+  --set scheme.degree=1 --set scheme.viscous_degree=2)
 # Bad input: degree-2 viscous gradients need an MLS gradient strategy.
 mlsale_cli_test(cli_viscous_degree_kernel 2 "scheme.viscous_degree = 2 needs scheme.gradient = mls" ""
   ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set t_end=0.001

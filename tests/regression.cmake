@@ -62,10 +62,13 @@ foreach(t_bound 0.1:7.5e-4 0.5:1.7e-4 2:2e-4)
     --set t_diffusion=${t} --set scheme.viscous_area=consistent_walls
     --set scheme.viscous_degree=2 --set check.velocity_rel=${bound})
 endforeach()
-# measured 7.26e-3 with the consistent areas, 1.45e-2 with the plain Eq. 81 areas, 3.64e-3 with
-# MLS degree 2 (docs/viscous.md)
+# Jittered cloud, default settings: the cloud is measured irregular (0.046 > 0.018), so MLS degree 2
+# (scheme.irregular_degree, docs/viscous.md). Measured 3.64e-3; MLS degree 1 gives 7.26e-3 with the
+# consistent areas and 1.45e-2 with the plain Eq. 81 areas.
 mlsale_driver_test(driver_taylor_green_jittered taylor_green ci --set jitter=0.25
-  --set check.velocity_rel=1e-2)
+  --set check.velocity_rel=4.5e-3)
+mlsale_driver_test(driver_taylor_green_jittered_degree1 taylor_green ci --set jitter=0.25
+  --set scheme.degree=1 --set check.velocity_rel=1e-2)
 # Viscous flow on a moving (ALE) cloud, explicit: measured 6.99e-3 (Eulerian 1.07e-3,
 # docs/viscous.md)
 mlsale_driver_test(driver_taylor_green_ale taylor_green ci --set scheme.transport=ale
@@ -79,7 +82,11 @@ mlsale_driver_test(driver_cavity cavity ci)  # measured 1.66e-2 at 16^2; ci.toml
 # scheme.area = consistent_walls fails at t = 1.38 with a negative density at a lid corner).
 mlsale_driver_test(driver_cavity_viscous_area cavity ci --set scheme.viscous_area=consistent_walls)
 # measured 3.70e-2 against the ci.toml's 4e-2 (1.08x; 3.48e-2 with the Eq. 81 areas): kept
-mlsale_driver_test(driver_ns_manufactured ns_manufactured ci)
+mlsale_driver_test(driver_ns_manufactured ns_manufactured ci --set scheme.degree=1)
+# With default settings the jittered cloud gets MLS degree 2 (scheme.irregular_degree), which is
+# second order from 32^2 on (driver_ns_manufactured_order_jittered) but has the larger error at
+# this coarse 16^2: measured 4.49e-2 (degree 1: 3.70e-2; docs/viscous.md).
+mlsale_driver_test(driver_ns_manufactured_default ns_manufactured ci --set check.velocity_rel=5e-2)
 # The cylinder's CI variant run to steady state (tests/cli/cylinder.sh checks the format of the
 # t = 2 run): Re 20, 10 across, 20 D far field, steady tolerance 1e-3. Measured cd 2.0450 at
 # t = 26.1 (1.3018 pressure + 0.7432 viscous; 3578 steps, 19 CPU s) against the reference 2.05
@@ -103,14 +110,14 @@ mlsale_driver_test(driver_cylinder_steady_solve cylinder ci --set steady.toleran
 # measured 9.55e-3 at 24, 4.34e-3 at 32 (bound at every rung).
 mlsale_driver_test(driver_ns_manufactured_order ns_manufactured ci --set jitter=0
   --ladder 24,32 --set check.min_order=1.8 --set check.velocity_rel=1.25e-2)
-# Jittered cloud (0.25), MLS degree 2, consistent areas, 32 -> 48: measured 2.47-2.98 in every
+# Jittered cloud (0.25), default settings (MLS degree 2 chosen from the cloud), consistent areas, 32 -> 48: measured 2.47-2.98 in every
 # measure; the plain Eq. 81 areas give 1.69-2.21. Velocity error 7.03e-3 at 32, 2.10e-3 at 48.
 mlsale_driver_test(driver_ns_manufactured_order_jittered ns_manufactured ci --set jitter=0.25
-  --set scheme.degree=2 --ladder 32,48 --set check.min_order=2.2 --set check.velocity_rel=9e-3)
+  --ladder 32,48 --set check.min_order=2.2 --set check.velocity_rel=9e-3)
 # The same cloud with MLS degree 1 everywhere except the gradients inside the viscous flux
 # (scheme.viscous_degree = 2), 32 -> 48: measured 2.03-2.79 in every measure (the issue's 1.8 for
 # degree 1); with degree-1 viscous gradients the velocity stalls (2.07e-3 at 48^2, 2.08e-3 at 64^2).
 # Velocity error 6.07e-3 at 32, 1.96e-3 at 48.
 mlsale_driver_test(driver_ns_manufactured_order_jittered_viscous_degree2 ns_manufactured ci
-  --set jitter=0.25 --set scheme.viscous_degree=2 --ladder 32,48 --set check.min_order=1.8
+  --set jitter=0.25 --set scheme.degree=1 --set scheme.viscous_degree=2 --ladder 32,48 --set check.min_order=1.8
   --set check.velocity_rel=8e-3)

@@ -49,14 +49,16 @@ fs::path tmp_dir() { return testing::test_tmp_dir(); }
 // compiling when a member is added or removed, so a new field cannot be forgotten here, and the
 // field-coverage test below then fails until the table lists it.
 auto members(const SchemeSettings& s) {
-  const auto& [preset, approx, h_over_dx, flux, area, transport, shifting, evolve_volume,
-               volume_relaxation, riemann, reconstruction, limiter, venkat_k, viscous_flux,
-               viscous_degree, viscous_area, low_mach, skin_factor] = s;
+  const auto& [preset, approx, h_over_dx, irregular_degree, irregularity_limit, flux, area,
+               transport, shifting, evolve_volume, volume_relaxation, riemann, reconstruction,
+               limiter, venkat_k, viscous_flux, viscous_degree, viscous_area, low_mach,
+               skin_factor] = s;
   const auto& [kernel, degree, gradient, hessian, min_rcond] = approx;
-  return std::make_tuple(preset, kernel, degree, gradient, hessian, min_rcond, h_over_dx, flux,
-                         area, transport, shifting, evolve_volume, volume_relaxation, riemann,
-                         reconstruction, limiter, venkat_k, viscous_flux, viscous_degree,
-                         viscous_area, low_mach, skin_factor);
+  return std::make_tuple(preset, kernel, degree, gradient, hessian, min_rcond, h_over_dx,
+                         irregular_degree, irregularity_limit, flux, area, transport, shifting,
+                         evolve_volume, volume_relaxation, riemann, reconstruction, limiter,
+                         venkat_k, viscous_flux, viscous_degree, viscous_area, low_mach,
+                         skin_factor);
 }
 const std::vector<std::string> member_names = {"preset",
                                                "approx.kernel",
@@ -65,6 +67,8 @@ const std::vector<std::string> member_names = {"preset",
                                                "approx.hessian",
                                                "approx.min_rcond",
                                                "h_over_dx",
+                                               "irregular_degree",
+                                               "irregularity_limit",
                                                "flux",
                                                "area",
                                                "transport",

@@ -64,7 +64,7 @@ template <int Dim>
 FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   const Params& P = ctx.params;
   std::ostream& out = ctx.report();
-  const SchemeSettings scheme = scheme_from_parameters(P);
+  const SchemeSettings requested = scheme_from_parameters(P);
   // Before any work: the output file (clobbering, directory), then the restart point.
   if (ctx.writes_output()) preflight_output(ctx.output_path("h5"), ctx.force, ctx.restart);
   std::optional<RestartPoint<Dim>> restart;
@@ -73,7 +73,8 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   const long steps_before = restart ? restart->steps : 0;
 
   // Build: cloud and boundary, operator.
-  const InitialCloud<Dim> ic = initial_cloud(ctx, fc, scheme, restart ? &*restart : nullptr);
+  const InitialCloud<Dim> ic = initial_cloud(ctx, fc, requested, restart ? &*restart : nullptr);
+  const SchemeSettings& scheme = ic.scheme;  // with the degree the cloud asks for
   out << ctx.name << ": " << ic.cloud.size() << " particles, spacing " << ic.dx << ", h "
       << ic.cloud.h[0] << ", " << ic.boundary.size() << " boundary quadrature points\n"
       << scheme.to_toml();
@@ -136,6 +137,10 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   std::map<std::string, double> numbers = summarise_run(
       ctx, op, integ, scheme,
       RunEnd<Dim>{t, t_end, wall.seconds(), res.conservation_drift, steady ? &*steady : nullptr});
+  if (ic.regularity.interior > 0) {
+    numbers["cloud_irregularity"] = ic.regularity.irregularity;
+    ctx.summary.set("cloud_irregularity", ic.regularity.irregularity);
+  }
   if (fc.exact) {
     res.errors = flow_errors<Dim>(res.final_state, fc.physics.gas, fc.exact, t);
     report_errors(ctx, *res.errors, t, numbers);

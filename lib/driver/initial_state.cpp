@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "analysis/probe.hpp"
+#include "approx/kernel.hpp"
 #include "core/errors.hpp"
 #include "io/snapshot.hpp"
 #include "particles/generators.hpp"
@@ -88,6 +89,32 @@ Boundary<Dim> case_boundary(const FlowCase<Dim>& fc, const ParticleSet<Dim>& clo
   return boundary;
 }
 
+// The scheme for this cloud (SchemeSettings::for_cloud), for viscous flows. The boundary is only
+// needed to leave out the rows whose support a wall cuts; it is built again with the final h by the
+// caller.
+template <int Dim>
+SchemeSettings adapt_to_cloud(const DriverContext& ctx, const FlowCase<Dim>& fc,
+                              const SchemeSettings& scheme, InitialCloud<Dim>& ic, Real dx,
+                              bool restart) {
+  // Inviscid flows are second order on jittered clouds at degree 1 already (docs/verification.md):
+  // the floor is in the viscous fluxes.
+  if (scheme.for_cloud(1e300).approx.degree == scheme.approx.degree || !fc.physics.viscous())
+    return scheme;
+  const Boundary<Dim> walls = case_boundary(fc, ic.cloud, dx);
+  ic.regularity = measure_cloud_regularity<Dim>(fc.box, ic.cloud.x, ic.cloud.h,
+                                                Kernel(scheme.approx.kernel, Dim), walls.point);
+  const SchemeSettings s = scheme.for_cloud(ic.regularity.irregularity);
+  ctx.report() << "cloud irregularity " << ic.regularity.irregularity << " over "
+               << ic.regularity.interior << " interior particles"
+               << (s.approx.degree != scheme.approx.degree ? " > " : " <= ")
+               << scheme.irregularity_limit << ": MLS degree " << s.approx.degree
+               << " (scheme.irregular_degree)\n";
+  // A restart point carries the h it was run with.
+  if (!restart && s.approx.degree != scheme.approx.degree)
+    ic.cloud.h *= s.effective_h_over_dx() / scheme.effective_h_over_dx();
+  return s;
+}
+
 }  // namespace
 
 template <int Dim>
@@ -104,25 +131,27 @@ InitialCloud<Dim> initial_cloud(const DriverContext& ctx, const FlowCase<Dim>& f
   spec.h_over_dx = scheme.effective_h_over_dx();
   spec.jitter = P.get_real("jitter");
   spec.seed = static_cast<std::uint64_t>(P.get_int("seed"));
-  // Measured, not guessed: the degree-1 viscous flux has an error floor on irregular clouds
-  // (ns_manufactured, jitter 0.25: velocity 2.07e-3 at 48^2 and at 64^2, docs/viscous.md).
-  // Degree-2 viscous gradients remove it (velocity order 2.73 over 48 -> 64).
-  if (fc.physics.viscous() && spec.jitter > 0 && scheme.effective_viscous_degree() < 2 &&
-      scheme.approx.gradient == GradientStrategy::mls)
-    std::cerr << ctx.name << ": warning: MLS degree " << scheme.effective_viscous_degree()
-              << " viscous fluxes do not converge on a jittered cloud (jitter = " << spec.jitter
-              << "); use --set scheme.viscous_degree=2 (or scheme.degree=2; docs/viscous.md)\n";
   InitialCloud<Dim> ic;
   ic.dx = dx;
   ic.cloud = restart         ? restart->cloud
              : fc.make_cloud ? fc.make_cloud(dx, spec.h_over_dx)
                              : make_lattice(spec);
+  ic.scheme = adapt_to_cloud(ctx, fc, scheme, ic, dx, restart != nullptr);
+  // Measured, not guessed: the degree-1 viscous flux has an error floor on irregular clouds
+  // (ns_manufactured, jitter 0.25: velocity 2.07e-3 at 48^2 and at 64^2, docs/viscous.md).
+  // Degree-2 viscous gradients remove it (velocity order 2.73 over 48 -> 64).
+  if (fc.physics.viscous() && spec.jitter > 0 && ic.scheme.effective_viscous_degree() < 2 &&
+      ic.scheme.approx.gradient == GradientStrategy::mls)
+    std::cerr << ctx.name << ": warning: MLS degree " << ic.scheme.effective_viscous_degree()
+              << " viscous fluxes do not converge on a jittered cloud (jitter = " << spec.jitter
+              << "); use --set scheme.viscous_degree=2 (or scheme.degree=2; docs/viscous.md)\n";
   for (Index i = 0; i < ic.cloud.size() && !restart; ++i)
     ic.cloud.U.col(i) = Euler<Dim>::to_conserved(fc.initial(ic.cloud.x.col(i)), fc.physics.gas);
   const std::string initial_from =
       P.is_declared("initial_from") ? P.get_string("initial_from") : std::string();
   if (!initial_from.empty() && !restart)
-    interpolate_initial_state(initial_from, fc.box, scheme, fc.physics.gas, ic.cloud, ctx.report());
+    interpolate_initial_state(initial_from, fc.box, ic.scheme, fc.physics.gas, ic.cloud,
+                              ctx.report());
   ic.boundary = case_boundary(fc, ic.cloud, dx);
   return ic;
 }

@@ -68,6 +68,12 @@ SettingsTable<SchemeSettings> make_scheme_table() {
       .real("h_over_dx", &S::h_over_dx,
             "smoothing length / particle spacing (0: 1.3, 1.6, 2.0 for degree <=1, 2, 3)", 0.0, 6.0)
       .written_as(&S::effective_h_over_dx)
+      .integer("irregular_degree", &S::irregular_degree,
+               "MLS degree of viscous flow on a fixed cloud measured irregular (0: scheme.degree "
+               "everywhere)",
+               0, 3)
+      .real("irregularity_limit", &S::irregularity_limit,
+            "cloud irregularity above which scheme.irregular_degree applies", 0.0, 1.0)
       .choice("flux", &S::flux, flux_names, "pair flux: G_ij - F_i (Eq. 15) or G_ij")
       .choice("area", &S::area, area_names,
               "effective area: Eq. 81 (antisymmetric), Eq. 81 with the smallest antisymmetric "
@@ -115,6 +121,14 @@ Real SchemeSettings::effective_h_over_dx() const {
   // jittered by up to 0.45 of the spacing, next to walls included (tests/test_mls.cpp).
   const int p = approx.gradient == GradientStrategy::mls ? approx.degree : 0;
   return p <= 1 ? 1.3 : (p == 2 ? 1.6 : 2.0);
+}
+
+SchemeSettings SchemeSettings::for_cloud(double irregularity) const {
+  SchemeSettings s = *this;
+  if (approx.gradient == GradientStrategy::mls && transport == Transport::eulerian &&
+      irregular_degree > approx.degree && irregularity > irregularity_limit)
+    s.approx.degree = irregular_degree;
+  return s;
 }
 
 int SchemeSettings::effective_viscous_degree() const {
@@ -177,6 +191,10 @@ SchemeSettings scheme_preset(const std::string& name) {
   s.preset = name;
   if (name == "mls-sph-ale") {  // Eq. 13-20, with the areas of Eq. 81 made linearly consistent
     s.area = AreaForm::consistent;
+    // Degree 1 has an O(1) floor in the viscous fluxes on irregular clouds; degree 2 removes it
+    // (Taylor-Green Re 100, jitter 0.25: order 0.4 -> 3.3) but is worse on lattices at coarse
+    // resolution, so it is taken where the cloud is measured irregular (docs/viscous.md).
+    s.irregular_degree = 2;
     // Used on moving clouds only (like the shifting): without it the 40^2 ALE vortex failed at
     // t = 33 with a zero volume; with 0.05 or 0.2 it runs 20 periods (docs/verification.md).
     s.volume_relaxation = 0.05;
@@ -246,6 +264,18 @@ SchemeSettings scheme_from_parameters(const Params& p) {
   // vortex over 20 periods), and the consistent areas failed sooner there (docs/schemes.md).
   if (!set("area") && s.area == AreaForm::consistent && s.transport != Transport::eulerian)
     s.area = AreaForm::closed;
+  // A degree given explicitly holds on every cloud. Schemes without an MLS basis or with moving
+  // particles have no degree to raise (the cloud changes as they run): asking for
+  // irregular_degree there is a contradiction, and otherwise it is off (and stored so).
+  const bool mls = s.approx.gradient == GradientStrategy::mls;
+  const bool fixed = s.transport == Transport::eulerian;
+  if (set("irregular_degree") && s.irregular_degree > 0 && !(mls && fixed))
+    throw ConfigError("inconsistent scheme: scheme.irregular_degree = " +
+                      std::to_string(s.irregular_degree) + " needs " +
+                      (mls ? "a fixed cloud (got scheme.transport = " + to_string(s.transport) +
+                                 "): the degree is chosen once from the initial cloud"
+                           : "scheme.gradient = mls (got " + to_string(s.approx.gradient) + ")"));
+  if (!set("irregular_degree") && (set("degree") || !mls || !fixed)) s.irregular_degree = 0;
   s.approx.hessian = s.reconstruction == Reconstruction::quadratic;
   s.validate();
   return s;

@@ -54,6 +54,12 @@ struct SchemeSettings {
   std::string preset = "mls-sph-ale";
   ApproxSettings approx;  // kernel, MLS degree, gradient strategy
   Real h_over_dx = 0;     // smoothing length / spacing; 0 = default for the degree
+  // MLS degree of viscous flow on a fixed cloud measured irregular (approx/cloud_regularity.hpp:
+  // irregularity above irregularity_limit), where degree 1 has an error floor in the viscous
+  // fluxes; 0 keeps approx.degree on every cloud. The mls-sph-ale preset uses 2 (docs/viscous.md,
+  // issue 25).
+  int irregular_degree = 0;
+  Real irregularity_limit = 0.018;
   FluxForm flux = FluxForm::g_minus_fi;
   AreaForm area = AreaForm::antisymmetric;
   Transport transport = Transport::eulerian;
@@ -79,6 +85,9 @@ struct SchemeSettings {
   Real skin_factor = 0.1;  // Verlet skin in units of h for moving clouds
 
   Real effective_h_over_dx() const;
+  // These settings on a cloud of the given irregularity: approx.degree raised to
+  // irregular_degree when the cloud is irregular (and the degree's default h_over_dx with it).
+  SchemeSettings for_cloud(double irregularity) const;
   // The degree of the viscous gradients: viscous_degree, or the scheme's degree when 0.
   int effective_viscous_degree() const;
   // Throws ConfigError naming both fields of an inconsistent combination.

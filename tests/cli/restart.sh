@@ -37,6 +37,13 @@ vortex="$bin/bin/isentropic_vortex"
   grep -E "^restart from"
 "$tool" compare "$work/vortex/isentropic_vortex.h5" "$work/vortex_r/isentropic_vortex.h5" 0 \
   conserved position_state position volume density
+echo "== fixed steps, jittered viscous cloud (MLS degree 2 chosen from the cloud, h with it)"
+tg="$bin/bin/taylor_green"
+"$tg" --case "$src/cases/taylor_green/ci.toml" --set jitter=0.25 --set t_end=0.04 \
+  --set output.interval=0.01 --set output.progress_seconds=0 --set integrator.fixed_dt=1e-3 \
+  --out "$work/tg" | grep -E "MLS degree 2 \(scheme.irregular_degree\)"
+"$tg" --restart "$work/tg/taylor_green.h5:2" --out "$work/tg_r" | grep -E "^restart from"
+"$tool" compare "$work/tg/taylor_green.h5" "$work/tg_r/taylor_green.h5" 0
 echo "== adaptive steps (rtol 1e-6; measured differences about 1.5e-5 of the maximum, at the shock)"
 "$sod" --case "$src/cases/sod/ci.toml" "${common[@]}" --out "$work/adaptive" >/dev/null
 "$sod" --restart "$work/adaptive/sod.h5:2" --out "$work/adaptive_r" | grep -E "^restart from"
