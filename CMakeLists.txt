@@ -1,4 +1,6 @@
-cmake_minimum_required(VERSION 3.18)
+cmake_minimum_required(VERSION 3.19)
+# The one place the version is set: the library (MLSALE_VERSION), the run summaries, the CMake
+# package (mlsaleConfigVersion.cmake) and mlsale.pc all take it from here.
 project(mlsale VERSION 0.1.0 LANGUAGES C CXX)
 
 # Release by default: every number this project reports is measured on optimised code.
@@ -15,6 +17,7 @@ option(MLSALE_BUILD_BENCH "Build benchmarks in bench/" ON)
 option(MLSALE_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(MlsaleDependencies)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
@@ -25,6 +28,9 @@ endif()
 
 add_subdirectory(lib)
 add_subdirectory(drivers)
+# cmake --install: libraries, headers, drivers, cases, tools, the CMake package and mlsale.pc
+# (docs/install.md).
+include(MlsaleInstall)
 
 include(CTest)
 if(BUILD_TESTING)

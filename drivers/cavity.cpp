@@ -22,6 +22,7 @@
 #include <sstream>
 
 #include "analysis/probe.hpp"
+#include "core/data_dir.hpp"
 #include "core/errors.hpp"
 #include "driver/flow_case.hpp"
 #include "driver/flow_physics_params.hpp"
@@ -273,7 +274,7 @@ int main(int argc, char** argv) {
                                         1e5, 0.1, "Mach number of the lid speed", 1e-3, 0.3});
     p.declare_string("lid", "uniform", "lid velocity: uniform (Ghia's) or regularized 16x^2(1-x)^2",
                      {"uniform", "regularized"});
-    p.declare_string("reference_dir", MLSALE_SOURCE_DIR "/cases/cavity/reference",
+    p.declare_string("reference_dir", data_dir() + "/cases/cavity/reference",
                      "folder with ghia1982_u_vertical_centerline.csv and "
                      "ghia1982_v_horizontal_centerline.csv");
     p.declare_real("check.ghia_max_deviation", 0.02,

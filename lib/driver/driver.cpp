@@ -13,6 +13,7 @@
 #include "analysis/convergence_table.hpp"
 #include "core/errors.hpp"
 #include "core/timer.hpp"
+#include "core/version.hpp"
 #include "driver/flow_physics_params.hpp"
 #include "driver/output_settings.hpp"
 #include "driver/restart.hpp"

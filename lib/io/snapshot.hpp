@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "core/version.hpp"
+
 namespace mlsale {
 
 struct RootAttributes {
