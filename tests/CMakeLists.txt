@@ -45,3 +45,12 @@ set_tests_properties(layering_enforced PROPERTIES LABELS unit RESOURCE_LOCK laye
 add_test(NAME module_graph COMMAND ${CMAKE_COMMAND} -E compare_files
   ${PROJECT_BINARY_DIR}/modules.dot ${PROJECT_SOURCE_DIR}/docs/modules.dot)
 set_tests_properties(module_graph PROPERTIES LABELS unit)
+
+# The install test (tests/install/install_test.sh, docs/install.md): cmake --install into a
+# fresh prefix, then examples/custom_driver built against it with find_package(mlsale) and with
+# pkg-config alone. Needs the drivers and libraries built (it installs this build tree); not at
+# the same time as the layering tests, whose cmake --build may regenerate the install scripts.
+add_test(NAME install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
+  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_test)
+set_tests_properties(install PROPERTIES LABELS install TIMEOUT 300 RESOURCE_LOCK layering_build
+  ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
