@@ -16,6 +16,25 @@ mlsale_driver_test(driver_sod sod ci)  # measured 5.70e-3; ci.toml: check 7.5e-3
 # ALE through a shock, limited (the default closed areas): measured density L1 6.54e-3. Before
 # the closure projected each connected component of the pair graph, its CG diverged here.
 mlsale_driver_test(driver_sod_ale sod ci --set scheme.transport=ale --set check.density_l1=8.5e-3)
+# The moving presets on Sod (issue 23; cases/sod/moving.toml, here at 200 particles to stay fast):
+# star plateaus within 2 % of the exact state, no particle outside the tube. Measured density L1
+# 1.21e-2 (fvpm), 1.17e-2 (sph-ale), 3.68e-3 (gizmo-mfv, limited), 3.33e-3 (mls-sph-ale
+# Lagrangian, limited); plateaus within 0.5 %. With the Eq. 81 areas fvpm and sph-ale gave
+# 7.4e-2 with the left plateau 60 % high, and gizmo-mfv lost particles through the end walls.
+foreach(entry fvpm:1.6e-2 sph-ale:1.5e-2 gizmo-mfv:4.8e-3 mls-sph-ale:4.3e-3)
+  string(REPLACE ":" ";" pair ${entry})
+  list(GET pair 0 preset)
+  list(GET pair 1 bound)
+  set(extra)
+  if(preset STREQUAL "gizmo-mfv" OR preset STREQUAL "mls-sph-ale")
+    set(extra --set scheme.limiter=barth_jespersen)
+  endif()
+  if(preset STREQUAL "mls-sph-ale")
+    list(APPEND extra --set scheme.transport=lagrangian)
+  endif()
+  mlsale_driver_test(driver_sod_moving_${preset} sod moving --scheme ${preset} ${extra}
+    --set resolution=200 --set check.density_l1=${bound})
+endforeach()
 mlsale_driver_test(driver_isentropic_vortex isentropic_vortex ci)  # measured 1.68e-2; check 2e-2
 # measured 1.92e-2 against the ci.toml's 2e-2 (1.04x): already tight, kept
 mlsale_driver_test(driver_isentropic_vortex_jittered isentropic_vortex ci --set jitter=0.25)

@@ -401,8 +401,10 @@ SchemeSettings paper_form(const std::string& preset, const std::string& riemann)
   s.reconstruction = Reconstruction::first_order;  // the paper's single state per particle
   s.limiter = Limiter::none;
   s.low_mach = LowMachFix::none;  // the paper's plain Riemann flux, no low-Mach correction
-  // the paper's Eq. 81 areas; the consistent correction is ours (tests/test_area_correction.cpp)
-  if (s.area == AreaForm::consistent) s.area = AreaForm::antisymmetric;
+  // the paper's Eq. 81 areas; the consistent and closed corrections are ours
+  // (tests/test_area_correction.cpp)
+  if (s.area == AreaForm::consistent || s.area == AreaForm::closed)
+    s.area = AreaForm::antisymmetric;
   s.volume_relaxation = 0;  // Eq. 20 alone; the volume relaxation is ours too
   return s;
 }

@@ -141,7 +141,7 @@ TEST_CASE("every preset resolves from scheme.preset alone and validates", "[sche
   CHECK(s.approx.gradient == GradientStrategy::shepard);
   CHECK(s.approx.degree == 0);
   CHECK(s.flux == FluxForm::g);
-  CHECK(s.area == AreaForm::antisymmetric);
+  CHECK(s.area == AreaForm::closed);  // Eq. 81 closed: the Sod middle states (docs/schemes.md)
   CHECK(s.transport == Transport::lagrangian);
   CHECK(s.reconstruction == Reconstruction::first_order);
   s = scheme_preset("sph-ale");

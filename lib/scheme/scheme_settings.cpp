@@ -188,6 +188,11 @@ SchemeSettings scheme_preset(const std::string& name) {
     s.flux = FluxForm::g;
     s.transport = Transport::lagrangian;
     s.reconstruction = Reconstruction::first_order;
+    // Closed areas (docs/schemes.md, "Sod on moving clouds"): with the Eq. 81 areas the
+    // Lagrangian Sod tube had wrong middle states, because sum_j A_ij + B_i != 0 where the
+    // spacing varies: a spurious force p (sum_j A_ij + B_i) on plain G_ij and a spurious volume
+    // change -w_i . (sum_j A_ij + B_i) in Eq. 20.
+    s.area = AreaForm::closed;
     return s;
   }
   if (name == "sph-ale") {  // Eq. 82, 86: kernel gradients, plain G_ij, Lagrangian
@@ -196,6 +201,8 @@ SchemeSettings scheme_preset(const std::string& name) {
     s.flux = FluxForm::g;
     s.transport = Transport::lagrangian;
     s.reconstruction = Reconstruction::first_order;
+    // closed areas, as fvpm
+    s.area = AreaForm::closed;
     return s;
   }
   if (name == "gizmo-mfv") {  // Eq. 91, 102, 103: renormalised kernel gradients, Riemann G_ij
@@ -203,6 +210,8 @@ SchemeSettings scheme_preset(const std::string& name) {
     s.approx.degree = 0;
     s.flux = FluxForm::g;
     s.transport = Transport::lagrangian;
+    // closed areas, as fvpm
+    s.area = AreaForm::closed;
     return s;
   }
   if (name == "fpm") {  // Eq. 113, 115: MLS collocation on a fixed cloud

@@ -1,6 +1,10 @@
 // Particle motion (Eq. 16) and volume evolution (Eq. 20) of moving clouds: motion_term.hpp.
 #include "semidiscrete/motion_term.hpp"
 
+#include <sstream>
+
+#include "core/errors.hpp"
+
 namespace mlsale {
 
 template <int Dim>
@@ -116,6 +120,24 @@ void MotionTerm<Dim>::add(const TermContext<Dim>& c, Real* ydot) const {
       ydot[L.volume(j)] -= wN * w_.col(j).dot(nq);
     }
   }
+}
+
+template <int Dim>
+void MotionTerm<Dim>::check_inside(const Box<Dim>& box, const Positions& x) {
+  for (Index i = 0; i < x.cols(); ++i)
+    for (int k = 0; k < Dim; ++k) {
+      if (box.periodic[k]) continue;
+      const bool below = x(k, i)<box.lo[k], above = x(k, i)> box.hi[k];
+      if (!below && !above) continue;
+      std::ostringstream m;
+      m << "particle " << i << " at (";
+      for (int a = 0; a < Dim; ++a) m << (a ? ", " : "") << x(a, i);
+      m << ") has left the domain through the wall "
+        << "xyz"[k] << " = " << (below ? box.lo[k] : box.hi[k])
+        << " (moving cloud: scheme.transport = lagrangian or "
+        << "ale)";
+      throw GeometryError(m.str());
+    }
 }
 
 template class MotionTerm<2>;

@@ -41,6 +41,12 @@ class MotionTerm {
   // dx_i/dt (Eq. 16) and dV_i/dt (Eq. 20, pair sum then boundary term) into ydot.
   void add(const TermContext<Dim>& c, Real* ydot) const;
 
+  // Throws GeometryError naming the first particle of x that lies beyond a wall of the box (a
+  // bounded side), and that wall. A particle outside has no boundary term of its own and
+  // truncated supports that Eq. 13 does not describe; before this check such a run failed later
+  // with an unrelated message (a singular B_V outside the Sod tube, docs/schemes.md).
+  static void check_inside(const Box<Dim>& box, const Positions& x);
+
  private:
   void transport_velocity(const TermContext<Dim>& c);
   // scheme.volume_relaxation: volume_ratio_ from the current positions and volumes, and the

@@ -102,6 +102,7 @@ void SemiDiscreteOperator<Dim>::sync_geometry(const Real* y) {
     if (!(p_.volume[i] > 0))
       fail_state(std::numeric_limits<Real>::quiet_NaN(), i, "non-positive volume");
   }
+  MotionTerm<Dim>::check_inside(geom_.box(), p_.x);
   geom_.update(p_.x, p_.volume, p_.h);
   ++counters_.geometry_updates;
 }
