@@ -325,3 +325,74 @@ TEST_CASE("consistent_walls_closed: every first moment exact and the wall rows c
   CHECK(first_moment_defect(closed, p, wall_row) < 1e-10);  // interior rows
   CHECK(antisymmetry_defect(closed) == 0.0);
 }
+
+TEST_CASE("consistent_closed: both moments exact on every row, walled and periodic", "[area]") {
+  // Closure and first moment on every row together need the discrete divergence theorem for
+  // linear and quadratic functions (area_correction.hpp). The lattices have it to round-off (cell
+  // volumes at the cell centres, two-point Gauss quadrature on straight walls, symmetric wall
+  // rows), so the targets stay 2 V_i I. Jittered clouds miss it by a little, and the targets
+  // shift by D_i (measured 6.2e-3 and 8.0e-3 below) so that CG converges on the singular system.
+  // The channel is periodic in x: its wrapping pairs carry that column.
+  auto channel = testing::channel_strip(40);
+  auto jchannel = testing::channel_strip(20);
+  jchannel.spec.jitter = 0.25;
+  jchannel.spec.seed = 5;
+  jchannel.particles = make_lattice(jchannel.spec);
+  const WalledCloud w = walled_cloud();
+  WalledCloud lattice;
+  lattice.p = testing::unit_cloud<2>(16, 0.0, false, 1.3);
+  lattice.box = testing::unit_box<2>(false);
+  lattice.b = make_box_boundary(lattice.box, 1.0 / 16, lattice.p.h[0],
+                                std::array<BoundaryCondition<2>, 4>{});
+  struct Case {
+    const char* name;
+    const ParticleSet<2>* p;
+    Box<2> box;
+    const Boundary<2>* b;
+    bool lattice;
+  };
+  for (const Case& c :
+       {Case{"channel 6 x 40", &channel.particles, channel.spec.box, &channel.walls, true},
+        Case{"box 16^2", &lattice.p, lattice.box, &lattice.b, true},
+        Case{"channel 6 x 20, jitter 0.25", &jchannel.particles, jchannel.spec.box, &jchannel.walls,
+             false},
+        Case{"box 20^2, jitter 0.25", &w.p, w.box, &w.b, false}}) {
+    const ParticleSet<2>& p = *c.p;
+    Geometry<2> g(c.box, *c.b, with_area(AreaForm::consistent_closed));
+    g.update(p.x, p.volume, p.h);
+    const std::vector<char> all(static_cast<std::size_t>(p.size()), 1);
+    const Real zeroth = zeroth_moment_defect(g, p, *c.b, all);
+    const auto& st = g.area_correction();
+    INFO(c.name << ": zeroth " << zeroth << ", first " << st.defect_after << ", target shift "
+                << st.compatibility << ", CG " << st.iterations << ", change "
+                << st.max_relative_change << ", reversed " << st.reversed_before << " -> "
+                << st.reversed_after);
+    CHECK(zeroth < 1e-9);
+    CHECK(st.defect_after < 1e-9);  // against the shifted targets
+    CHECK(antisymmetry_defect(g) == 0.0);
+    if (c.lattice) {
+      CHECK(st.compatibility < 1e-12);
+      // the plain targets, by the test's own sum (box displacements: the channel wraps)
+      const auto& nl = g.neighbors();
+      Real first = 0;
+      std::vector<Eigen::Matrix2d> bm(static_cast<std::size_t>(p.size()), Eigen::Matrix2d::Zero());
+      for (Index q = 0; q < c.b->size(); ++q)
+        for (Index a = g.bq_begin(q); a < g.bq_end(q); ++a)
+          bm[g.bq_particle(a)] +=
+              c.b->weight[q] * g.bq_value(a) * c.b->normal[q] *
+              c.box.displacement(p.x.col(g.bq_particle(a)), c.b->point[q]).transpose();
+      for (Index i = 0; i < p.size(); ++i) {
+        Eigen::Matrix2d M = 2 * bm[i];
+        for (Index k = nl.begin(i); k < nl.end(i); ++k)
+          M += g.area(k) * c.box.displacement(p.x.col(i), p.x.col(nl.neighbor(k))).transpose();
+        first = std::max(first,
+                         (2 * p.volume[i] * Eigen::Matrix2d::Identity() - M).norm() / p.volume[i]);
+      }
+      INFO("first moment against 2 V_i I: " << first);
+      CHECK(first < 1e-9);
+    } else {
+      CHECK(st.compatibility > 1e-4);  // the jittered volumes miss the theorem
+      CHECK(st.compatibility < 2e-2);
+    }
+  }
+}

@@ -24,12 +24,14 @@ JsonValue correction_json(AreaForm af, const AreaCorrectionStats& ac) {
   c.set("reversed_pairs_before", ac.reversed_before);
   c.set("reversed_pairs_after", ac.reversed_after);
   if (af == AreaForm::closed) c.set("graph_components", ac.components);
+  if (af == AreaForm::consistent_closed) c.set("target_shift", ac.compatibility);
   return c;
 }
 
 bool corrected(AreaForm af) {
   return af == AreaForm::consistent || af == AreaForm::consistent_walls ||
-         af == AreaForm::consistent_walls_closed || af == AreaForm::closed;
+         af == AreaForm::consistent_walls_closed || af == AreaForm::consistent_closed ||
+         af == AreaForm::closed;
 }
 
 }  // namespace

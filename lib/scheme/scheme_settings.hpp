@@ -27,15 +27,20 @@ enum class FluxForm { g_minus_fi, g };
 // boundary terms, the wall term included (channel flows; the lid-driven cavity is unstable with
 // it, docs/schemes.md); `consistent_walls_closed` consistent_walls whose wall rows also close
 // their zeroth moment with the boundary term (no energy lost through adiabatic walls; meant for
-// scheme.viscous_area); `closed` Eq. 81 plus the smallest antisymmetric correction that closes
-// every row's zeroth moment with its boundary term (exact conservation; moving clouds keep their
-// total volume); `collocation` A_ij = 2 V_i g_ij, the Finite Point Method's strong form
-// (Eq. 113) multiplied by V_i.
+// scheme.viscous_area); `consistent_closed` both moments on every row, the wall term included:
+// first moment exact and every row closed, which makes the diffusive sum exact for linear fluxes
+// and conservative (adiabatic walls take in exactly the wall work), with degree-2 viscous
+// gradients on the rows whose supports the walls truncate (docs/viscous.md; the mls-sph-ale
+// default for scheme.viscous_area on fixed clouds); `closed` Eq. 81 plus the smallest antisymmetric
+// correction that closes every row's zeroth moment with its boundary term (exact conservation;
+// moving clouds keep their total volume); `collocation` A_ij = 2 V_i g_ij, the Finite Point
+// Method's strong form (Eq. 113) multiplied by V_i.
 enum class AreaForm {
   antisymmetric,
   consistent,
   consistent_walls,
   consistent_walls_closed,
+  consistent_closed,
   closed,
   collocation
 };
@@ -72,8 +77,9 @@ struct SchemeSettings {
   // scheme's degree. Degree 2 under degree-1 areas makes those gradients exact for quadratics,
   // which the viscous pair sum needs on irregular clouds (docs/viscous.md).
   int viscous_degree = 0;
-  // Areas of the diffusive pair sum when they differ from `area` (unset: the same). The channel
-  // flows want consistent_walls there, the advective flux next to the cavity's corners does not.
+  // Areas of the diffusive pair sum when they differ from `area` (unset: the same). Walls want
+  // consistent_closed there (the mls-sph-ale default on fixed clouds), the advective flux next to
+  // the cavity's corners does not.
   std::optional<AreaForm> viscous_area;
   LowMachFix low_mach = LowMachFix::thornber;
   Real skin_factor = 0.1;  // Verlet skin in units of h for moving clouds

@@ -48,6 +48,7 @@ Vec<Dim> AreaCorrection<Dim>::pair_delta(const Eigen::MatrixXd& lam, Index i, In
         closed_[j] ? Vec<Dim>(lam.col(j).template segment<Dim>(nm)) : Vec<Dim>::Zero();
     d += li - lj;
   }
+  if (!omega_.empty()) return (0.5 * omega_[k]) * d;  // omega_ji = omega_ij: still antisymmetric
   return 0.5 * d;
 }
 
@@ -142,8 +143,15 @@ typename AreaCorrection<Dim>::Scan AreaCorrection<Dim>::assemble(
       live_[k] = 1;
       r_.col(k) = box.displacement(x.col(i), x.col(j));
       M += area.col(k) * r_.col(k).transpose();
-      R += 0.5 * r_.col(k) * r_.col(k).transpose();
       S += area.col(k);
+      if (!omega_.empty()) {
+        const Real h = 0.5 * omega_[k];
+        R += h * r_.col(k) * r_.col(k).transpose();
+        rs += h * r_.col(k);
+        deg += h;
+        continue;
+      }
+      R += 0.5 * r_.col(k) * r_.col(k).transpose();
       rs += 0.5 * r_.col(k);
       deg += 0.5;
     }
@@ -175,6 +183,93 @@ typename AreaCorrection<Dim>::Scan AreaCorrection<Dim>::assemble(
   scan.zdefect = zdefect;
   scan.amax = amax;
   return scan;
+}
+
+// Step 1b (every row constrained and closed): the right-hand side is made orthogonal to the
+// null space of the system (area_correction.hpp). For any quadratic f in the walled
+// coordinates (Dim components), the multipliers L_i = 1/2 grad f(x_i), l_i = f(x_i) change no
+// area: the trapezoidal rule (L_i + L_j) r_ij = f(x_j) - f(x_i) is exact for it. The constant f
+// pair with the closure rows' mean, which is round-off (antisymmetric areas and a closed
+// boundary, sum_i B_i = sum_q w_q n_q) and is removed as in AreaClosure. The linear and
+// quadratic f give the discrete divergence theorem for linear and quadratic functions, which the
+// data meet only approximately (jittered volumes, the MLS interpolation error of a quadratic at
+// the wall points): their defects go into the first-moment targets alone, 2 V_i I -> 2 V_i
+// (I + D_i), D_i = sum_m c_m L^m_i in the span of those modes' L parts, so the closure, and with
+// it the conservation, stays exact. c from the small Gram system G c = -p, G_mm' =
+// sum_i 2 V_i L^m_i : L^m'_i, p_m = <b, mode m>.
+template <int Dim>
+void AreaCorrection<Dim>::make_compatible(const Box<Dim>& box, const Field& x,
+                                          const Eigen::VectorXd& volume, Eigen::MatrixXd& b) {
+  const Index n = nl_->size();
+  const Vec<Dim> mean = b.block(nm, 0, Dim, n).rowwise().sum() / static_cast<Real>(n);
+  b.block(nm, 0, Dim, n).colwise() -= mean;
+  std::vector<int> walled;
+  for (int c = 0; c < Dim; ++c)
+    if (!box.periodic[c]) walled.push_back(c);
+  if (walled.empty()) return;
+  // Monomials of degree 1 and 2 in the walled coordinates, centred and scaled.
+  std::vector<std::pair<int, int>> mono;  // (c, -1): x_c; (c, d): x_c x_d
+  for (int c : walled) mono.emplace_back(c, -1);
+  for (std::size_t u = 0; u < walled.size(); ++u)
+    for (std::size_t v = u; v < walled.size(); ++v) mono.emplace_back(walled[u], walled[v]);
+  const int nmode = static_cast<int>(mono.size()) * Dim;
+  const Vec<Dim> centre = x.rowwise().mean();
+  Real scale = 0;
+  for (Index i = 0; i < n; ++i) scale = std::max(scale, (x.col(i) - centre).norm());
+  if (!(scale > 0)) return;
+  // Mode m = (component a, monomial) at row i: L = 1/2 e_a grad f^T, l = f e_a.
+  auto mode = [&](int m, Index i, Mat& L, Vec<Dim>& l) {
+    const int a = m % Dim;
+    const auto [c, d] = mono[static_cast<std::size_t>(m / Dim)];
+    const Vec<Dim> xt = (x.col(i) - centre) / scale;
+    Vec<Dim> g = Vec<Dim>::Zero();
+    Real f;
+    if (d < 0) {
+      f = xt[c];
+      g[c] = 1 / scale;
+    } else {
+      f = xt[c] * xt[d];
+      g[c] += xt[d] / scale;
+      g[d] += xt[c] / scale;
+    }
+    L.setZero();
+    L.row(a) = 0.5 * g.transpose();
+    l.setZero();
+    l[a] = f;
+  };
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(nmode, nmode);
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(nmode);
+  std::vector<Mat> Ls(static_cast<std::size_t>(nmode));
+  Vec<Dim> l;
+  for (Index i = 0; i < n; ++i) {
+    const Mat E = Eigen::Map<const Mat>(b.col(i).data());
+    const Vec<Dim> z = b.col(i).template segment<Dim>(nm);
+    for (int m = 0; m < nmode; ++m) {
+      mode(m, i, Ls[static_cast<std::size_t>(m)], l);
+      p[m] += (E.array() * Ls[static_cast<std::size_t>(m)].array()).sum() + z.dot(l);
+    }
+    for (int m = 0; m < nmode; ++m)
+      for (int m2 = 0; m2 < nmode; ++m2)
+        G(m, m2) +=
+            2 * volume[i] *
+            (Ls[static_cast<std::size_t>(m)].array() * Ls[static_cast<std::size_t>(m2)].array())
+                .sum();
+  }
+  const Eigen::VectorXd cm = G.ldlt().solve(-p);
+  double worst = 0;
+  for (Index i = 0; i < n; ++i) {
+    Mat D = Mat::Zero();
+    for (int m = 0; m < nmode; ++m) {
+      Mat L;
+      mode(m, i, L, l);
+      D += cm[m] * L;
+    }
+    const Mat Ei = Eigen::Map<const Mat>(b.col(i).data()) + 2 * volume[i] * D;
+    b.col(i).template head<nm>() = Eigen::Map<const Eigen::Matrix<Real, nm, 1>>(Ei.data());
+    target_shift_.col(i) = Eigen::Map<const Eigen::Matrix<Real, nm, 1>>(D.data());
+    worst = std::max(worst, D.cwiseAbs().maxCoeff());
+  }
+  stats_.compatibility = worst;
 }
 
 // Step 2: preconditioned conjugate gradients for the multipliers L_i (and l_i on closed rows),
@@ -217,7 +312,8 @@ void AreaCorrection<Dim>::solve_multipliers(const Eigen::MatrixXd& b,
   stats_.iterations = cg.iterations;
   if (!cg.converged) {
     std::ostringstream msg;
-    msg << "scheme.area = consistent, consistent_walls or consistent_walls_closed: the "
+    msg << "scheme.area or scheme.viscous_area = consistent, consistent_walls, "
+           "consistent_walls_closed or consistent_closed: the "
            "area-correction system did not converge ("
         << cg.iterations << " CG iterations, residual " << cg.relative_residual
         << " of the right-hand side; largest first-moment defect " << scan.defect;
@@ -258,6 +354,8 @@ void AreaCorrection<Dim>::apply_multipliers(const Eigen::VectorXd& volume,
     }
     if (on_[i]) {
       Mat E = 2 * volume[i] * Mat::Identity() - M;
+      if (target_shift_.cols() == n)
+        E += 2 * volume[i] * Eigen::Map<const Mat>(target_shift_.col(i).data());
       if (boundary_moment.cols() == n)
         E -= 2 * Eigen::Map<const Mat>(boundary_moment.col(i).data());
       after = std::max(after, E.norm() / volume[i]);
@@ -285,12 +383,31 @@ void AreaCorrection<Dim>::apply(
   const int nr = nm + (closing ? Dim : 0);
   r_.resize(Dim, nl.pairs());
   live_.assign(static_cast<std::size_t>(nl.pairs()), 0);
+  const bool all = closing && std::all_of(on_.begin(), on_.end(), [](char c) { return c != 0; }) &&
+                   std::all_of(closed_.begin(), closed_.end(), [](char c) { return c != 0; });
+  omega_.clear();
+  if (all) {
+    // consistent_closed: the change is weighted by the pair's own area, min sum |delta|^2 /
+    // omega with omega_ij = |A_ij| / max |A|, so that the correction goes onto the strong near
+    // pairs and the weak outer pairs of the support keep their orientation.
+    Real amax = 0;
+    for (Index k = 0; k < nl.pairs(); ++k) amax = std::max(amax, area.col(k).norm());
+    omega_.resize(static_cast<std::size_t>(nl.pairs()));
+    for (Index k = 0; k < nl.pairs(); ++k)
+      omega_[static_cast<std::size_t>(k)] = amax > 0 ? area.col(k).norm() / amax : 1;
+  }
   Eigen::MatrixXd b, block_inv;
   const Scan scan =
       assemble(box, x, volume, boundary_moment, area, boundary_sum, closing, b, block_inv);
   ++stats_.solves;
   stats_.defect_before = scan.defect;
   stats_.iterations = 0;
+  target_shift_.resize(nm, 0);
+  stats_.compatibility = 0;
+  if (all) {
+    target_shift_.setZero(nm, n);
+    make_compatible(box, x, volume, b);
+  }
 
   const double bnorm = b.norm();
   const double bscale = 2 * volume.maxCoeff() * std::sqrt(static_cast<double>(n));

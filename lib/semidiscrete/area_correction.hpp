@@ -17,11 +17,19 @@
 // positive definite sparse system: block-Jacobi conjugate gradients, matrix-free on the neighbour
 // graph, started from zero at every solve (so a restart repeats the bits).
 //
-// consistent_walls_closed also closes the wall rows (below). The zeroth moment sum_j A_ij = 0 is
-// not imposed on every row: on a periodic cloud both together
-// imply sum_i (sum_j delta_ij) x_i^T = 0 up to the pairs that wrap around the box, so the
-// wrapping pairs would have to carry a global correction (measured: CG stalls at 4e-3 relative
-// residual after 5000 iterations on a 40^2 jittered cloud).
+// consistent_walls_closed also closes the wall rows (below). consistent_closed closes every row
+// and makes every first moment exact. Summed over the rows, with antisymmetric areas and
+// sum_i N_i(x_q) = 1, the two conditions give the discrete divergence theorem
+//   sum_q w_q n_q x_q^T + 1/2 sum_(wrapping pairs) A_ij s_ij^T = (sum_i V_i) I,
+// s_ij the period a pair wraps by. In a periodic direction the wrapping pairs' areas are
+// unknowns of the correction and carry that column; in a walled one it is a condition on the
+// data: exact for volumes that tile the domain and a quadrature exact for linear functions on
+// straight walls (the box clouds, the cylinder's rings), approximate otherwise; the same holds
+// for quadratic functions, with the MLS interpolation error at the wall points in it. The system
+// is singular: the multipliers of any quadratic f in the walled coordinates, L_i = 1/2 grad
+// f(x_i), l_i = f(x_i), change no area. So the first-moment targets get the smallest shift in the
+// span of those modes that makes the right-hand side orthogonal to them (area_correction.cpp,
+// make_compatible); CG then converges on the singular but consistent system.
 #include <vector>
 
 #include "neighbors/neighbor_list.hpp"
@@ -39,6 +47,11 @@ struct AreaCorrectionStats {
   long reversed_before = 0;  // stored pairs with A_ij . (x_j - x_i) < 0, before and after
   long reversed_after = 0;
   long solves = 0;
+  // consistent_closed: max_i,ab |D_i,ab| of the shift of the first-moment targets,
+  // sum_j A_ij r_ij^T + 2 B_i = 2 V_i (I + D_i), that makes both moments compatible (the
+  // discrete divergence theorem's defect for linear and quadratic functions; 0 up to round-off
+  // on the box lattices, area_correction.cpp)
+  double compatibility = 0;
 };
 
 template <int Dim>
@@ -61,9 +74,9 @@ class AreaCorrection {
              const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& boundary_sum = {});
   const AreaCorrectionStats& stats() const { return stats_; }
 
-  static constexpr int nm = Dim * Dim;        // multipliers per row: vec(L_i)
-  static constexpr double tolerance = 1e-12;  // CG: residual / right-hand side
-  static constexpr int max_iterations = 2000;
+  static constexpr int nm = Dim * Dim;         // multipliers per row: vec(L_i)
+  static constexpr double tolerance = 1e-12;   // CG: residual / right-hand side
+  static constexpr int max_iterations = 5000;  // consistent_closed at 80 across: see docs
 
  private:
   using Mat = Eigen::Matrix<Real, Dim, Dim>;
@@ -93,7 +106,13 @@ class AreaCorrection {
   const NeighborList<Dim>* nl_ = nullptr;
   std::vector<char> on_;
   std::vector<char> closed_;
-  std::vector<char> live_;                      // pair k has a nonzero area (and j != i)
+  // consistent_closed (every row constrained and closed): the targets' matrix M and the
+  // projection of the null directions out of b.
+  void make_compatible(const Box<Dim>& box, const Field& x, const Eigen::VectorXd& volume,
+                       Eigen::MatrixXd& b);
+  Multipliers target_shift_;  // D_i per row (consistent_closed), empty otherwise
+  std::vector<Real> omega_;   // pair weights of the change (consistent_closed), empty otherwise
+  std::vector<char> live_;    // pair k has a nonzero area (and j != i)
   Eigen::Matrix<Real, Dim, Eigen::Dynamic> r_;  // x_j - x_i per stored pair
   AreaCorrectionStats stats_;
 };

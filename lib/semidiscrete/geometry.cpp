@@ -2,9 +2,25 @@
 // effective areas of Eq. 81/113 with their corrections (area_correction.hpp).
 #include "semidiscrete/geometry.hpp"
 
+#include <algorithm>
+
 #include "core/errors.hpp"
 
 namespace mlsale {
+
+namespace {
+// consistent_closed areas make the diffusive pair sum exact for linear fluxes on every row, so
+// the compact flux is exact for a quadratic velocity (the Poiseuille parabola) where the
+// gradients are. Degree-1 MLS gradients are that on symmetric supports (lattice interiors), not
+// on the supports the walls truncate: those rows, and the wall points, get degree 2.
+int wall_viscous_degree(const SchemeSettings& s) {
+  const AreaForm form = s.viscous_area.value_or(s.area);
+  const int v = s.effective_viscous_degree();
+  return form == AreaForm::consistent_closed && s.approx.gradient == GradientStrategy::mls
+             ? std::max(2, v)
+             : v;
+}
+}  // namespace
 
 template <int Dim>
 Geometry<Dim>::Geometry(const Box<Dim>& box, const Boundary<Dim>& boundary, const SchemeSettings& s)
@@ -12,8 +28,10 @@ Geometry<Dim>::Geometry(const Box<Dim>& box, const Boundary<Dim>& boundary, cons
       boundary_(boundary),
       scheme_(s),
       kernel_(s.approx.kernel, Dim),
+      wall_viscous_degree_(wall_viscous_degree(s)),
       separate_viscous_(s.approx.gradient == GradientStrategy::mls &&
-                        s.effective_viscous_degree() != s.approx.degree),
+                        (s.effective_viscous_degree() != s.approx.degree ||
+                         wall_viscous_degree_ != s.approx.degree)),
       separate_viscous_area_(s.viscous_area && *s.viscous_area != s.area) {}
 
 template <int Dim>
@@ -25,10 +43,10 @@ void Geometry<Dim>::update(const Positions& x, const Eigen::VectorXd& volume,
     nl_.build(box_, x, h, kernel_.kappa(), skin_);
   }
   compute_shape_functions<Dim>(x, volume, h, nl_, kernel_, scheme_.approx, w_.shape);
+  ApproxSettings va = scheme_.approx;
+  va.hessian = false;
   if (separate_viscous_) {
-    ApproxSettings va = scheme_.approx;
-    va.degree = scheme_.effective_viscous_degree();
-    va.hessian = false;
+    va.degree = wall_viscous_degree_;
     compute_shape_functions<Dim>(x, volume, h, nl_, kernel_, va, vw_.shape);
   }
 
@@ -36,10 +54,24 @@ void Geometry<Dim>::update(const Positions& x, const Eigen::VectorXd& volume,
   // the kernel strategies), so sum_j N_j(x_q) = 1 on truncated supports.
   const int degree = scheme_.approx.gradient == GradientStrategy::mls ? scheme_.approx.degree : 0;
   boundary_shapes(degree, x, true, w_);
-  if (separate_viscous_) boundary_shapes(scheme_.effective_viscous_degree(), x, false, vw_);
+  wall_degree_fallbacks_ = 0;
+  if (separate_viscous_) boundary_shapes(wall_viscous_degree_, x, false, vw_);
   if (boundary_.size() > 0) ++boundary_builds_;
   near_wall_.assign(static_cast<std::size_t>(x.cols()), 0);
   for (Index i : bq_index_) near_wall_[static_cast<std::size_t>(i)] = 1;
+  if (separate_viscous_ && wall_viscous_degree_ != scheme_.effective_viscous_degree()) {
+    // The wall rows keep the wall degree; every other row takes the viscous degree's weights.
+    ShapeFunctions<Dim> inner;
+    const ShapeFunctions<Dim>* src = &w_.shape;
+    if (scheme_.effective_viscous_degree() != scheme_.approx.degree) {
+      va.degree = scheme_.effective_viscous_degree();
+      compute_shape_functions<Dim>(x, volume, h, nl_, kernel_, va, inner);
+      src = &inner;
+    }
+    for (Index i = 0; i < x.cols(); ++i)
+      if (!near_wall_[static_cast<std::size_t>(i)])
+        for (Index k = nl_.begin(i); k < nl_.end(i); ++k) vw_.shape.grad.col(k) = src->grad.col(k);
+  }
 
   build_areas(scheme_.area, x, volume, w_);
   if (separate_viscous_area_) build_areas(*scheme_.viscous_area, x, volume, vw_);
@@ -57,8 +89,18 @@ void Geometry<Dim>::boundary_shapes(int degree, const Positions& x, bool set_sup
   std::vector<Vec<Dim>> grads;
   PointShape<Dim> ps;
   for (Index q = 0; q < nq; ++q) {
-    mls_at_point<Dim>(boundary_.point[q], boundary_.h[q], x, nl_, kernel_, degree,
-                      scheme_.approx.min_rcond, ps);
+    try {
+      mls_at_point<Dim>(boundary_.point[q], boundary_.h[q], x, nl_, kernel_, degree,
+                        scheme_.approx.min_rcond, ps);
+    } catch (const GeometryError&) {
+      // The wall degree that consistent_closed adds on its own (not one the user asked for in
+      // scheme.viscous_degree) falls back to the viscous degree where a corner point has too
+      // few particles for it (degree 2 needs six; jittered corners at h = 1.3 dx can have five).
+      if (set_supports || degree == scheme_.effective_viscous_degree()) throw;
+      mls_at_point<Dim>(boundary_.point[q], boundary_.h[q], x, nl_, kernel_,
+                        scheme_.effective_viscous_degree(), scheme_.approx.min_rcond, ps);
+      ++wall_degree_fallbacks_;
+    }
     if (set_supports) {
       bq_index_.insert(bq_index_.end(), ps.index.begin(), ps.index.end());
       bq_offsets_[q + 1] = static_cast<Index>(bq_index_.size());
@@ -103,7 +145,7 @@ void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::
   }
 
   if (form == AreaForm::consistent || form == AreaForm::consistent_walls ||
-      form == AreaForm::consistent_walls_closed) {
+      form == AreaForm::consistent_walls_closed || form == AreaForm::consistent_closed) {
     std::vector<char> constrained(static_cast<std::size_t>(n), 1);
     if (form == AreaForm::consistent)  // rows in the support of a boundary point stay free
       for (Index i = 0; i < n; ++i) constrained[static_cast<std::size_t>(i)] = !near_wall_[i];
@@ -129,6 +171,13 @@ void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::
       // G_ij - F_i cancels against the boundary term there (conservation through the walls).
       closed = near_wall_;
       bsum = boundary_sum(n);
+    }
+    if (form == AreaForm::consistent_closed) {
+      // Every row closes as well: then sum_i F_i . (sum_j A_ij + B_i) = 0 for any state, the
+      // pair sum with G_ij - F_i is conservative, and the diffusive part adds exactly the
+      // boundary fluxes sum_q w_q D_b . n_q (adiabatic walls: the wall work).
+      closed.assign(static_cast<std::size_t>(n), 1);
+      if (nq > 0) bsum = boundary_sum(n);
     }
     w.correction.apply(nl_, box_, x, volume, constrained, bmom, area, closed, bsum);
   } else if (form == AreaForm::closed) {

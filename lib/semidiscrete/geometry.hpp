@@ -78,6 +78,9 @@ class Geometry {
   long neighbor_builds() const { return nl_.builds(); }
   long shape_builds() const { return w_.shape.builds; }
   long boundary_builds() const { return boundary_builds_; }
+  // Wall points whose viscous value and gradient stayed at scheme.viscous_degree because their
+  // support was too small for the wall degree of consistent_closed (last update).
+  long wall_degree_fallbacks() const { return wall_degree_fallbacks_; }
   // scheme.area = consistent, consistent_walls(_closed) or closed: statistics of the last
   // correction.
   const AreaCorrectionStats& area_correction() const { return w_.correction_stats(scheme_.area); }
@@ -107,6 +110,10 @@ class Geometry {
   std::vector<char> near_wall_;
   long boundary_builds_ = 0;
   PairWeights<Dim> w_;  // the scheme's
+  // MLS degree of the viscous gradients on the rows next to walls and at the wall points:
+  // scheme.viscous_degree, at least 2 under consistent_closed diffusive areas (geometry.cpp).
+  int wall_viscous_degree_ = 1;
+  long wall_degree_fallbacks_ = 0;  // wall points left at the viscous degree (too few particles)
   // The diffusive flux's: its shape functions when separate_viscous_ (scheme.viscous_degree),
   // its areas when separate_viscous_area_ (scheme.viscous_area); otherwise unused.
   bool separate_viscous_ = false;
