@@ -296,20 +296,8 @@ TEST_CASE("viscous gradient degree and viscous areas: unset means the scheme's o
   SchemeSettings s = scheme_from_parameters(p);
   CHECK(s.viscous_degree == 0);
   CHECK(s.effective_viscous_degree() == s.approx.degree);
-  // mls-sph-ale on a fixed cloud: the consistent and closed diffusive areas (issue 25)
-  REQUIRE(s.viscous_area.has_value());
-  CHECK(*s.viscous_area == AreaForm::consistent_closed);
-  CHECK_THAT(s.to_toml(), Contains("viscous_area = \"consistent_closed\""));
-  {
-    Params m;  // a moving cloud keeps its closed areas in the diffusive sum too
-    declare_scheme_parameters(m);
-    m.apply_override("scheme.transport=ale");
-    CHECK_FALSE(scheme_from_parameters(m).viscous_area.has_value());
-    Params q;  // and "same" is still the scheme's own
-    declare_scheme_parameters(q);
-    q.apply_override("scheme.viscous_area=same");
-    CHECK_FALSE(scheme_from_parameters(q).viscous_area.has_value());
-  }
+  CHECK_FALSE(s.viscous_area.has_value());
+  CHECK_THAT(s.to_toml(), Contains("viscous_area = \"same\""));
   p.apply_override("scheme.viscous_degree=2");
   p.apply_override("scheme.viscous_area=consistent_walls");
   s = scheme_from_parameters(p);

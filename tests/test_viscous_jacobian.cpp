@@ -199,9 +199,9 @@ TEST_CASE("exact Jacobian of rhs_implicit matches central differences, periodic 
 
 TEST_CASE("exact Jacobian with no-slip walls (moving, isothermal, adiabatic)", "[viscous]") {
   for (auto vf : {ViscousFlux::average, ViscousFlux::compact})
-    for (int vdeg : {0, 2, -1}) {  // -1: the mls-sph-ale defaults (consistent_closed)
+    for (int vdeg : {0, 2, -1}) {  // -1: mls-sph-ale with viscous_area = consistent_closed
       // Degree 2 needs six neighbours at the corner quadrature points: h = 1.6 dx, its default.
-      // The defaults at h = 1.3 dx fall back to degree 1 at the corner points that lack them.
+      // consistent_closed at h = 1.3 dx falls back to degree 1 at the corner points lacking them.
       auto p = testing::unit_cloud<2>(9, 0.3, false, vdeg == 2 ? 1.6 : 1.3, 13);
       random_smooth_state(p, IdealGas{}, 9);
       std::array<BoundaryCondition<2>, 4> sides{};
@@ -212,6 +212,7 @@ TEST_CASE("exact Jacobian with no-slip walls (moving, isothermal, adiabatic)", "
       const Box<2> box = testing::unit_box<2>(false);
       const auto b = make_box_boundary(box, 1.0 / 9, p.h[0], sides);
       SchemeSettings s = vdeg < 0 ? scheme_preset("mls-sph-ale") : SchemeSettings{};
+      if (vdeg < 0) s.viscous_area = AreaForm::consistent_closed;
       s.viscous_flux = vf;
       s.viscous_degree = std::max(vdeg, 0);  // 2: the wall values and gradients from degree 2 too
       if (vdeg == 2) s.viscous_area = AreaForm::consistent_walls;  // its own areas in the pair sum
@@ -469,14 +470,15 @@ TEST_CASE("energy input of a quadratic shear: the default areas conserve, wall-r
   CHECK(e_closed < e_walls);
 }
 
-TEST_CASE("default wall treatment: the parabola balances on every row, adiabatic walls conserve",
+TEST_CASE("consistent_closed walls: the parabola balances on every row, adiabatic walls conserve",
           "[viscous]") {
-  // The mls-sph-ale defaults on a fixed cloud: consistent_closed diffusive areas (both moments of
-  // every row, the wall term included) and degree-2 viscous gradients on the wall rows and wall
-  // points, degree 1 elsewhere. The compact flux is then exact for the parabola on every row of
-  // a lattice channel, where before the first two rows were at 1.163 and 0.592.
-  const SchemeSettings defaults = scheme_preset("mls-sph-ale");
-  REQUIRE(defaults.viscous_area == AreaForm::consistent_closed);
+  // The mls-sph-ale preset with scheme.viscous_area = consistent_closed (both moments of every
+  // row, the wall term included), which brings degree-2 viscous gradients on the wall rows and
+  // wall points and leaves degree 1 elsewhere. The compact flux is then exact for the parabola on
+  // every row of a lattice channel, where the defaults leave the first two rows at 1.163 and
+  // 0.592.
+  SchemeSettings defaults = scheme_preset("mls-sph-ale");
+  defaults.viscous_area = AreaForm::consistent_closed;
   for (Index n : {20, 40}) {
     auto c = parabola_channel(n);
     auto& p = c.particles;
@@ -533,8 +535,10 @@ TEST_CASE("default wall treatment: the parabola balances on every row, adiabatic
       }
       if (state == 0) {
         INFO("jitter " << jitter << ", random state: energy input " << energy
-                       << ", U x momentum input " << 0.7 * momentum << ", largest row " << scale);
-        CHECK(std::abs(energy - 0.7 * momentum) < 1e-12 * scale);
+                       << ", U x momentum input " << 0.7 * momentum << ", difference "
+                       << energy - 0.7 * momentum << ", largest row " << scale);
+        // round-off and the CG tolerance of the closure (1e-12 of its right-hand side)
+        CHECK(std::abs(energy - 0.7 * momentum) < 1e-10 * scale);
       } else {
         const Real expected = 2 * ph.mu * c.spec.box.length()[0];
         INFO("jitter " << jitter << ", u = y^2: relative error of the energy input "

@@ -78,7 +78,7 @@ SettingsTable<SchemeSettings> make_scheme_table() {
               "rows too (consistent_walls), and those rows closed as well "
               "(consistent_walls_closed), both moments exact on every row (consistent_closed: "
               "linearly consistent and conservative, with degree-2 viscous gradients on the wall "
-              "rows; the mls-sph-ale default of viscous_area on fixed clouds), Eq. 81 corrected so "
+              "rows; meant for scheme.viscous_area), Eq. 81 corrected so "
               "that every row's areas and "
               "boundary term sum to zero (closed: exact conservation, the Eq. 20 volumes "
               "keep their total), or FPM collocation 2 V_i grad N_ji (Eq. 113)")
@@ -100,8 +100,7 @@ SettingsTable<SchemeSettings> make_scheme_table() {
       .integer("viscous_degree", &S::viscous_degree,
                "MLS degree of the gradients in the diffusive flux (0: scheme.degree)", 0, 3)
       .choice("viscous_area", &S::viscous_area, area_names.with_none("same"),
-              "effective areas of the diffusive pair sum (same: scheme.area; mls-sph-ale: "
-              "consistent_closed on fixed clouds)")
+              "effective areas of the diffusive pair sum (same: scheme.area)")
       .choice("low_mach", &S::low_mach, low_mach_names,
               "low-Mach correction of the advective flux (Thornber et al. 2008)")
       .real("skin_factor", &S::skin_factor, "Verlet skin / h for moving clouds", 0.0, 2.0);
@@ -182,9 +181,6 @@ SchemeSettings scheme_preset(const std::string& name) {
   s.preset = name;
   if (name == "mls-sph-ale") {  // Eq. 13-20, with the areas of Eq. 81 made linearly consistent
     s.area = AreaForm::consistent;
-    // Diffusive sum: exact for linear fluxes and conservative on every row, walls included
-    // (docs/viscous.md, issue 25); fixed clouds only (scheme_from_parameters).
-    s.viscous_area = AreaForm::consistent_closed;
     // Used on moving clouds only (like the shifting): without it the 40^2 ALE vortex failed at
     // t = 33 with a zero volume; with 0.05 or 0.2 it runs 20 periods (docs/verification.md).
     s.volume_relaxation = 0.05;
@@ -254,11 +250,6 @@ SchemeSettings scheme_from_parameters(const Params& p) {
   // vortex over 20 periods), and the consistent areas failed sooner there (docs/schemes.md).
   if (!set("area") && s.area == AreaForm::consistent && s.transport != Transport::eulerian)
     s.area = AreaForm::closed;
-  // Moving clouds re-solve their areas at every position update: the diffusive sum keeps those,
-  // as it keeps collocation areas (no pair sum to correct).
-  if (!set("viscous_area") && s.viscous_area == AreaForm::consistent_closed &&
-      (s.transport != Transport::eulerian || s.area == AreaForm::collocation))
-    s.viscous_area.reset();
   s.approx.hessian = s.reconstruction == Reconstruction::quadratic;
   s.validate();
   return s;

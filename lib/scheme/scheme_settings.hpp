@@ -30,8 +30,9 @@ enum class FluxForm { g_minus_fi, g };
 // scheme.viscous_area); `consistent_closed` both moments on every row, the wall term included:
 // first moment exact and every row closed, which makes the diffusive sum exact for linear fluxes
 // and conservative (adiabatic walls take in exactly the wall work), with degree-2 viscous
-// gradients on the rows whose supports the walls truncate (docs/viscous.md; the mls-sph-ale
-// default for scheme.viscous_area on fixed clouds); `closed` Eq. 81 plus the smallest antisymmetric
+// gradients on the rows whose supports the walls truncate (docs/viscous.md; meant for
+// scheme.viscous_area, not the default: the cylinder and the cavity are worse with it and a
+// jittered periodic cloud does not converge); `closed` Eq. 81 plus the smallest antisymmetric
 // correction that closes every row's zeroth moment with its boundary term (exact conservation;
 // moving clouds keep their total volume); `collocation` A_ij = 2 V_i g_ij, the Finite Point
 // Method's strong form (Eq. 113) multiplied by V_i.
@@ -77,9 +78,9 @@ struct SchemeSettings {
   // scheme's degree. Degree 2 under degree-1 areas makes those gradients exact for quadratics,
   // which the viscous pair sum needs on irregular clouds (docs/viscous.md).
   int viscous_degree = 0;
-  // Areas of the diffusive pair sum when they differ from `area` (unset: the same). Walls want
-  // consistent_closed there (the mls-sph-ale default on fixed clouds), the advective flux next to
-  // the cavity's corners does not.
+  // Areas of the diffusive pair sum when they differ from `area` (unset: the same). The channel
+  // flows want consistent_walls or consistent_closed there, the advective flux next to the
+  // cavity's corners does not.
   std::optional<AreaForm> viscous_area;
   LowMachFix low_mach = LowMachFix::thornber;
   Real skin_factor = 0.1;  // Verlet skin in units of h for moving clouds

@@ -387,14 +387,23 @@ void AreaCorrection<Dim>::apply(
                    std::all_of(closed_.begin(), closed_.end(), [](char c) { return c != 0; });
   omega_.clear();
   if (all) {
-    // consistent_closed: the change is weighted by the pair's own area, min sum |delta|^2 /
-    // omega with omega_ij = |A_ij| / max |A|, so that the correction goes onto the strong near
-    // pairs and the weak outer pairs of the support keep their orientation.
-    Real amax = 0;
-    for (Index k = 0; k < nl.pairs(); ++k) amax = std::max(amax, area.col(k).norm());
-    omega_.resize(static_cast<std::size_t>(nl.pairs()));
-    for (Index k = 0; k < nl.pairs(); ++k)
-      omega_[static_cast<std::size_t>(k)] = amax > 0 ? area.col(k).norm() / amax : 1;
+    // consistent_closed: the change is weighted by the pair's own area relative to its rows'
+    // largest, min sum |delta_ij|^2 / omega_ij with omega_ij = |A_ij| / sqrt(a_i a_j), a_i =
+    // max_k |A_ik|: the correction goes onto the strong near pairs, on graded clouds too (a
+    // global max made the small rows stiff there). Measured on the 40-across Poiseuille start-up
+    // at t = 0.1: 1.20e-3 unweighted, 6.1e-4 weighted (docs/viscous.md).
+    std::vector<Real> arow(static_cast<std::size_t>(n), 0);
+    for (Index i = 0; i < n; ++i)
+      for (Index k = nl.begin(i); k < nl.end(i); ++k)
+        arow[static_cast<std::size_t>(i)] =
+            std::max(arow[static_cast<std::size_t>(i)], area.col(k).norm());
+    omega_.assign(static_cast<std::size_t>(nl.pairs()), 1);
+    for (Index i = 0; i < n; ++i)
+      for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+        const Real s = std::sqrt(arow[static_cast<std::size_t>(i)] *
+                                 arow[static_cast<std::size_t>(nl.neighbor(k))]);
+        if (s > 0) omega_[static_cast<std::size_t>(k)] = area.col(k).norm() / s;
+      }
   }
   Eigen::MatrixXd b, block_inv;
   const Scan scan =
