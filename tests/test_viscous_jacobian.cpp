@@ -538,7 +538,7 @@ TEST_CASE("consistent_closed walls: the parabola balances on every row, adiabati
                        << ", U x momentum input " << 0.7 * momentum << ", difference "
                        << energy - 0.7 * momentum << ", largest row " << scale);
         // round-off and the CG tolerance of the closure (1e-12 of its right-hand side)
-        CHECK(std::abs(energy - 0.7 * momentum) < 1e-10 * scale);
+        CHECK(std::abs(energy - 0.7 * momentum) < 1e-12 * scale);  // measured 1e-13
       } else {
         const Real expected = 2 * ph.mu * c.spec.box.length()[0];
         INFO("jitter " << jitter << ", u = y^2: relative error of the energy input "

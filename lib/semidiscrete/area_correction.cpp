@@ -48,7 +48,6 @@ Vec<Dim> AreaCorrection<Dim>::pair_delta(const Eigen::MatrixXd& lam, Index i, In
         closed_[j] ? Vec<Dim>(lam.col(j).template segment<Dim>(nm)) : Vec<Dim>::Zero();
     d += li - lj;
   }
-  if (!omega_.empty()) return (0.5 * omega_[k]) * d;  // omega_ji = omega_ij: still antisymmetric
   return 0.5 * d;
 }
 
@@ -143,15 +142,8 @@ typename AreaCorrection<Dim>::Scan AreaCorrection<Dim>::assemble(
       live_[k] = 1;
       r_.col(k) = box.displacement(x.col(i), x.col(j));
       M += area.col(k) * r_.col(k).transpose();
-      S += area.col(k);
-      if (!omega_.empty()) {
-        const Real h = 0.5 * omega_[k];
-        R += h * r_.col(k) * r_.col(k).transpose();
-        rs += h * r_.col(k);
-        deg += h;
-        continue;
-      }
       R += 0.5 * r_.col(k) * r_.col(k).transpose();
+      S += area.col(k);
       rs += 0.5 * r_.col(k);
       deg += 0.5;
     }
@@ -385,26 +377,6 @@ void AreaCorrection<Dim>::apply(
   live_.assign(static_cast<std::size_t>(nl.pairs()), 0);
   const bool all = closing && std::all_of(on_.begin(), on_.end(), [](char c) { return c != 0; }) &&
                    std::all_of(closed_.begin(), closed_.end(), [](char c) { return c != 0; });
-  omega_.clear();
-  if (all) {
-    // consistent_closed: the change is weighted by the pair's own area relative to its rows'
-    // largest, min sum |delta_ij|^2 / omega_ij with omega_ij = |A_ij| / sqrt(a_i a_j), a_i =
-    // max_k |A_ik|: the correction goes onto the strong near pairs, on graded clouds too (a
-    // global max made the small rows stiff there). Measured on the 40-across Poiseuille start-up
-    // at t = 0.1: 1.20e-3 unweighted, 6.1e-4 weighted (docs/viscous.md).
-    std::vector<Real> arow(static_cast<std::size_t>(n), 0);
-    for (Index i = 0; i < n; ++i)
-      for (Index k = nl.begin(i); k < nl.end(i); ++k)
-        arow[static_cast<std::size_t>(i)] =
-            std::max(arow[static_cast<std::size_t>(i)], area.col(k).norm());
-    omega_.assign(static_cast<std::size_t>(nl.pairs()), 1);
-    for (Index i = 0; i < n; ++i)
-      for (Index k = nl.begin(i); k < nl.end(i); ++k) {
-        const Real s = std::sqrt(arow[static_cast<std::size_t>(i)] *
-                                 arow[static_cast<std::size_t>(nl.neighbor(k))]);
-        if (s > 0) omega_[static_cast<std::size_t>(k)] = area.col(k).norm() / s;
-      }
-  }
   Eigen::MatrixXd b, block_inv;
   const Scan scan =
       assemble(box, x, volume, boundary_moment, area, boundary_sum, closing, b, block_inv);

@@ -110,9 +110,8 @@ class AreaCorrection {
   // projection of the null directions out of b.
   void make_compatible(const Box<Dim>& box, const Field& x, const Eigen::VectorXd& volume,
                        Eigen::MatrixXd& b);
-  Multipliers target_shift_;  // D_i per row (consistent_closed), empty otherwise
-  std::vector<Real> omega_;   // pair weights of the change (consistent_closed), empty otherwise
-  std::vector<char> live_;    // pair k has a nonzero area (and j != i)
+  Multipliers target_shift_;                    // D_i per row (consistent_closed), empty otherwise
+  std::vector<char> live_;                      // pair k has a nonzero area (and j != i)
   Eigen::Matrix<Real, Dim, Eigen::Dynamic> r_;  // x_j - x_i per stored pair
   AreaCorrectionStats stats_;
 };
