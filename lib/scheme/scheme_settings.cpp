@@ -13,6 +13,7 @@ const EnumNames<AreaForm> area_names{{AreaForm::antisymmetric, "antisymmetric"},
                                      {AreaForm::consistent, "consistent"},
                                      {AreaForm::consistent_walls, "consistent_walls"},
                                      {AreaForm::consistent_walls_closed, "consistent_walls_closed"},
+                                     {AreaForm::consistent_closed, "consistent_closed"},
                                      {AreaForm::closed, "closed"},
                                      {AreaForm::collocation, "collocation"}};
 const EnumNames<Transport> transport_names{{Transport::eulerian, "eulerian"},
@@ -81,7 +82,10 @@ SettingsTable<SchemeSettings> make_scheme_table() {
               "the mls-sph-ale preset uses it on fixed clouds and closed on moving ones, "
               "where the areas are re-solved at every position update), the same on the wall "
               "rows too (consistent_walls), and those rows closed as well "
-              "(consistent_walls_closed), Eq. 81 corrected so that every row's areas and "
+              "(consistent_walls_closed), both moments exact on every row (consistent_closed: "
+              "linearly consistent and conservative, with degree-2 viscous gradients on the wall "
+              "rows; meant for scheme.viscous_area), Eq. 81 corrected so "
+              "that every row's areas and "
               "boundary term sum to zero (closed: exact conservation, the Eq. 20 volumes "
               "keep their total), or FPM collocation 2 V_i grad N_ji (Eq. 113)")
       .choice("transport", &S::transport, transport_names,
