@@ -14,7 +14,8 @@ set(MLSALE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/mlsale)
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/cases/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mlsale/cases)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/tools/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mlsale/tools
-  USE_SOURCE_PERMISSIONS PATTERN "__pycache__" EXCLUDE)
+  USE_SOURCE_PERMISSIONS PATTERN "__pycache__" EXCLUDE PATTERN "*.egg-info" EXCLUDE
+  PATTERN "build" EXCLUDE)  # the mlsale_tools package and pyproject.toml too (docs/tools.md)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 install(EXPORT mlsaleTargets NAMESPACE mlsale:: DESTINATION ${MLSALE_CMAKE_DIR})

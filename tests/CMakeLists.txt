@@ -25,6 +25,7 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)
 endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/tools.cmake)  # the Python tools (label tools)
 
 # The layering is enforced by the build (lib/CMakeLists.txt): a target that links a module sees
 # the headers of that module and of those below it, and no others. The probes are built only by
