@@ -130,6 +130,18 @@ testing::ChannelStrip parabola_channel(Index n) {
   return c;
 }
 
+// Largest |viscous force / body force - 1| over the rows of the parabola channel: the parabola
+// is steady under the body force 8 mu per unit volume, so every row's force should balance it.
+Real worst_parabola_force(SemiDiscreteOperator<2>& op, const ParticleSet<2>& p) {
+  const auto y = op.initial_state();
+  std::vector<Real> f(y.size());
+  op.rhs_implicit(0, y.data(), f.data());
+  Real worst = 0;
+  for (Index i = 0; i < p.size(); ++i)
+    worst = std::max(worst, std::abs(-f[i * 4 + 1] / (8.0 * p.volume[i]) - 1));
+  return worst;
+}
+
 }  // namespace
 
 TEST_CASE("inviscid operator builds no implicit part", "[viscous]") {
@@ -411,12 +423,7 @@ TEST_CASE("viscous force on the Poiseuille parabola with degree-2 viscous gradie
       s.area = area;
       s.viscous_degree = 2;
       SemiDiscreteOperator<2> op(p, c.spec.box, c.walls, s, ph);
-      auto y = op.initial_state();
-      std::vector<Real> f(y.size());
-      op.rhs_implicit(0, y.data(), f.data());
-      Real worst = 0;
-      for (Index i = 0; i < p.size(); ++i)
-        worst = std::max(worst, std::abs(-f[i * 4 + 1] / (8.0 * p.volume[i]) - 1));
+      const Real worst = worst_parabola_force(op, p);
       INFO(n << " across, " << to_string(area) << ": largest |force / body force - 1| " << worst);
       if (area == AreaForm::consistent_walls)
         CHECK(worst < 1e-5);
@@ -485,12 +492,7 @@ TEST_CASE("consistent_closed walls: the parabola balances on every row, adiabati
     FlowPhysics<2> ph;
     ph.mu = 1.0;
     SemiDiscreteOperator<2> op(p, c.spec.box, c.walls, defaults, ph);
-    auto y = op.initial_state();
-    std::vector<Real> f(y.size());
-    op.rhs_implicit(0, y.data(), f.data());
-    Real worst = 0;
-    for (Index i = 0; i < p.size(); ++i)
-      worst = std::max(worst, std::abs(-f[i * 4 + 1] / (8.0 * p.volume[i]) - 1));
+    const Real worst = worst_parabola_force(op, p);
     const auto& st = op.geometry().viscous_area_correction();
     INFO(n << " across: largest |force / body force - 1| " << worst << "; CG " << st.iterations
            << ", change " << st.max_relative_change << ", reversed " << st.reversed_after);
