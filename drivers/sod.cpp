@@ -98,22 +98,30 @@ int main(int argc, char** argv) {
     const Real d_left = dev(m.rho_left, R.rho_star_left()),
                d_right = dev(m.rho_right, R.rho_star_right()), d_u = dev(m.u, R.u_star()),
                d_p = dev(m.p, R.p_star());
-    ctx.summary.set("plateau_density_left", m.rho_left);
-    ctx.summary.set("plateau_density_right", m.rho_right);
-    ctx.summary.set("plateau_velocity", m.u);
-    ctx.summary.set("plateau_pressure", m.p);
     ctx.summary.set("particles_outside", static_cast<Real>(m.outside));
-    ctx.report() << "star plateaus (" << m.n_left << " | " << m.n_right << " particles): density "
-                 << m.rho_left << " (exact " << R.rho_star_left() << ", " << 100 * d_left
-                 << " %) | " << m.rho_right << " (exact " << R.rho_star_right() << ", "
-                 << 100 * d_right << " %), velocity " << m.u << " (exact " << R.u_star() << ", "
-                 << 100 * d_u << " %), pressure " << m.p << " (exact " << R.p_star() << ", "
-                 << 100 * d_p << " %)\nparticles outside the tube: " << m.outside << "\n";
+    const bool found = m.n_left > 0 && m.n_right > 0;
+    if (found) {
+      ctx.summary.set("plateau_density_left", m.rho_left);
+      ctx.summary.set("plateau_density_right", m.rho_right);
+      ctx.summary.set("plateau_velocity", m.u);
+      ctx.summary.set("plateau_pressure", m.p);
+      ctx.report() << "star plateaus (" << m.n_left << " | " << m.n_right << " particles): density "
+                   << m.rho_left << " (exact " << R.rho_star_left() << ", " << 100 * d_left
+                   << " %) | " << m.rho_right << " (exact " << R.rho_star_right() << ", "
+                   << 100 * d_right << " %), velocity " << m.u << " (exact " << R.u_star() << ", "
+                   << 100 * d_u << " %), pressure " << m.p << " (exact " << R.p_star() << ", "
+                   << 100 * d_p << " %)\n";
+    } else {
+      // At coarse resolution the margin leaves no particle of a plateau to average over.
+      ctx.report() << "star plateaus: " << m.n_left << " | " << m.n_right
+                   << " particles farther than check.plateau_margin from the waves (none "
+                      "measured)\n";
+    }
+    ctx.report() << "particles outside the tube: " << m.outside << "\n";
     bool ok = l1 <= tol && m.outside == 0;
     const Real ptol = p.get_real("check.plateau");
     if (ptol > 0) {
       const Real worst = std::max({std::abs(d_left), std::abs(d_right), std::abs(d_u)});
-      const bool found = m.n_left > 0 && m.n_right > 0;
       ctx.report() << "check: plateau deviation " << worst
                    << (worst <= ptol && found ? " <= " : " > ") << ptol
                    << (found ? "" : " (a plateau has no particles)") << "\n";

@@ -148,3 +148,18 @@ add_test(NAME steady_sequencing_cavity COMMAND bash ${MLSALE_CLI}/steady_sequenc
   ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/steady_sequencing)
 set_tests_properties(steady_sequencing_cavity PROPERTIES LABELS "regression;cli"
   ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+
+# --plot (issue 22, item 3): the pictures of a finished run, drawn by tools/mlsale_tools from its
+# file. The steady cavity has series (its residual history), so it gets both pictures.
+mlsale_cli_test(cli_plot 0 "wrote .*/plot/cavity_series.png" ": error:"
+  ${PROJECT_BINARY_DIR}/bin/cavity --case ${PROJECT_SOURCE_DIR}/cases/cavity/ci.toml
+  --set integrator.method=steady --set scheme.area=closed --out ${MLSALE_CLI_OUT}/plot --force
+  --plot)
+mlsale_cli_test(cli_plot_field 0 "wrote .*/plot_field/sod_field.png" ": error:"
+  ${MLSALE_SOD} --case ${MLSALE_SOD_CI} --out ${MLSALE_CLI_OUT}/plot_field --force
+  --plot-field pressure)
+mlsale_cli_test(cli_plot_needs_out 2 "--plot draws from the run's file: give --out" "particles"
+  ${MLSALE_SOD} --case ${MLSALE_SOD_CI} --plot)
+mlsale_cli_test(cli_plot_bad_field 3 "unknown field 'bogus'.*|--plot: .* exited with 2" ""
+  ${MLSALE_SOD} --case ${MLSALE_SOD_CI} --out ${MLSALE_CLI_OUT}/plot_bad --force
+  --plot-field bogus)

@@ -109,6 +109,9 @@ run(bad_series 2 ${tools} plot-series ${cyl} --series forces dragx -o ${OUT}/x.p
 expect_match(bad_series "${bad_series_err}" "^[^\n]*unknown series 'dragx'[^\n]*\n$")
 run(no_series 2 ${tools} plot-series ${sw} -o ${OUT}/x.png)
 expect_match(no_series "${no_series_err}" "^[^\n]*has no series\n$")
+# --allow-empty (what the drivers' --plot passes): no series is not an error, and nothing is drawn.
+run(no_series_allowed 0 ${tools} plot-series ${sw} --allow-empty -o ${OUT}/x.png)
+expect_match(no_series_allowed "${no_series_allowed_out}" "no series, nothing plotted")
 run(list_missing 2 ${tools} list ${OUT}/no_such.h5)
 if(EXISTS ${OUT}/x.png)
   message(FATAL_ERROR "a failed command left ${OUT}/x.png")

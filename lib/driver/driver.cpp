@@ -16,6 +16,7 @@
 #include "core/version.hpp"
 #include "driver/flow_physics_params.hpp"
 #include "driver/output_settings.hpp"
+#include "driver/plots.hpp"
 #include "driver/restart.hpp"
 #include "observers/checkpoint.hpp"
 #include "scheme/scheme_settings.hpp"
@@ -30,7 +31,7 @@ void print_usage(const DriverSpec& spec, const Params& p) {
       << spec.name << ": " << spec.description << "\n\n"
       << "usage: " << spec.name
       << " [--case FILE] [--set key=value]... [--scheme PRESET] [--out DIR] [--force]\n"
-      << "       [--restart FILE[:INDEX]] [--summary-json] [--check] [--help]\n\n"
+      << "       [--restart FILE[:INDEX]] [--summary-json] [--check] [--plot] [--help]\n\n"
       << "  --case FILE       TOML case file (cases/" << spec.name << "/*.toml)\n"
       << "  --set key=value   override one parameter (repeatable, applied after --case)\n"
       << "  --scheme PRESET   same as --set scheme.preset=PRESET\n"
@@ -42,7 +43,12 @@ void print_usage(const DriverSpec& spec, const Params& p) {
       << "                    integrator.fixed_dt\n"
       << "  --summary-json    print the run summary as one JSON line on stdout\n"
       << "  --check           exit with code 7 if the case's accuracy check fails\n"
-      << "  --ladder N1,N2,.. rerun at these resolutions and print errors with observed orders\n\n"
+      << "  --ladder N1,N2,.. rerun at these resolutions and print errors with observed orders\n"
+      << "  --plot            after the run, DIR/" << spec.name
+      << "_field.png (speed on the last snapshot) and\n"
+      << "                    DIR/" << spec.name
+      << "_series.png (the stored series), drawn by tools/mlsale_tools\n"
+      << "  --plot-field NAME the same, coloured by NAME (density, pressure, ...)\n\n"
       << "parameters:\n"
       << p.help();
 }
@@ -206,6 +212,7 @@ struct CommandLine {
   std::vector<std::string> sets;
   bool help = false;
   std::vector<long> ladder;
+  std::string plot_field;  // --plot / --plot-field: the field of the picture (empty: no pictures)
 };
 
 CommandLine parse_command_line(int argc, char** argv, DriverContext& ctx) {
@@ -232,6 +239,10 @@ CommandLine parse_command_line(int argc, char** argv, DriverContext& ctx) {
       ctx.check = true;
     else if (arg == "--ladder")
       cl.ladder = parse_ladder(need_value(a, argc, argv));
+    else if (arg == "--plot")
+      cl.plot_field = "speed";
+    else if (arg == "--plot-field")
+      cl.plot_field = need_value(a, argc, argv);
     else
       throw ConfigError("unknown option '" + arg + "' (see --help)");
   }
@@ -251,6 +262,8 @@ void resolve_parameters(const DriverSpec& spec, DriverContext& ctx, const Comman
     ctx.params.load_string(restart_parameters(ctx.restart),
                            parse_restart(ctx.restart).path + ":/@parameters");
   }
+  if (!cl.plot_field.empty() && ctx.out_dir.empty())
+    throw ConfigError("--plot draws from the run's file: give --out DIR as well");
   if (!ctx.case_file.empty()) ctx.params.load_file(ctx.case_file);
   // The cloud of a restart comes from the file: keys that built it cannot change.
   std::vector<std::pair<std::string, std::string>> frozen;
@@ -297,6 +310,10 @@ int run_driver(int argc, char** argv, const DriverSpec& spec) {
     ctx.summary.set("cpu_seconds", cpu_seconds() - cpu0);
     if (ctx.check) ctx.summary.set("check_passed", passed);
     if (ctx.summary_json) std::cout << ctx.summary.dump() << std::endl;
+    // Pictures also of a run that missed its check: they show how.
+    if (!cl.plot_field.empty())
+      for (const std::string& png : plot_run(ctx, cl.plot_field))
+        ctx.report() << "wrote " << png << "\n";
     if (ctx.check && !passed) {
       std::cerr << spec.name << ": check failed (see the error report above)\n";
       return exit_check_failed;

@@ -19,6 +19,8 @@ def add_arguments(ap):
     ap.add_argument("--series", nargs="+", metavar="NAME", help="default: every series")
     ap.add_argument("--columns", nargs="+", metavar="COLUMN", help="only these columns (y)")
     ap.add_argument("-o", "--output", required=True)
+    ap.add_argument("--allow-empty", action="store_true",
+                    help="a file without series is not an error: print so, write nothing")
 
 
 def spans_decades(y):
@@ -32,6 +34,9 @@ def run(a):
     with open_file(a.file) as f:
         names = a.series or series_names(f)
         if not names:
+            if a.allow_empty:
+                print(f"{a.file}: no series, nothing plotted")
+                return
             raise ToolError(f"file '{a.file}' has no series")
         data = [(n,) + series(f, n, a.file) for n in names]
         case = f.attrs.get("case", "")
