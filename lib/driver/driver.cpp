@@ -311,9 +311,7 @@ int run_driver(int argc, char** argv, const DriverSpec& spec) {
     if (ctx.check) ctx.summary.set("check_passed", passed);
     if (ctx.summary_json) std::cout << ctx.summary.dump() << std::endl;
     // Pictures also of a run that missed its check: they show how.
-    if (!cl.plot_field.empty())
-      for (const std::string& png : plot_run(ctx, cl.plot_field))
-        ctx.report() << "wrote " << png << "\n";
+    if (!cl.plot_field.empty()) plot_run(ctx, cl.plot_field);
     if (ctx.check && !passed) {
       std::cerr << spec.name << ": check failed (see the error report above)\n";
       return exit_check_failed;

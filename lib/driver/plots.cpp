@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 
 #include "core/data_dir.hpp"
 #include "core/errors.hpp"
@@ -31,6 +32,9 @@ int run_tool(const std::vector<std::string>& argv, const std::string& tools) {
   for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
   args.push_back(nullptr);
   envp.push_back(nullptr);
+  // The tool writes to the same stdout and stderr: what the run has printed goes first.
+  std::cout.flush();
+  std::cerr.flush();
   pid_t pid = 0;
   if (posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), envp.data()) != 0) return 127;
   int status = 0;
