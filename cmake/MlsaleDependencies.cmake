@@ -16,6 +16,10 @@ find_package(nlohmann_json 3.9 REQUIRED)
 find_package(SUNDIALS MODULE REQUIRED)
 find_package(SuiteSparse MODULE REQUIRED)
 
+# muParser: the expressions of the general flow driver's case files (drivers/flow.cpp only).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
+
 # The names the tests and fuzz targets link.
 add_library(mlsale_hdf5 ALIAS hdf5::hdf5)
 

@@ -8,6 +8,8 @@ foreach(src ${MLSALE_DRIVERS})
   target_link_libraries(${name} PRIVATE mlsale)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endforeach()
+# The general flow driver parses the expressions of its case files with muParser.
+target_link_libraries(flow PRIVATE PkgConfig::MUPARSER)
 # Installed as <prefix>/bin/<case>; they find the case files in <prefix>/share/mlsale
 # (core/data_dir.hpp).
 install(TARGETS ${MLSALE_DRIVER_TARGETS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

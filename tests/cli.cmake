@@ -163,3 +163,23 @@ mlsale_cli_test(cli_plot_needs_out 2 "--plot draws from the run's file: give --o
 mlsale_cli_test(cli_plot_bad_field 3 "unknown field 'bogus'.*|--plot: .* exited with 2" ""
   ${MLSALE_SOD} --case ${MLSALE_SOD_CI} --out ${MLSALE_CLI_OUT}/plot_bad --force
   --plot-field bogus)
+
+# The general flow driver (issue 22, item 2, first part; docs/flow.md): the cavity as a case
+# file reproduces the cavity driver bit for bit, and bad case input exits 2 naming the key.
+add_test(NAME flow_cavity_sameness COMMAND bash ${MLSALE_CLI}/flow_sameness.sh
+  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/flow_sameness)
+set_tests_properties(flow_cavity_sameness PROPERTIES LABELS "regression;cli"
+  ENVIRONMENT "OMP_NUM_THREADS=1")
+mlsale_cli_test(cli_flow_unknown_name 2 "initial.u = \"sin\\(z\\)\": Unexpected token \"z\"" "particles"
+  ${PROJECT_BINARY_DIR}/bin/flow --set "initial.u=sin(z)")
+mlsale_cli_test(cli_flow_bad_syntax 2 "boundary.top.u = \"x \\+\": Unexpected end of expression" "particles"
+  ${PROJECT_BINARY_DIR}/bin/flow --set "boundary.top.u=x +")
+mlsale_cli_test(cli_flow_negative_density 2 "initial.density and initial.pressure must be positive. at \\(" ""
+  ${PROJECT_BINARY_DIR}/bin/flow --set resolution=8 --set "initial.density=1 - 2*x")
+mlsale_cli_test(cli_flow_bad_side 2 "boundary.top.type.*not one of the allowed choices" "particles"
+  ${PROJECT_BINARY_DIR}/bin/flow --set boundary.top.type=wall)
+mlsale_cli_test(cli_flow_empty_box 2 "domain: x_max must exceed x_min" "particles"
+  ${PROJECT_BINARY_DIR}/bin/flow --set domain.x_max=0)
+mlsale_cli_test(cli_flow_shear_layer 0 "relative|wrote .*flow.h5" "error"
+  ${PROJECT_BINARY_DIR}/bin/flow --case ${PROJECT_SOURCE_DIR}/cases/flow/shear_layer.toml
+  --set resolution=16 --set t_end=0.02 --out ${MLSALE_CLI_OUT}/flow_shear --force --check)

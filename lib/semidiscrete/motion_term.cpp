@@ -127,7 +127,8 @@ void MotionTerm<Dim>::check_inside(const Box<Dim>& box, const Positions& x) {
   for (Index i = 0; i < x.cols(); ++i)
     for (int k = 0; k < Dim; ++k) {
       if (box.periodic[k]) continue;
-      const bool below = x(k, i)<box.lo[k], above = x(k, i)> box.hi[k];
+      const bool below = x(k, i) < box.lo[k];
+      const bool above = x(k, i) > box.hi[k];
       if (!below && !above) continue;
       std::ostringstream m;
       m << "particle " << i << " at (";
