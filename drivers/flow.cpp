@@ -103,6 +103,11 @@ int main(int argc, char** argv) {
     p.declare_string("initial.u", "0", "initial x velocity, f(x, y)");
     p.declare_string("initial.v", "0", "initial y velocity, f(x, y)");
     p.declare_string("initial.pressure", "p0", "initial pressure, f(x, y)");
+    p.declare_string("exact.u", "", "exact x velocity at t_end, f(x, y) (empty: none)");
+    p.declare_string("exact.v", "0", "exact y velocity at t_end, f(x, y), with exact.u");
+    p.declare_real("check.velocity_rel", 0.0,
+                   "--check with exact.u: largest relative L2 velocity error (0: not checked)", 0.0,
+                   1e3);
   };
   spec.run = [](DriverContext& ctx) {
     const Params& p = ctx.params;
@@ -161,12 +166,25 @@ int main(int argc, char** argv) {
                           std::to_string(r) + " and " + std::to_string(q));
       return Euler<2>::primitive(r, Vec<2>((*u)(x), (*v)(x)), q);
     };
+    // An exact velocity (a steady one: it is compared at t_end); its density and pressure are
+    // the reference ones, so only the velocity error means anything.
+    if (!p.get_string("exact.u").empty()) {
+      const auto eu = std::make_shared<Expression>(p, "exact.u", constants);
+      const auto ev = std::make_shared<Expression>(p, "exact.v", constants);
+      fc.exact = [=](const Vec<2>& x, Real) {
+        return Euler<2>::primitive(1.0, Vec<2>((*eu)(x), (*ev)(x)), p0);
+      };
+    }
     const FlowResult<2> r = run_flow_case<2>(ctx, fc);
-    // --check: the run completed (and reached its steady state when one was asked for).
+    // --check: the run completed, reached its steady state when one was asked for, and is within
+    // check.velocity_rel of exact.u, exact.v when those are given.
     const bool wants_steady = p.get_real("steady.tolerance") > 0 || r.steady_solve;
     if (wants_steady && !r.steady)
       ctx.report() << "check: steady state not reached (see the report above)\n";
-    return !wants_steady || r.steady;
+    bool ok = !wants_steady || r.steady;
+    if (fc.exact && p.get_real("check.velocity_rel") > 0)
+      ok = check_relative_velocity_error<2>(ctx, fc, r) && ok;
+    return ok;
   };
   return run_driver(argc, argv, spec);
 }

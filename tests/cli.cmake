@@ -183,3 +183,9 @@ mlsale_cli_test(cli_flow_empty_box 2 "domain: x_max must exceed x_min" "particle
 mlsale_cli_test(cli_flow_shear_layer 0 "relative|wrote .*flow.h5" "error"
   ${PROJECT_BINARY_DIR}/bin/flow --case ${PROJECT_SOURCE_DIR}/cases/flow/shear_layer.toml
   --set resolution=16 --set t_end=0.02 --out ${MLSALE_CLI_OUT}/flow_shear --force --check)
+# An inflow/outflow channel solved for its steady state against the parabola (exact.u): measured
+# 1.16e-2 at 16 across (bound 2e-2 in the case file), in 24 iterations.
+mlsale_cli_test(cli_flow_channel 0 "check: 0.01[0-9]* <= 0.02" ": error:"
+  ${PROJECT_BINARY_DIR}/bin/flow --case ${PROJECT_SOURCE_DIR}/cases/flow/channel.toml
+  --set integrator.method=steady --check)
+
