@@ -11,13 +11,16 @@
 // Bodies inside the box, probes and forces are not in this first part (issue 22).
 #include <muParser.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
+#include <sstream>
 
 #include "core/errors.hpp"
 #include "driver/flow_case.hpp"
 #include "driver/flow_physics_params.hpp"
+#include "particles/generators.hpp"
 
 using namespace mlsale;
 
@@ -69,6 +72,155 @@ BoundaryType side_type(const std::string& name) {
   return BoundaryType::far_field;
 }
 
+// One body inside the box (body.shape): a circle, or a closed polygon given as "x y, x y, ...".
+// The cloud is the box lattice without the particles inside it, each cut particle's volume the
+// part of its cell outside the body (16 samples; below a quarter of a cell it is dropped), so
+// the body's surface is represented to first order in the spacing. The body's boundary
+// quadrature: two Gauss points per piece of about one spacing, normals pointing from the fluid
+// into the body (Boundary: outward from the fluid).
+struct Body {
+  std::string shape = "none";
+  Vec<2> centre = Vec<2>::Zero();
+  Real radius = 0;
+  std::vector<Vec<2>> vertices;  // counter-clockwise
+
+  bool inside(const Vec<2>& p) const {
+    if (shape == "circle") return (p - centre).norm() < radius;
+    bool in = false;  // even-odd rule
+    for (std::size_t a = 0, b = vertices.size() - 1; a < vertices.size(); b = a++) {
+      const Vec<2>&u = vertices[a], &v = vertices[b];
+      if ((u[1] > p[1]) != (v[1] > p[1]) &&
+          p[0] < (v[0] - u[0]) * (p[1] - u[1]) / (v[1] - u[1]) + u[0])
+        in = !in;
+    }
+    return in;
+  }
+};
+
+bool segments_cross(const Vec<2>& a, const Vec<2>& b, const Vec<2>& c, const Vec<2>& d) {
+  auto cross = [](const Vec<2>& o, const Vec<2>& p, const Vec<2>& q) {
+    return (p[0] - o[0]) * (q[1] - o[1]) - (p[1] - o[1]) * (q[0] - o[0]);
+  };
+  const Real d1 = cross(c, d, a), d2 = cross(c, d, b), d3 = cross(a, b, c), d4 = cross(a, b, d);
+  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
+}
+
+Body body_from_parameters(const Params& p, const Box<2>& box, Real dx) {
+  Body b;
+  b.shape = p.get_string("body.shape");
+  if (b.shape == "none") return b;
+  std::vector<Vec<2>> hull;  // the points that must lie inside the box
+  Real area = 0;
+  if (b.shape == "circle") {
+    b.centre = Vec<2>(p.get_real("body.centre_x"), p.get_real("body.centre_y"));
+    b.radius = p.get_real("body.radius");
+    if (!(b.radius > 0)) throw ConfigError("body.radius must be positive for body.shape = circle");
+    for (int k = 0; k < 4; ++k)
+      hull.push_back(b.centre + b.radius * Vec<2>(std::cos(k * M_PI / 2), std::sin(k * M_PI / 2)));
+    area = M_PI * b.radius * b.radius;
+  } else {
+    std::istringstream in(p.get_string("body.points"));
+    std::string item;
+    while (std::getline(in, item, ',')) {
+      std::istringstream xy(item);
+      Vec<2> v;
+      std::string rest;
+      if (!(xy >> v[0] >> v[1]) || (xy >> rest))
+        throw ConfigError("body.points: '" + item +
+                          "' is not a pair 'x y' (points are 'x y, x y, ...')");
+      b.vertices.push_back(v);
+    }
+    const std::size_t n = b.vertices.size();
+    if (n < 3)
+      throw ConfigError("body.points: a polygon needs at least 3 points, got " + std::to_string(n));
+    for (std::size_t a = 0; a < n; ++a) {
+      const Vec<2>&u = b.vertices[a], &v = b.vertices[(a + 1) % n];
+      if ((v - u).norm() == 0)
+        throw ConfigError("body.points: points " + std::to_string(a + 1) + " and " +
+                          std::to_string((a + 1) % n + 1) + " coincide");
+      area += 0.5 * (u[0] * v[1] - v[0] * u[1]);
+    }
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t c = a + 2; c < n; ++c) {
+        if (a == 0 && c == n - 1) continue;  // neighbours through the closing edge
+        if (segments_cross(b.vertices[a], b.vertices[a + 1], b.vertices[c],
+                           b.vertices[(c + 1) % n]))
+          throw ConfigError("body.points: the polygon intersects itself (edge " +
+                            std::to_string(a + 1) + " crosses edge " + std::to_string(c + 1) + ")");
+      }
+    if (area < 0) std::reverse(b.vertices.begin(), b.vertices.end());
+    area = std::abs(area);
+    hull = b.vertices;
+  }
+  for (const Vec<2>& v : hull)
+    for (int k = 0; k < 2; ++k)
+      if (!box.periodic[k] && !(v[k] > box.lo[k] + dx && v[k] < box.hi[k] - dx))
+        throw ConfigError("body (" + b.shape + "): the point (" + std::to_string(v[0]) + ", " +
+                          std::to_string(v[1]) + ") is not inside the box by a spacing");
+  if (area < 4 * dx * dx)
+    throw ConfigError("body (" + b.shape + "): its area " + std::to_string(area) +
+                      " is under 4 cells of the spacing " + std::to_string(dx) +
+                      ": raise resolution");
+  return b;
+}
+
+ParticleSet<2> cloud_around(const Body& body, const LatticeSpec<2>& spec, Real dx) {
+  const ParticleSet<2> all = make_lattice(spec);
+  std::vector<Index> keep;
+  std::vector<Real> fraction;
+  for (Index i = 0; i < all.size(); ++i) {
+    int outside = 0;
+    for (int a = 0; a < 4; ++a)
+      for (int c = 0; c < 4; ++c)
+        outside += !body.inside(all.x.col(i) + dx * Vec<2>((a - 1.5) / 4, (c - 1.5) / 4));
+    if (body.inside(all.x.col(i)) || outside < 4) continue;
+    keep.push_back(i);
+    fraction.push_back(outside / 16.0);
+  }
+  ParticleSet<2> c(static_cast<Index>(keep.size()));
+  for (std::size_t k = 0; k < keep.size(); ++k) {
+    c.x.col(k) = all.x.col(keep[k]);
+    c.h[k] = all.h[keep[k]];
+    c.volume[k] = all.volume[keep[k]] * fraction[k];
+  }
+  return c;
+}
+
+// The body's quadrature points (condition index `condition` of b), appended to b.
+void add_body_boundary(const Body& body, Real dx, Real h, int condition, Boundary<2>& b) {
+  const Real g = 0.5 / std::sqrt(3.0);  // two-point Gauss on [-1/2, 1/2]
+  auto add = [&](const Vec<2>& x, const Vec<2>& n, Real w) {
+    b.point.push_back(x);
+    b.normal.push_back(n);
+    b.weight.push_back(w);
+    b.condition.push_back(condition);
+    b.h.push_back(h);
+    if (!b.velocity.empty()) b.velocity.push_back(Vec<2>::Zero());
+  };
+  if (body.shape == "circle") {
+    const Index n = std::max<Index>(16, static_cast<Index>(std::ceil(2 * M_PI * body.radius / dx)));
+    const Real dth = 2 * M_PI / static_cast<Real>(n);
+    for (Index s = 0; s < n; ++s)
+      for (Real off : {-g, g}) {
+        const Real th = (static_cast<Real>(s) + 0.5 + off) * dth;
+        const Vec<2> e(std::cos(th), std::sin(th));
+        add(body.centre + body.radius * e, -e, 0.5 * body.radius * dth);
+      }
+    return;
+  }
+  const std::size_t nv = body.vertices.size();
+  for (std::size_t a = 0; a < nv; ++a) {
+    const Vec<2> u = body.vertices[a], v = body.vertices[(a + 1) % nv], t = v - u;
+    const Real len = t.norm();
+    const Vec<2> n = Vec<2>(-t[1], t[0]) / len;  // counter-clockwise: points into the body
+    const Index m = std::max<Index>(1, static_cast<Index>(std::ceil(len / dx - 1e-9)));
+    for (Index s = 0; s < m; ++s)
+      for (Real off : {-g, g})
+        add(u + ((static_cast<Real>(s) + 0.5 + off) / static_cast<Real>(m)) * t, n,
+            0.5 * len / static_cast<Real>(m));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -99,6 +251,15 @@ int main(int argc, char** argv) {
       p.declare_string(k + ".u", "0", std::string("x velocity on the ") + s + " side, f(x, y)");
       p.declare_string(k + ".v", "0", std::string("y velocity on the ") + s + " side, f(x, y)");
     }
+    p.declare_string("body.shape", "none", "a body inside the box", {"none", "circle", "polygon"});
+    p.declare_real("body.centre_x", 0.5, "circle: centre x");
+    p.declare_real("body.centre_y", 0.5, "circle: centre y");
+    p.declare_real("body.radius", 0.0, "circle: radius", 0.0, 1e12);
+    p.declare_string("body.points", "",
+                     "polygon: its corners, 'x y, x y, ...' (either orientation)");
+    p.declare_string("body.type", "no_slip",
+                     "the body's wall: no-slip at T0, no-slip adiabatic, slip",
+                     {"no_slip", "no_slip_adiabatic", "slip"});
     p.declare_string("initial.density", "rho0", "initial density, f(x, y)");
     p.declare_string("initial.u", "0", "initial x velocity, f(x, y)");
     p.declare_string("initial.v", "0", "initial y velocity, f(x, y)");
@@ -153,6 +314,42 @@ int main(int argc, char** argv) {
       fc.wall_velocity = [side_velocity](const Vec<2>& x, int side) {
         return Vec<2>((*side_velocity[2 * side])(x), (*side_velocity[2 * side + 1])(x));
       };
+
+    // A body: the lattice without it, and its wall after the box's sides.
+    const Real dx = L / static_cast<Real>(p.get_int("resolution"));
+    const Body body = body_from_parameters(p, fc.box, dx);
+    if (body.shape != "none") {
+      LatticeSpec<2> spec;
+      spec.box = fc.box;
+      for (int k = 0; k < 2; ++k)
+        spec.n[k] = std::max<Index>(1, static_cast<Index>(std::llround(fc.box.length()[k] / dx)));
+      spec.jitter = p.get_real("jitter");
+      spec.seed = static_cast<std::uint64_t>(p.get_int("seed"));
+      fc.make_cloud = [body, spec, dx](Real, Real h_over_dx) {
+        LatticeSpec<2> s = spec;
+        s.h_over_dx = h_over_dx;
+        return cloud_around(body, s, dx);
+      };
+      BoundaryCondition<2> wall;
+      wall.type = side_type(p.get_string("body.type"));
+      wall.temperature = p.get_string("body.type") == "no_slip_adiabatic" ? 0.0 : T0;
+      const auto sides = fc.sides;
+      const auto wall_velocity = fc.wall_velocity;
+      const Box<2> box = fc.box;
+      fc.make_boundary = [=](const ParticleSet<2>& c) {
+        Boundary<2> b = make_box_boundary(box, dx, c.h[0], sides);
+        if (wall_velocity)
+          for (Index q = 0; q < b.size(); ++q) {
+            int side = 0;
+            for (int k = 0; k < 2; ++k)
+              if (std::abs(b.normal[q][k]) > 0.5) side = 2 * k + (b.normal[q][k] > 0);
+            b.velocity.push_back(wall_velocity(b.point[q], side));
+          }
+        b.conditions.push_back(wall);
+        add_body_boundary(body, dx, c.h[0], static_cast<int>(b.conditions.size()) - 1, b);
+        return b;
+      };
+    }
 
     const auto rho = std::make_shared<Expression>(p, "initial.density", constants);
     const auto u = std::make_shared<Expression>(p, "initial.u", constants);

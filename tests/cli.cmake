@@ -189,3 +189,11 @@ mlsale_cli_test(cli_flow_channel 0 "check: 0.01[0-9]* <= 0.02" ": error:"
   ${PROJECT_BINARY_DIR}/bin/flow --case ${PROJECT_SOURCE_DIR}/cases/flow/channel.toml
   --set integrator.method=steady --check)
 
+# Bodies: twelve malformed ones exit 2 naming the piece, before any work; the square body's
+# steady flow is symmetric (to 1e-6; measured 1e-10) and recirculates behind it.
+add_test(NAME flow_geometry_errors COMMAND bash ${MLSALE_CLI}/flow_geometry.sh
+  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+add_test(NAME flow_square_body COMMAND bash ${MLSALE_CLI}/flow_body.sh
+  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/flow_body)
+set_tests_properties(flow_geometry_errors flow_square_body PROPERTIES LABELS "regression;cli"
+  ENVIRONMENT "OMP_NUM_THREADS=1")

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# flow_body.sh BIN SRC WORK: flow past the square body of cases/flow/square_body_ci.toml, solved
+# for its steady state. The case is symmetric about y = 1 (cloud, body, conditions), so the
+# steady flow must be: u even and v odd in y - 1, to the solver's tolerance. Behind the body, at
+# Re 20, the flow separates: u < 0 on the centreline just downstream (a recirculation bubble).
+set -euo pipefail
+bin=$1 src=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+"$bin/bin/flow" --case "$src/cases/flow/square_body_ci.toml" --out "$work" --check >"$work/run.log"
+grep -E "^steady state: converged" "$work/run.log"
+/usr/bin/python3 - "$work/flow.h5" <<'PY'
+import sys
+import h5py
+import numpy as np
+
+f = h5py.File(sys.argv[1], "r")
+snaps = sorted(k for k in f["snapshots"] if f["snapshots"][k].attrs.get("complete", 0) == 1)
+s = f["snapshots"][snaps[-1]]
+x, u = s["position"][...], s["velocity"][...]
+key = {(round(a, 9), round(b, 9)): i for i, (a, b) in enumerate(x)}
+mirror = np.array([key[(round(a, 9), round(2.0 - b, 9))] for a, b in x])
+even = np.abs(u[:, 0] - u[mirror, 0]).max() / np.abs(u[:, 0]).max()
+odd = np.abs(u[:, 1] + u[mirror, 1]).max() / np.abs(u[:, 1]).max()
+line = (np.abs(x[:, 1] - 1.0) < 0.05) & (x[:, 0] > 1.7) & (x[:, 0] < 2.1)
+umin = u[line, 0].min()
+print(f"symmetry: u {even:.2e}, v {odd:.2e} of their largest values; "
+      f"u on the centreline behind the body down to {umin:.4f}")
+assert even < 1e-6 and odd < 1e-6, "the steady flow is not symmetric about y = 1"
+assert umin < 0, "no recirculation behind the body"
+PY
+echo "flow_body.sh: ok"
