@@ -23,6 +23,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "analysis/body_forces.hpp"
 #include "analysis/probe.hpp"
 #include "core/errors.hpp"
 #include "driver/flow_case.hpp"
@@ -65,67 +66,14 @@ void add_circle(Boundary<2>& b, const RingCloud& rc, Real r, bool body, int cond
     }
 }
 
-struct Forces {
-  Vec<2> pressure = Vec<2>::Zero(), viscous = Vec<2>::Zero();
-};
-
-// Pressure and viscous forces on the body, and the wall shear tau_t = t . tau . n at every body
-// point, with the run's MLS shape functions at the body's quadrature points.
-class BodyForces {
- public:
-  BodyForces(const RingCloud& rc, Real R, const Box<2>& box, const SchemeSettings& scheme,
-             const IdealGas& gas, Real mu)
-      : box_(box),
-        W_(scheme.approx.kernel, 2),
-        degree_(std::max(1, scheme.approx.degree)),
-        h_over_dx_(scheme.effective_h_over_dx()),
-        gas_(gas),
-        mu_(mu) {
-    add_circle(body_, rc, R, true, 0, 0.0);  // the same points as the body in make_boundary
-  }
-  const Boundary<2>& body() const { return body_; }
-  const Box<2>& box() const { return box_; }
-  const Kernel& kernel() const { return W_; }
-  int degree() const { return degree_; }
-
-  Forces operator()(const ParticleSet<2>& s, std::vector<Real>* shear) const {
-    const std::vector<Vec<2>>&bp = body_.point, &bn = body_.normal;
-    const std::vector<Real>& bw = body_.weight;
-    const Real lambda = -2.0 / 3.0 * mu_;
-    Eigen::MatrixXd vals(3, s.size());
-    for (Index i = 0; i < s.size(); ++i) {
-      const auto q = Euler<2>::to_primitive(Euler<2>::State(s.U.col(i)), gas_);
-      vals.col(i) << q[1], q[2], q[3];
-    }
-    Eigen::MatrixXd v, gr;
-    interpolate_with_gradient_at<2>(s.x, s.h, box_, W_, degree_, vals, bp,
-                                    std::vector<Real>(bp.size(), s.h[0]), v, gr);
-    Forces f;
-    const Real pen = 2 * h_over_dx_ / s.h[0];  // 2 / dx at the wall
-    for (std::size_t q = 0; q < bp.size(); ++q) {
-      const Index c = static_cast<Index>(q);
-      const Vec<2> n = bn[q];
-      Eigen::Matrix2d G;  // G(a, d) = d u_a / d x_d, with the wall value u = 0 imposed
-      for (int a = 0; a < 2; ++a)
-        for (int d = 0; d < 2; ++d) G(a, d) = gr(a * 2 + d, c) + pen * (0.0 - v(a, c)) * n[d];
-      const Eigen::Matrix2d tau =
-          mu_ * (G + G.transpose()) + lambda * G.trace() * Eigen::Matrix2d::Identity();
-      f.pressure += bw[q] * v(2, c) * n;
-      f.viscous -= bw[q] * tau * n;
-      if (shear) shear->push_back(Vec<2>(-n[1], n[0]).dot(tau * n));
-    }
-    return f;
-  }
-
- private:
-  Boundary<2> body_;
-  Box<2> box_;
-  Kernel W_;
-  int degree_;
-  Real h_over_dx_;
-  IdealGas gas_;
-  Real mu_;
-};
+// The body's points for BodyForces: the same as the body in make_boundary.
+BodyForces body_forces(const RingCloud& rc, Real R, const Box<2>& box, const SchemeSettings& scheme,
+                       const IdealGas& gas, Real mu) {
+  Boundary<2> body;
+  add_circle(body, rc, R, true, 0, 0.0);
+  return BodyForces(std::move(body), box, scheme.approx.kernel, scheme.approx.degree,
+                    scheme.effective_h_over_dx(), gas, mu);
+}
 
 // Recirculation length behind the body (in D): u on the axis, first sign change from negative
 // to positive. Right behind the body u is ~0 (no slip) and its sign there is noise: the bubble
@@ -350,7 +298,7 @@ int main(int argc, char** argv) {
 
     const auto forces = std::make_shared<CylinderForces>(
         p.get_real("forces.interval"),
-        BodyForces(rc, R, fc.box, scheme_from_parameters(p), fc.physics.gas, nu),
+        body_forces(rc, R, fc.box, scheme_from_parameters(p), fc.physics.gas, nu),
         CylinderForces::Setup{re, D, U, R, r_out, 0.5 * 1.0 * U * U * D, rc.n_theta,
                               rc.r_face.size() - 1});
     fc.observers.push_back(forces);

@@ -14,9 +14,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <optional>
 #include <sstream>
 
+#include "analysis/body_forces.hpp"
 #include "core/errors.hpp"
 #include "driver/flow_case.hpp"
 #include "driver/flow_physics_params.hpp"
@@ -221,6 +224,62 @@ void add_body_boundary(const Body& body, Real dx, Real h, int condition, Boundar
   }
 }
 
+// Drag and lift of the body every forces.interval (series `forces`) and at the end (cd, cl in
+// the summary), as coefficients of rho0 U^2 L / 2. The forces use the scheme the run resolved
+// for its cloud (its MLS degree may be the cloud's, scheme.irregular_degree).
+class FlowBodyForces : public SampledObserver<2> {
+ public:
+  FlowBodyForces(Real interval, Boundary<2> body, const Box<2>& box, const IdealGas& gas, Real mu,
+                 Real q_ref)
+      : SampledObserver<2>(interval),
+        body_(std::move(body)),
+        box_(box),
+        gas_(gas),
+        mu_(mu),
+        q_ref_(q_ref) {}
+  void write_results(const RunView<2>& end, RunOutputs& out) override {
+    const Forces f = forces(end)(end.particles(), nullptr);
+    const Vec<2> c = (f.pressure + f.viscous) / q_ref_;
+    out.summary.set("cd", c[0]);
+    out.summary.set("cl", c[1]);
+    out.summary.set("cd_pressure", f.pressure[0] / q_ref_);
+    out.summary.set("cd_viscous", f.viscous[0] / q_ref_);
+    out.metrics.push_back({"cd", c[0]});
+    char line[160];
+    std::snprintf(line, sizeof line, "body: cd %.4f (pressure %.4f, viscous %.4f), cl %.4f\n", c[0],
+                  f.pressure[0] / q_ref_, f.viscous[0] / q_ref_, c[1]);
+    out.report << line;
+    if (out.writer) {
+      out.writer->write_series("forces", {"time", "cd", "cd_pressure", "cd_viscous", "cl"},
+                               history_);
+      out.writer->write_summary({{"cd", c[0]}, {"cl", c[1]}});
+    }
+  }
+
+ protected:
+  void sample(const RunView<2>& v) override {
+    const Forces f = forces(v)(v.particles(), nullptr);
+    const Vec<2> c = (f.pressure + f.viscous) / q_ref_;
+    history_.push_back({v.t, c[0], f.pressure[0] / q_ref_, f.viscous[0] / q_ref_, c[1]});
+  }
+
+ private:
+  const BodyForces& forces(const RunView<2>& v) {
+    if (!forces_) {
+      const SchemeSettings& s = v.op().scheme();
+      forces_.emplace(body_, box_, s.approx.kernel, s.approx.degree, s.effective_h_over_dx(), gas_,
+                      mu_);
+    }
+    return *forces_;
+  }
+  Boundary<2> body_;
+  Box<2> box_;
+  IdealGas gas_;
+  Real mu_, q_ref_;
+  std::optional<BodyForces> forces_;
+  std::vector<std::vector<double>> history_;  // t, cd, cd_p, cd_v, cl
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -260,6 +319,8 @@ int main(int argc, char** argv) {
     p.declare_string("body.type", "no_slip",
                      "the body's wall: no-slip at T0, no-slip adiabatic, slip",
                      {"no_slip", "no_slip_adiabatic", "slip"});
+    p.declare_real("forces.interval", 0.1,
+                   "time between samples of the body's forces (series forces)", 1e-6, 1e6);
     p.declare_string("initial.density", "rho0", "initial density, f(x, y)");
     p.declare_string("initial.u", "0", "initial x velocity, f(x, y)");
     p.declare_string("initial.v", "0", "initial y velocity, f(x, y)");
@@ -349,6 +410,11 @@ int main(int argc, char** argv) {
         add_body_boundary(body, dx, c.h[0], static_cast<int>(b.conditions.size()) - 1, b);
         return b;
       };
+      Boundary<2> points;  // the body's quadrature alone, for its forces
+      add_body_boundary(body, dx, 0.0, 0, points);
+      fc.observers.push_back(
+          std::make_shared<FlowBodyForces>(p.get_real("forces.interval"), std::move(points), fc.box,
+                                           fc.physics.gas, fc.physics.mu, 0.5 * L));
     }
 
     const auto rho = std::make_shared<Expression>(p, "initial.density", constants);

@@ -3,6 +3,7 @@
 # for its steady state. The case is symmetric about y = 1 (cloud, body, conditions), so the
 # steady flow must be: u even and v odd in y - 1, to the solver's tolerance. Behind the body, at
 # Re 20, the flow separates: u < 0 on the centreline just downstream (a recirculation bubble).
+# Its lift is zero by the same symmetry, and the series `forces` ends at the summary's cd.
 set -euo pipefail
 bin=$1 src=$2 work=$3
 rm -rf "$work" && mkdir -p "$work"
@@ -27,5 +28,10 @@ print(f"symmetry: u {even:.2e}, v {odd:.2e} of their largest values; "
       f"u on the centreline behind the body down to {umin:.4f}")
 assert even < 1e-6 and odd < 1e-6, "the steady flow is not symmetric about y = 1"
 assert umin < 0, "no recirculation behind the body"
+cd, cl = float(f["summary"].attrs["cd"]), float(f["summary"].attrs["cl"])
+t, cds = f["series"]["forces"][...][:, 0], f["series"]["forces"][...][:, 1]
+print(f"cd {cd:.4f}, cl {cl:.2e}; {len(t)} samples in the series forces")
+assert abs(cl) < 1e-6 * cd, "a symmetric flow has no lift"
+assert abs(cds[-1] - cd) < 1e-12 * cd and len(t) >= 2, "the forces series ends at the final cd"
 PY
 echo "flow_body.sh: ok"
