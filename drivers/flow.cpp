@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "analysis/body_forces.hpp"
+#include "analysis/probe.hpp"
 #include "core/errors.hpp"
 #include "driver/flow_case.hpp"
 #include "driver/flow_physics_params.hpp"
@@ -66,6 +67,8 @@ class Expression {
   mutable double x_ = 0, y_ = 0;
   bool constant_ = true;
 };
+
+std::vector<Vec<2>> parse_points(const std::string& text, const std::string& key);
 
 BoundaryType side_type(const std::string& name) {
   if (name == "no_slip" || name == "no_slip_adiabatic") return BoundaryType::no_slip_wall;
@@ -122,17 +125,7 @@ Body body_from_parameters(const Params& p, const Box<2>& box, Real dx) {
       hull.push_back(b.centre + b.radius * Vec<2>(std::cos(k * M_PI / 2), std::sin(k * M_PI / 2)));
     area = M_PI * b.radius * b.radius;
   } else {
-    std::istringstream in(p.get_string("body.points"));
-    std::string item;
-    while (std::getline(in, item, ',')) {
-      std::istringstream xy(item);
-      Vec<2> v;
-      std::string rest;
-      if (!(xy >> v[0] >> v[1]) || (xy >> rest))
-        throw ConfigError("body.points: '" + item +
-                          "' is not a pair 'x y' (points are 'x y, x y, ...')");
-      b.vertices.push_back(v);
-    }
+    b.vertices = parse_points(p.get_string("body.points"), "body.points");
     const std::size_t n = b.vertices.size();
     if (n < 3)
       throw ConfigError("body.points: a polygon needs at least 3 points, got " + std::to_string(n));
@@ -280,6 +273,82 @@ class FlowBodyForces : public SampledObserver<2> {
   std::vector<std::vector<double>> history_;  // t, cd, cd_p, cd_v, cl
 };
 
+// "x y, x y, ..." as points; `key` names the list in errors.
+std::vector<Vec<2>> parse_points(const std::string& text, const std::string& key) {
+  std::vector<Vec<2>> out;
+  std::istringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    std::istringstream xy(item);
+    Vec<2> v;
+    std::string rest;
+    if (!(xy >> v[0] >> v[1]) || (xy >> rest))
+      throw ConfigError(key + ": '" + item + "' is not a pair 'x y' (points are 'x y, x y, ...')");
+    out.push_back(v);
+  }
+  return out;
+}
+
+// Probes: u, v, p at fixed points every probes.interval (series `probes`), and the final state
+// along a line (series `line`), MLS-interpolated with the run's kernel and degree.
+class FlowProbes : public SampledObserver<2> {
+ public:
+  FlowProbes(Real interval, std::vector<Vec<2>> points, std::vector<Vec<2>> line, const Box<2>& box,
+             const IdealGas& gas)
+      : SampledObserver<2>(interval),
+        points_(std::move(points)),
+        line_(std::move(line)),
+        box_(box),
+        gas_(gas) {}
+  void write_results(const RunView<2>& end, RunOutputs& out) override {
+    if (!out.writer) return;
+    if (!points_.empty()) {
+      std::vector<std::string> cols{"time"};
+      for (std::size_t k = 0; k < points_.size(); ++k)
+        for (const char* q : {"u", "v", "p"}) cols.push_back(q + std::to_string(k));
+      out.writer->write_series("probes", cols, history_);
+    }
+    if (line_.size() == 2) {
+      const int n = 101;
+      std::vector<Vec<2>> at;
+      for (int k = 0; k < n; ++k) at.push_back(line_[0] + (line_[1] - line_[0]) * (k / (n - 1.0)));
+      const Eigen::MatrixXd q = values(end, at);
+      std::vector<std::vector<double>> rows;
+      for (int k = 0; k < n; ++k)
+        rows.push_back({k / (n - 1.0), at[k][0], at[k][1], q(0, k), q(1, k), q(2, k), q(3, k)});
+      out.writer->write_series("line", {"s", "x", "y", "u", "v", "p", "density"}, rows);
+    }
+  }
+
+ protected:
+  void sample(const RunView<2>& v) override {
+    if (points_.empty()) return;
+    const Eigen::MatrixXd q = values(v, points_);
+    std::vector<double> row{v.t};
+    for (std::size_t k = 0; k < points_.size(); ++k)
+      for (int c = 0; c < 3; ++c) row.push_back(q(c, static_cast<Index>(k)));
+    history_.push_back(row);
+  }
+
+ private:
+  // u, v, p, density at the points.
+  Eigen::MatrixXd values(const RunView<2>& v, const std::vector<Vec<2>>& at) const {
+    const ParticleSet<2>& s = v.particles();
+    const SchemeSettings& sc = v.op().scheme();
+    Eigen::MatrixXd vals(4, s.size());
+    for (Index i = 0; i < s.size(); ++i) {
+      const auto q = Euler<2>::to_primitive(Euler<2>::State(s.U.col(i)), gas_);
+      vals.col(i) << q[1], q[2], q[3], q[0];
+    }
+    return interpolate_at<2>(s.x, s.h, box_, Kernel(sc.approx.kernel, 2),
+                             std::max(1, sc.approx.degree), vals, at);
+  }
+  std::vector<Vec<2>> points_, line_;
+  Box<2> box_;
+  IdealGas gas_;
+  std::vector<std::vector<double>> history_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -321,6 +390,12 @@ int main(int argc, char** argv) {
                      {"no_slip", "no_slip_adiabatic", "slip"});
     p.declare_real("forces.interval", 0.1,
                    "time between samples of the body's forces (series forces)", 1e-6, 1e6);
+    p.declare_string("probes.points", "",
+                     "points 'x y, x y, ...' where u, v, p are recorded (series probes)");
+    p.declare_real("probes.interval", 0.1, "time between probe samples", 1e-6, 1e6);
+    p.declare_string(
+        "probes.line", "",
+        "a line 'x0 y0, x1 y1': the final u, v, p, density at 101 points on it (series line)");
     p.declare_string("initial.density", "rho0", "initial density, f(x, y)");
     p.declare_string("initial.u", "0", "initial x velocity, f(x, y)");
     p.declare_string("initial.v", "0", "initial y velocity, f(x, y)");
@@ -429,6 +504,20 @@ int main(int argc, char** argv) {
                           std::to_string(r) + " and " + std::to_string(q));
       return Euler<2>::primitive(r, Vec<2>((*u)(x), (*v)(x)), q);
     };
+    const auto probe_points = parse_points(p.get_string("probes.points"), "probes.points");
+    const auto probe_line = parse_points(p.get_string("probes.line"), "probes.line");
+    if (!probe_line.empty() && probe_line.size() != 2)
+      throw ConfigError("probes.line: a line is two points 'x0 y0, x1 y1', got " +
+                        std::to_string(probe_line.size()));
+    for (const auto& list : {probe_points, probe_line})
+      for (const Vec<2>& q : list)
+        if (!fc.box.contains(q) || (body.shape != "none" && body.inside(q)))
+          throw ConfigError("probes: the point (" + std::to_string(q[0]) + ", " +
+                            std::to_string(q[1]) + ") is not in the fluid");
+    if (!probe_points.empty() || !probe_line.empty())
+      fc.observers.push_back(std::make_shared<FlowProbes>(
+          p.get_real("probes.interval"), probe_points, probe_line, fc.box, fc.physics.gas));
+
     // An exact velocity (a steady one: it is compared at t_end); its density and pressure are
     // the reference ones, so only the velocity error means anything.
     if (!p.get_string("exact.u").empty()) {
