@@ -160,7 +160,6 @@ class CavityResults : public Observer<2> {
     Box<2> box;
     Real L = 1, U = 1, re = 100;
     bool regularized = false;
-    SchemeSettings scheme;
     GhiaProfile gu, gv;  // empty: no Ghia data at this Re
   };
   explicit CavityResults(Setup s) : s_(std::move(s)) {}
@@ -200,7 +199,8 @@ void CavityResults::report_vortex(std::ostream& out, const GridMin& vc, Index pa
 
 void CavityResults::write_results(const RunView<2>& end, RunOutputs& out) {
   const ParticleSet<2>& ps = end.particles();
-  const VelocitySampler sample(ps, s_.box, s_.scheme);
+  // The scheme the run resolved for its cloud (its degree may be scheme.irregular_degree).
+  const VelocitySampler sample(ps, s_.box, end.op().scheme());
   const Real L = s_.L, U = s_.U;
   // Centrelines on 129 points (Ghia's grid) for the plots.
   const int nc = 129;
@@ -325,7 +325,7 @@ int main(int argc, char** argv) {
     fc.initial = [=](const Vec<2>&) { return Euler<2>::primitive(1.0, Vec<2>::Zero(), p0); };
 
     const auto results = std::make_shared<CavityResults>(
-        CavityResults::Setup{fc.box, L, U, re, regularized, scheme_from_parameters(p), gu, gv});
+        CavityResults::Setup{fc.box, L, U, re, regularized, gu, gv});
     fc.observers.push_back(results);
     const FlowResult<2> r = run_flow_case<2>(ctx, fc);
     if (!r.steady && r.steady_solve)
