@@ -35,6 +35,14 @@ foreach(entry fvpm:1.6e-2 sph-ale:1.5e-2 gizmo-mfv:4.8e-3 mls-sph-ale:4.3e-3)
   mlsale_driver_test(driver_sod_moving_${preset} sod moving --scheme ${preset} ${extra}
     --set resolution=200 --set check.density_l1=${bound})
 endforeach()
+# mls-sph-ale Lagrangian with h following the volume (scheme.smoothing_length = volume, an
+# option; strip 12 so that the grown support fits the periodic strip): measured 3.22e-3 at 200
+# (3.33e-3 with fixed h), plateaus within 0.16 %; at 400 1.64e-3 against 7.0e-2 with fixed h
+# (38.6 CPU s, too slow for CI). Bound 1.3x the measured value.
+mlsale_driver_test(driver_sod_moving_mls-sph-ale_volume_h sod moving --scheme mls-sph-ale
+  --set scheme.limiter=barth_jespersen --set scheme.transport=lagrangian
+  --set scheme.smoothing_length=volume --set strip_width=12 --set resolution=200
+  --set check.density_l1=4.2e-3)
 mlsale_driver_test(driver_isentropic_vortex isentropic_vortex ci)  # measured 1.68e-2; check 2e-2
 # measured 1.92e-2 against the ci.toml's 2e-2 (1.04x): already tight, kept
 mlsale_driver_test(driver_isentropic_vortex_jittered isentropic_vortex ci --set jitter=0.25)

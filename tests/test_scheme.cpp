@@ -51,14 +51,14 @@ fs::path tmp_dir() { return testing::test_tmp_dir(); }
 auto members(const SchemeSettings& s) {
   const auto& [preset, approx, h_over_dx, irregular_degree, irregularity_limit, flux, area,
                transport, shifting, evolve_volume, volume_relaxation, riemann, reconstruction,
-               limiter, venkat_k, viscous_flux, viscous_degree, viscous_area, low_mach,
-               skin_factor] = s;
+               limiter, venkat_k, viscous_flux, viscous_degree, viscous_area, low_mach, skin_factor,
+               smoothing_length] = s;
   const auto& [kernel, degree, gradient, hessian, min_rcond] = approx;
   return std::make_tuple(preset, kernel, degree, gradient, hessian, min_rcond, h_over_dx,
                          irregular_degree, irregularity_limit, flux, area, transport, shifting,
                          evolve_volume, volume_relaxation, riemann, reconstruction, limiter,
                          venkat_k, viscous_flux, viscous_degree, viscous_area, low_mach,
-                         skin_factor);
+                         skin_factor, smoothing_length);
 }
 const std::vector<std::string> member_names = {"preset",
                                                "approx.kernel",
@@ -83,7 +83,8 @@ const std::vector<std::string> member_names = {"preset",
                                                "viscous_degree",
                                                "viscous_area",
                                                "low_mach",
-                                               "skin_factor"};
+                                               "skin_factor",
+                                               "smoothing_length"};
 
 template <class Tuple, std::size_t... I>
 std::vector<bool> differing(const Tuple& a, const Tuple& b, std::index_sequence<I...>) {
@@ -387,10 +388,11 @@ TEST_CASE("every enum name of the scheme parses and prints", "[scheme]") {
       CHECK_THAT(table.to_toml(s), Contains(e.leaf + " = \"" + name + "\"\n"));
     }
   }
-  CHECK(enums == 12);  // the preset and eleven enums
+  CHECK(enums == 13);  // the preset and twelve enums
   CHECK(to_string(FluxForm::g) == "g");
   CHECK(to_string(AreaForm::consistent_walls_closed) == "consistent_walls_closed");
   CHECK(to_string(Transport::ale) == "ale");
+  CHECK(to_string(SmoothingLength::volume) == "volume");
   CHECK(to_string(ViscousFlux::average) == "average");
   CHECK(to_string(LowMachFix::thornber_pairs) == "thornber_pairs");
 }

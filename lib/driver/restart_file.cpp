@@ -137,6 +137,11 @@ RestartPoint<Dim> read_restart(const std::string& spec) {
     if (!p.cloud.U.col(i).allFinite() || !p.cloud.x.col(i).allFinite())
       throw IoError(where + ": particle " + std::to_string(i) + " has non-finite data");
   }
+  if (has("smoothing_length_ratio")) {  // scheme.smoothing_length = volume (operator.cpp)
+    const Field hr = r.read_field(p.index, "smoothing_length_ratio");
+    expect("smoothing_length_ratio", hr.rows(), hr.components, 1);
+    p.cloud.h_ratio = Eigen::Map<const Eigen::VectorXd>(hr.data.data(), N);
+  }
   if (has("position_state")) {
     const Field xs = r.read_field(p.index, "position_state");
     expect("position_state", xs.rows(), xs.components, Dim);

@@ -109,6 +109,7 @@ void NeighborList<Dim>::build(const Box<Dim>& box, const Positions& x, const Eig
     }
   }
   x_ref_ = x;
+  h_ref_ = h;
   ++builds_;
 }
 
@@ -119,6 +120,19 @@ bool NeighborList<Dim>::needs_rebuild(const Positions& x) const {
   for (Index i = 0; i < x.cols(); ++i)
     if (box_.displacement(x_ref_.col(i), x.col(i)).squaredNorm() > limit2) return true;
   return false;
+}
+
+template <int Dim>
+bool NeighborList<Dim>::needs_rebuild(const Positions& x, const Eigen::VectorXd& h) const {
+  if (needs_rebuild(x)) return true;
+  if (h.size() != h_ref_.size()) return true;
+  Real grow = 0;
+  for (Index i = 0; i < h.size(); ++i) grow = std::max(grow, h[i] - h_ref_[i]);
+  if (!(grow > 0)) return false;  // h did not grow: the position test alone is exact
+  Real move2 = 0;
+  for (Index i = 0; i < x.cols(); ++i)
+    move2 = std::max(move2, box_.displacement(x_ref_.col(i), x.col(i)).squaredNorm());
+  return 2 * std::sqrt(move2) + kappa_ * grow > skin_;
 }
 
 template class CellList<1>;

@@ -45,9 +45,12 @@ class NeighborList {
   void build(const Box<Dim>& box, const Positions& x, const Eigen::VectorXd& h, Real kappa,
              Real skin);
 
-  // True when some particle moved more than half the skin since the last build, so a pair
-  // that now interacts may be missing from the list.
+  // True when a pair that now interacts, |x_i - x_j| < kappa max(h_i, h_j), may be missing from
+  // the list: when twice the largest displacement since the last build plus kappa times the
+  // largest growth of h exceeds the skin (with h unchanged: a particle moved more than half the
+  // skin). Then |r_ij(build)| < kappa max(h_i, h_j)(build) + skin still holds for such a pair.
   bool needs_rebuild(const Positions& x) const;
+  bool needs_rebuild(const Positions& x, const Eigen::VectorXd& h) const;
 
   Index size() const { return static_cast<Index>(offsets_.size()) - 1; }
   Index pairs() const { return offsets_.empty() ? 0 : offsets_.back(); }
@@ -69,6 +72,7 @@ class NeighborList {
   Real kappa_ = 2;
   Real skin_ = 0;
   Positions x_ref_;
+  Eigen::VectorXd h_ref_;
   std::vector<Index> offsets_;
   std::vector<Index> nbr_;
   std::vector<Index> reverse_;

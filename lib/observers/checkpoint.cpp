@@ -30,6 +30,11 @@ void add_restart_data(SnapshotData& s, const SemiDiscreteOperator<Dim>& op,
              Dim};
     s.fields.push_back(std::move(xs));
   }
+  if (op.smoothing_length_ratio().size() > 0) {  // scheme.smoothing_length = volume
+    const Eigen::VectorXd& r = op.smoothing_length_ratio();
+    s.fields.push_back(
+        Field{"smoothing_length_ratio", std::vector<double>(r.data(), r.data() + r.size()), 1});
+  }
   s.attributes["last_dt"] = st.last_dt;
   s.attributes["steps"] = static_cast<double>(steps_before + st.steps);
 }

@@ -36,6 +36,10 @@ class ParticleSet {
   Positions x;
   Eigen::VectorXd volume;
   Eigen::VectorXd h;
+  // scheme.smoothing_length = volume on a moving cloud: h_i / V_i^(1/Dim) of the run's initial
+  // cloud, which the operator keeps for the whole run. Empty: computed from h and volume here;
+  // a restart sets it from the file, so the h of a restarted run are those of the first run.
+  Eigen::VectorXd h_ratio;
   Conserved U;
   std::vector<std::int32_t> kind;
 };

@@ -24,6 +24,8 @@ const EnumNames<ViscousFlux> viscous_names{{ViscousFlux::average, "average"},
 const EnumNames<LowMachFix> low_mach_names{{LowMachFix::none, "none"},
                                            {LowMachFix::thornber, "thornber"},
                                            {LowMachFix::thornber_pairs, "thornber_pairs"}};
+const EnumNames<SmoothingLength> smoothing_length_names{{SmoothingLength::fixed, "fixed"},
+                                                        {SmoothingLength::volume, "volume"}};
 
 }  // namespace
 
@@ -32,6 +34,7 @@ std::string to_string(AreaForm v) { return area_names.name(v); }
 std::string to_string(Transport v) { return transport_names.name(v); }
 std::string to_string(ViscousFlux v) { return viscous_names.name(v); }
 std::string to_string(LowMachFix v) { return low_mach_names.name(v); }
+std::string to_string(SmoothingLength v) { return smoothing_length_names.name(v); }
 
 namespace {
 
@@ -109,7 +112,10 @@ SettingsTable<SchemeSettings> make_scheme_table() {
               "effective areas of the diffusive pair sum (same: scheme.area)")
       .choice("low_mach", &S::low_mach, low_mach_names,
               "low-Mach correction of the advective flux (Thornber et al. 2008)")
-      .real("skin_factor", &S::skin_factor, "Verlet skin / h for moving clouds", 0.0, 2.0);
+      .real("skin_factor", &S::skin_factor, "Verlet skin / h for moving clouds", 0.0, 2.0)
+      .choice("smoothing_length", &S::smoothing_length, smoothing_length_names,
+              "moving clouds: h_i kept at its initial value (fixed) or following the volume, "
+              "h_i = (h_i / V_i^(1/d))|_(t=0) V_i^(1/d) (volume)");
 }
 
 }  // namespace

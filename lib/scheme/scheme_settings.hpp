@@ -56,6 +56,11 @@ enum class ViscousFlux { average, compact };
 // dissipation, which also enforces impermeability; docs/riemann.md).
 enum class LowMachFix { none, thornber, thornber_pairs };
 
+// Smoothing length on moving clouds: h_i fixed at its initial value, or following the particle's
+// volume, h_i = (h_i / V_i^(1/Dim))|_(t=0) V_i^(1/Dim) at every geometry update (docs/schemes.md,
+// "Sod with moving particles"). Fixed clouds keep h either way.
+enum class SmoothingLength { fixed, volume };
+
 struct SchemeSettings {
   std::string preset = "mls-sph-ale";
   ApproxSettings approx;  // kernel, MLS degree, gradient strategy
@@ -90,6 +95,7 @@ struct SchemeSettings {
   std::optional<AreaForm> viscous_area;
   LowMachFix low_mach = LowMachFix::thornber;
   Real skin_factor = 0.1;  // Verlet skin in units of h for moving clouds
+  SmoothingLength smoothing_length = SmoothingLength::fixed;
 
   Real effective_h_over_dx() const;
   // These settings on a cloud of the given irregularity: approx.degree raised to
@@ -122,5 +128,6 @@ std::string to_string(AreaForm v);
 std::string to_string(Transport v);
 std::string to_string(ViscousFlux v);
 std::string to_string(LowMachFix v);
+std::string to_string(SmoothingLength v);
 
 }  // namespace mlsale

@@ -38,7 +38,12 @@ template <int Dim>
 void Geometry<Dim>::update(const Positions& x, const Eigen::VectorXd& volume,
                            const Eigen::VectorXd& h) {
   const bool moving = scheme_.transport != Transport::eulerian;
-  if (nl_.builds() == 0 || nl_.needs_rebuild(x)) {
+  // With h following the volume the list is rebuilt at every update: the cell size (kappa max h
+  // + skin) would otherwise depend on when the list was last built, and with it the order of the
+  // particles in each boundary point's support (mls_at_point), so a restarted run would differ
+  // from the uninterrupted one in the last bits.
+  const bool volume_h = moving && scheme_.smoothing_length == SmoothingLength::volume;
+  if (nl_.builds() == 0 || volume_h || nl_.needs_rebuild(x, h)) {
     skin_ = moving ? scheme_.skin_factor * h.maxCoeff() : 0.0;
     nl_.build(box_, x, h, kernel_.kappa(), skin_);
   }

@@ -18,6 +18,14 @@ SchemeSettings geometry_settings(SchemeSettings s, bool viscous) {
   }
   return s;
 }
+
+// V^(1/Dim), the particle's spacing.
+template <int Dim>
+Real spacing_of(Real volume) {
+  if constexpr (Dim == 2) return std::sqrt(volume);
+  if constexpr (Dim == 3) return std::cbrt(volume);
+  return volume;
+}
 }  // namespace
 
 template <int Dim>
@@ -35,6 +43,15 @@ SemiDiscreteOperator<Dim>::SemiDiscreteOperator(const ParticleSet<Dim>& initial,
       boundary_(scheme) {
   scheme_.validate();
   prim_.resize(nvar, layout_.n);
+  if (layout_.moving && scheme_.smoothing_length == SmoothingLength::volume) {
+    // The Lagrangian spacing stretches (2.35x in Sod's rarefaction); a fixed h then leaves the
+    // MLS support with too few neighbours there. The initial h is used as it is.
+    h_ratio_ = p_.h_ratio;
+    if (h_ratio_.size() != layout_.n) {
+      h_ratio_.resize(layout_.n);
+      for (Index i = 0; i < layout_.n; ++i) h_ratio_[i] = p_.h[i] / spacing_of<Dim>(p_.volume[i]);
+    }
+  }
   geom_.update(p_.x, p_.volume, p_.h);
   ++counters_.geometry_updates;
   phys_.validate();
@@ -71,6 +88,7 @@ ParticleSet<Dim> SemiDiscreteOperator<Dim>::particles_of(const Real* y) const {
       for (int a = 0; a < Dim; ++a) x[a] = y[L.position(i, a)];
       out.x.col(i) = geom_.box().wrap(x);
       out.volume[i] = y[L.volume(i)];
+      if (h_ratio_.size() > 0) out.h[i] = h_ratio_[i] * spacing_of<Dim>(out.volume[i]);
     }
     for (int v = 0; v < nvar; ++v) out.U(v, i) = y[L.conserved(i, v)] / out.volume[i];
   }
@@ -101,6 +119,7 @@ void SemiDiscreteOperator<Dim>::sync_geometry(const Real* y) {
     p_.volume[i] = y[L.volume(i)];
     if (!(p_.volume[i] > 0))
       fail_state(std::numeric_limits<Real>::quiet_NaN(), i, "non-positive volume");
+    if (h_ratio_.size() > 0) p_.h[i] = h_ratio_[i] * spacing_of<Dim>(p_.volume[i]);
   }
   MotionTerm<Dim>::check_inside(geom_.box(), p_.x);
   geom_.update(p_.x, p_.volume, p_.h);

@@ -129,6 +129,9 @@ class SemiDiscreteOperator : public OdeSystem {
   const SchemeSettings& scheme() const { return scheme_; }
   const FlowPhysics<Dim>& physics() const { return phys_; }
   const OperatorCounters& counters() const;
+  // h_i / V_i^(1/Dim) that h follows under scheme.smoothing_length = volume on a moving cloud
+  // (what a restart must carry); empty otherwise.
+  const Eigen::VectorXd& smoothing_length_ratio() const { return h_ratio_; }
 
  private:
   TermContext<Dim> context() const {
@@ -152,6 +155,9 @@ class SemiDiscreteOperator : public OdeSystem {
   DiffusionTreatment treatment_ = DiffusionTreatment::implicit;
   Eigen::Matrix<Real, nvar, Eigen::Dynamic> prim_;  // primitive variables of the current state
   std::vector<Real> synced_;  // positions and volumes of the last sync_geometry
+  // scheme.smoothing_length = volume on a moving cloud: h_i / V_i^(1/Dim) of the cloud the
+  // operator was built on (per particle, so a graded cloud stays graded); empty otherwise.
+  Eigen::VectorXd h_ratio_;
 
   MotionTerm<Dim> motion_;
   AdvectiveTerm<Dim> advective_;

@@ -22,6 +22,16 @@ echo "== fixed steps, moving (Lagrangian) cloud"
 "$sod" --restart "$work/lagrangian/sod.h5:2" --out "$work/lagrangian_r" | grep -E "^restart from"
 "$tool" compare "$work/lagrangian/sod.h5" "$work/lagrangian_r/sod.h5" 0 conserved position_state \
   position volume density
+echo "== fixed steps, Lagrangian cloud with scheme.smoothing_length = volume (h from V, ratio stored)"
+"$sod" --case "$src/cases/sod/ci.toml" "${common[@]}" --set integrator.fixed_dt=1e-3 \
+  --set scheme.transport=lagrangian --set scheme.smoothing_length=volume --set strip_width=12 \
+  --out "$work/volume_h" >/dev/null
+"$sod" --restart "$work/volume_h/sod.h5:2" --out "$work/volume_h_r" | grep -E "^restart from"
+"$tool" compare "$work/volume_h/sod.h5" "$work/volume_h_r/sod.h5" 0 conserved position_state \
+  position volume density smoothing_length
+"$sod" --restart "$work/volume_h_r/sod.h5:1" --out "$work/volume_h_rr" | grep -E "^restart from"
+"$tool" compare "$work/volume_h/sod.h5" "$work/volume_h_rr/sod.h5" 0 conserved position_state \
+  position volume density smoothing_length
 echo "== fixed steps, another preset (the file stores the resolved scheme, not the defaults)"
 "$sod" --case "$src/cases/sod/ci.toml" "${common[@]}" --set integrator.fixed_dt=1e-3 \
   --scheme sph-ale --out "$work/sph_ale" >/dev/null
