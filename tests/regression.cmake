@@ -38,7 +38,7 @@ endforeach()
 # mls-sph-ale Lagrangian with h following the volume (scheme.smoothing_length = volume, an
 # option; strip 12 so that the grown support fits the periodic strip): measured 3.22e-3 at 200
 # (3.33e-3 with fixed h), plateaus within 0.16 %; at 400 1.64e-3 against 7.0e-2 with fixed h
-# (38.6 CPU s, too slow for CI). Bound 1.3x the measured value.
+# (40 CPU s, too slow for CI). Bound 1.3x the measured value.
 mlsale_driver_test(driver_sod_moving_mls-sph-ale_volume_h sod moving --scheme mls-sph-ale
   --set scheme.limiter=barth_jespersen --set scheme.transport=lagrangian
   --set scheme.smoothing_length=volume --set strip_width=12 --set resolution=200
