@@ -15,7 +15,8 @@ namespace mlsale {
 std::string plot_python();
 
 // Draws the pictures of ctx's output file; field as plot-field takes it (speed, density, ...).
-// The tools print a `wrote PNG` line each. Returns the PNGs written. Throws IoError naming the command when one fails.
+// The tools print a `wrote PNG` line each. Returns the PNGs written. Throws IoError naming the
+// command when one fails.
 std::vector<std::string> plot_run(const DriverContext& ctx, const std::string& field);
 
 }  // namespace mlsale
