@@ -21,7 +21,9 @@
 // solve (integrator.method = steady) converged.
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <memory>
+#include <optional>
 
 #include "analysis/body_forces.hpp"
 #include "analysis/probe.hpp"
@@ -127,14 +129,17 @@ class CylinderForces : public SampledObserver<2> {
     int n_theta;
     std::size_t rings;
   };
-  CylinderForces(Real interval, BodyForces forces, Setup s)
-      : SampledObserver<2>(interval), forces_(std::move(forces)), s_(s) {}
+  // make_forces: BodyForces for the scheme the run resolved for its cloud, built at the first
+  // sample (the MLS degree of the force evaluation is the run's).
+  using MakeForces = std::function<BodyForces(const SchemeSettings&)>;
+  CylinderForces(Real interval, MakeForces make_forces, Setup s)
+      : SampledObserver<2>(interval), make_forces_(std::move(make_forces)), s_(s) {}
   void write_results(const RunView<2>& end, RunOutputs& out) override;
   Real cd() const { return cd_final_; }  // after the run
 
  protected:
   void sample(const RunView<2>& v) override {
-    const Forces f = forces_(v.particles(), nullptr);
+    const Forces f = forces(v)(v.particles(), nullptr);
     const Vec<2> tot = f.pressure + f.viscous;
     const Real q = s_.q_ref;
     history_.push_back({v.t, tot[0] / q, f.pressure[0] / q, f.viscous[0] / q, tot[1] / q});
@@ -142,7 +147,12 @@ class CylinderForces : public SampledObserver<2> {
 
  private:
   void unsteady_measures(RunOutputs& out) const;
-  BodyForces forces_;
+  const BodyForces& forces(const RunView<2>& v) {
+    if (!forces_) forces_.emplace(make_forces_(v.op().scheme()));
+    return *forces_;
+  }
+  MakeForces make_forces_;
+  std::optional<BodyForces> forces_;
   Setup s_;
   std::vector<std::vector<double>> history_;  // t, cd, cd_p, cd_v, cl
   Real cd_final_ = 0;
@@ -184,7 +194,8 @@ void CylinderForces::write_results(const RunView<2>& end, RunOutputs& out) {
   const ParticleSet<2>& s = end.particles();
   const Real q_ref = s_.q_ref;
   std::vector<Real> shear;
-  const Forces f = forces_(s, &shear);
+  const BodyForces& bf = forces(end);
+  const Forces f = bf(s, &shear);
   cd_final_ = (f.pressure[0] + f.viscous[0]) / q_ref;
   out.summary.set("cd", cd_final_);
   out.summary.set("cd_pressure", f.pressure[0] / q_ref);
@@ -198,8 +209,8 @@ void CylinderForces::write_results(const RunView<2>& end, RunOutputs& out) {
                 cd_final_, f.pressure[0] / q_ref, f.viscous[0] / q_ref,
                 (f.pressure[1] + f.viscous[1]) / q_ref);
   out.report << line;
-  const Real L = recirculation_length(forces_, s, s_.R, s_.D, s_.r_out);
-  const std::vector<Vec<2>>& bp = forces_.body().point;
+  const Real L = recirculation_length(bf, s, s_.R, s_.D, s_.r_out);
+  const std::vector<Vec<2>>& bp = bf.body().point;
   const Real sep = separation_angle(bp, shear);
   out.summary.set("recirculation_length", L);
   out.summary.set("separation_angle_deg", sep);
@@ -298,7 +309,9 @@ int main(int argc, char** argv) {
 
     const auto forces = std::make_shared<CylinderForces>(
         p.get_real("forces.interval"),
-        body_forces(rc, R, fc.box, scheme_from_parameters(p), fc.physics.gas, nu),
+        [rc, R, box = fc.box, gas = fc.physics.gas, nu](const SchemeSettings& scheme) {
+          return body_forces(rc, R, box, scheme, gas, nu);
+        },
         CylinderForces::Setup{re, D, U, R, r_out, 0.5 * 1.0 * U * U * D, rc.n_theta,
                               rc.r_face.size() - 1});
     fc.observers.push_back(forces);
