@@ -451,7 +451,7 @@ int main(int argc, char** argv) {
         return Vec<2>((*side_velocity[2 * side])(x), (*side_velocity[2 * side + 1])(x));
       };
 
-    // A body: the lattice without it, and its wall after the box's sides.
+    // A body: the lattice without it, and its wall after the box's sides (FlowCase::add_boundary).
     const Real dx = L / static_cast<Real>(p.get_int("resolution"));
     const Body body = body_from_parameters(p, fc.box, dx);
     if (body.shape != "none") {
@@ -469,21 +469,9 @@ int main(int argc, char** argv) {
       BoundaryCondition<2> wall;
       wall.type = side_type(p.get_string("body.type"));
       wall.temperature = p.get_string("body.type") == "no_slip_adiabatic" ? 0.0 : T0;
-      const auto sides = fc.sides;
-      const auto wall_velocity = fc.wall_velocity;
-      const Box<2> box = fc.box;
-      fc.make_boundary = [=](const ParticleSet<2>& c) {
-        Boundary<2> b = make_box_boundary(box, dx, c.h[0], sides);
-        if (wall_velocity)
-          for (Index q = 0; q < b.size(); ++q) {
-            int side = 0;
-            for (int k = 0; k < 2; ++k)
-              if (std::abs(b.normal[q][k]) > 0.5) side = 2 * k + (b.normal[q][k] > 0);
-            b.velocity.push_back(wall_velocity(b.point[q], side));
-          }
+      fc.add_boundary = [=](const ParticleSet<2>& c, Boundary<2>& b) {
         b.conditions.push_back(wall);
         add_body_boundary(body, dx, c.h[0], static_cast<int>(b.conditions.size()) - 1, b);
-        return b;
       };
       Boundary<2> points;  // the body's quadrature alone, for its forces
       add_body_boundary(body, dx, 0.0, 0, points);

@@ -30,6 +30,9 @@ struct FlowCase {
   // `initial`), make_boundary(cloud) the boundary quadrature. Empty: lattice and box sides.
   std::function<ParticleSet<Dim>(Real dx, Real h_over_dx)> make_cloud;
   std::function<Boundary<Dim>(const ParticleSet<Dim>& cloud)> make_boundary;
+  // Boundary pieces inside the box (a body), appended to the box sides' quadrature when
+  // make_boundary is empty: add_boundary(cloud, boundary).
+  std::function<void(const ParticleSet<Dim>& cloud, Boundary<Dim>& boundary)> add_boundary;
   // The case's own observers (force histories, profiles of the final state), called after the
   // run's progress and steady-state observers and before its snapshots (observers/observer.hpp).
   std::vector<std::shared_ptr<Observer<Dim>>> observers;

@@ -78,6 +78,7 @@ Boundary<Dim> case_boundary(const FlowCase<Dim>& fc, const ParticleSet<Dim>& clo
     if (fc.wall_velocity)
       for (Index q = 0; q < boundary.size(); ++q)
         boundary.velocity.push_back(fc.wall_velocity(boundary.point[q], side_of(boundary, q)));
+    if (fc.add_boundary) fc.add_boundary(cloud, boundary);
   } else {
     // Planar-face quadrature of a box in 3D is issue 20's; until then only periodic boxes.
     for (int k = 0; k < Dim; ++k)
