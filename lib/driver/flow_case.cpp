@@ -25,7 +25,7 @@ namespace {
 template <int Dim>
 Real integrate(const std::string& name, const SemiDiscreteOperator<Dim>& op, Integrator& integ,
                const std::vector<Observer<Dim>*>& observers, Snapshots<Dim>& snapshots, Real t0,
-               Real t_end, long steps_before) {
+               Real t_end, long steps_before, bool reset_at_hard_stops) {
   Real t = t0;
   const RunView<Dim> initial(t, t_end, op, integ, steps_before);
   for (Observer<Dim>* o : observers) o->start(initial);
@@ -37,6 +37,10 @@ Real integrate(const std::string& name, const SemiDiscreteOperator<Dim>& op, Int
       for (Observer<Dim>* o : observers) o->observe(v);
       if (std::any_of(observers.begin(), observers.end(), [](auto* o) { return o->stop_run(); }))
         break;
+      // A restart starts ARKODE afresh at a hard stop (an output time). With a fixed step the
+      // uninterrupted run does the same, so that its continuation is the restart's, bit for bit
+      // (issue 21): no stage predictor, Newton history or preconditioner age carries over.
+      if (reset_at_hard_stops && stop.hard && t < t_end) integ.reset(t, integ.state().data());
     }
   } catch (const Error& e) {
     // Numerical failures, and a moving cloud that degraded inside a right-hand side (singular MLS
@@ -120,7 +124,8 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   // Integrate. A steady solve stands for the state at t_end (its t -> infinity limit: exact
   // solutions and the last snapshot are taken there); its pseudo-time is not time.
   const Timer wall;
-  Real t = integrate(ctx.name, op, integ, observers, snapshots, t0, t_end, steps_before);
+  Real t = integrate(ctx.name, op, integ, observers, snapshots, t0, t_end, steps_before,
+                     is.fixed_dt > 0 && !steady_solve);
   if (steady_solve) t = t_end;
   const RunView<Dim> end(t, t_end, op, integ, steps_before);
   for (Observer<Dim>* o : observers) o->finish(end);

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # restart.sh BIN SRC WORK: an uninterrupted run against runs restarted from its snapshots.
 #   fixed steps:    restart from snapshot 2 (and from that restart's snapshot 1) is bit-identical
+#   IMEX fixed steps: the same, bit for bit
 #   adaptive steps: restart from snapshot 2 agrees to within the integrator tolerance
 set -euo pipefail
 bin=$1 src=$2 work=$3
@@ -54,6 +55,13 @@ tg="$bin/bin/taylor_green"
   --out "$work/tg" | grep -E "MLS degree 2 \(scheme.irregular_degree\)"
 "$tg" --restart "$work/tg/taylor_green.h5:2" --out "$work/tg_r" | grep -E "^restart from"
 "$tool" compare "$work/tg/taylor_green.h5" "$work/tg_r/taylor_green.h5" 0
+echo "== fixed steps, IMEX with GMRES (ARKODE reset at every output time, so no Newton or"
+echo "   preconditioner history crosses a restart point; before: 1.2e-10 apart at 32^2)"
+"$tg" --case "$src/cases/taylor_green/ci.toml" --set t_end=0.04 --set output.interval=0.01 \
+  --set output.progress_seconds=0 --set integrator.fixed_dt=1e-3 --set integrator.method=imex \
+  --set integrator.linear_solver=gmres --out "$work/tg_imex" >/dev/null
+"$tg" --restart "$work/tg_imex/taylor_green.h5:2" --out "$work/tg_imex_r" | grep -E "^restart from"
+"$tool" compare "$work/tg_imex/taylor_green.h5" "$work/tg_imex_r/taylor_green.h5" 0
 echo "== adaptive steps (rtol 1e-6; measured differences about 1.5e-5 of the maximum, at the shock)"
 "$sod" --case "$src/cases/sod/ci.toml" "${common[@]}" --out "$work/adaptive" >/dev/null
 "$sod" --restart "$work/adaptive/sod.h5:2" --out "$work/adaptive_r" | grep -E "^restart from"
