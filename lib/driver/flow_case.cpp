@@ -178,9 +178,10 @@ bool check_relative_velocity_error(DriverContext& ctx, const FlowCase<Dim>& fc,
   for (int a = 0; a < Dim; ++a) by_comp.push(std::sqrt(comp[a] / norm));
   ctx.summary.set("velocity_rel_l2_components", by_comp);
   ctx.metrics.push_back({"velocity_rel_l2", rel});
-  ctx.report() << "relative L2 velocity error " << rel << " (x " << std::sqrt(comp[0] / norm)
-               << ", y " << std::sqrt(comp[Dim - 1] / norm) << ")\ncheck: " << rel
-               << (rel <= tol ? " <= " : " > ") << tol << "\n";
+  ctx.report() << "relative L2 velocity error " << rel << " (";
+  for (int a = 0; a < Dim; ++a)
+    ctx.report() << (a ? ", " : "") << "xyz"[a] << " " << std::sqrt(comp[a] / norm);
+  ctx.report() << ")\ncheck: " << rel << (rel <= tol ? " <= " : " > ") << tol << "\n";
   // A steady solve is measured against the exact solution at t_end only when it converged.
   if (r.steady_solve && !r.steady)
     ctx.report() << "check: the steady solve did not converge (see its report above)\n";
@@ -190,5 +191,8 @@ bool check_relative_velocity_error(DriverContext& ctx, const FlowCase<Dim>& fc,
 template bool check_relative_velocity_error<2>(DriverContext&, const FlowCase<2>&,
                                                const FlowResult<2>&);
 template FlowResult<2> run_flow_case<2>(DriverContext&, const FlowCase<2>&);
+template bool check_relative_velocity_error<3>(DriverContext&, const FlowCase<3>&,
+                                               const FlowResult<3>&);
+template FlowResult<3> run_flow_case<3>(DriverContext&, const FlowCase<3>&);
 
 }  // namespace mlsale

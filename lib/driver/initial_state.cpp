@@ -187,5 +187,8 @@ void resume_settings(IntegratorSettings& is, const RestartPoint<Dim>& restart, s
 template InitialCloud<2> initial_cloud<2>(const DriverContext&, const FlowCase<2>&,
                                           const SchemeSettings&, const RestartPoint<2>*);
 template void resume_settings<2>(IntegratorSettings&, const RestartPoint<2>&, std::ostream&);
+template InitialCloud<3> initial_cloud<3>(const DriverContext&, const FlowCase<3>&,
+                                          const SchemeSettings&, const RestartPoint<3>*);
+template void resume_settings<3>(IntegratorSettings&, const RestartPoint<3>&, std::ostream&);
 
 }  // namespace mlsale

@@ -124,5 +124,6 @@ IntegratorSettings choose_method(DriverContext& ctx, SemiDiscreteOperator<Dim>& 
 }
 
 template IntegratorSettings choose_method<2>(DriverContext&, SemiDiscreteOperator<2>&, Real);
+template IntegratorSettings choose_method<3>(DriverContext&, SemiDiscreteOperator<3>&, Real);
 
 }  // namespace mlsale

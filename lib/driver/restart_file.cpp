@@ -154,5 +154,6 @@ RestartPoint<Dim> read_restart(const std::string& spec) {
 }
 
 template RestartPoint<2> read_restart<2>(const std::string&);
+template RestartPoint<3> read_restart<3>(const std::string&);
 
 }  // namespace mlsale

@@ -47,5 +47,6 @@ std::vector<Real> restart_state(const SemiDiscreteOperator<Dim>& op, const Resta
 }
 
 template std::vector<Real> restart_state<2>(const SemiDiscreteOperator<2>&, const RestartPoint<2>&);
+template std::vector<Real> restart_state<3>(const SemiDiscreteOperator<3>&, const RestartPoint<3>&);
 
 }  // namespace mlsale

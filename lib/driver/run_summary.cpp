@@ -168,5 +168,12 @@ template std::map<std::string, double> summarise_run<2>(DriverContext&,
                                                         const SemiDiscreteOperator<2>&,
                                                         const Integrator&, const SchemeSettings&,
                                                         const RunEnd<2>&);
+template std::optional<SnapshotWriter> open_run_file<3>(const DriverContext&,
+                                                        const SchemeSettings&);
+template JsonValue run_statistics<3>(const IntegratorStats&, const SemiDiscreteOperator<3>&);
+template std::map<std::string, double> summarise_run<3>(DriverContext&,
+                                                        const SemiDiscreteOperator<3>&,
+                                                        const Integrator&, const SchemeSettings&,
+                                                        const RunEnd<3>&);
 
 }  // namespace mlsale

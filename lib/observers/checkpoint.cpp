@@ -58,5 +58,7 @@ std::string interrupt_message(const std::string& driver, int sig, Real t, long s
 
 template void add_restart_data<2>(SnapshotData&, const SemiDiscreteOperator<2>&,
                                   const std::vector<Real>&, const IntegratorStats&, long);
+template void add_restart_data<3>(SnapshotData&, const SemiDiscreteOperator<3>&,
+                                  const std::vector<Real>&, const IntegratorStats&, long);
 
 }  // namespace mlsale

@@ -57,5 +57,8 @@ void ErrorHistory<Dim>::write_results(const RunView<Dim>&, RunOutputs& out) {
 template FlowErrors flow_errors<2>(const ParticleSet<2>&, const IdealGas&, const ExactSolution<2>&,
                                    Real);
 template class ErrorHistory<2>;
+template FlowErrors flow_errors<3>(const ParticleSet<3>&, const IdealGas&, const ExactSolution<3>&,
+                                   Real);
+template class ErrorHistory<3>;
 
 }  // namespace mlsale

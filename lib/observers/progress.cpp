@@ -74,5 +74,6 @@ void Progress<Dim>::observe(const RunView<Dim>& v) {
 }
 
 template class Progress<2>;
+template class Progress<3>;
 
 }  // namespace mlsale

@@ -16,5 +16,6 @@ void SignalCheckpoint<Dim>::observe(const RunView<Dim>& v) {
 }
 
 template class SignalCheckpoint<2>;
+template class SignalCheckpoint<3>;
 
 }  // namespace mlsale

@@ -77,5 +77,7 @@ void Snapshots<Dim>::finish(const RunView<Dim>& v) {
 
 template SnapshotData snapshot_of<2>(const ParticleSet<2>&, const IdealGas&);
 template class Snapshots<2>;
+template SnapshotData snapshot_of<3>(const ParticleSet<3>&, const IdealGas&);
+template class Snapshots<3>;
 
 }  // namespace mlsale

@@ -115,5 +115,6 @@ void SteadySolve<Dim>::write_results(const RunView<Dim>& end, RunOutputs& out) {
 template std::vector<std::string> equation_names<2>();
 template std::vector<std::string> equation_names<3>();
 template class SteadySolve<2>;
+template class SteadySolve<3>;
 
 }  // namespace mlsale

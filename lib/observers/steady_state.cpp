@@ -59,5 +59,9 @@ template Real steady_residual<2>(const ParticleSet<2>&,
                                  const Eigen::Matrix<Real, 2, Eigen::Dynamic>&,
                                  const Eigen::Matrix<Real, 2, Eigen::Dynamic>&, Real);
 template class SteadyState<2>;
+template Real steady_residual<3>(const ParticleSet<3>&,
+                                 const Eigen::Matrix<Real, 3, Eigen::Dynamic>&,
+                                 const Eigen::Matrix<Real, 3, Eigen::Dynamic>&, Real);
+template class SteadyState<3>;
 
 }  // namespace mlsale
