@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "analysis/beltrami.hpp"
 #include "analysis/couette_startup.hpp"
 #include "analysis/mls_test_function.hpp"
 #include "analysis/poiseuille_startup.hpp"
@@ -119,6 +120,61 @@ TEST_CASE("Taylor-Green in 3D is the 2D vortex extruded along z") {
       CHECK(q3[3] == 0.0);
       CHECK(q3[4] == q2[3]);
     }
+}
+
+TEST_CASE("Beltrami (ABC) flow: divergence-free, curl eigenfunction, solves incompressible NS") {
+  BeltramiFlow bf;
+  bf.re = 5;  // viscous term as large as the others
+  bf.a = 1.1;
+  bf.b = 0.7;
+  bf.c = -0.4;
+  bf.speed = 1.3;
+  bf.length = 1.7;
+  bf.density = 1.2;
+  bf.p0 = 9;
+  const Real nu = bf.viscosity(), k = bf.wavenumber();
+  const Real h = 1e-4 * bf.length, dt = 1e-5;
+  const Real scale = k * bf.speed * bf.speed;  // size of (u.grad)u and grad p / rho
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<Real> d(0.0, bf.length);
+  for (const Real t : {0.0, 0.02, 0.1})
+    for (int n = 0; n < 20; ++n) {
+      const Vec<3> x(d(rng), d(rng), d(rng));
+      auto u = [&](const Vec<3>& y, Real s) { return bf.velocity(y, s); };
+      Mat<3> G;  // G(a, d) = d u_a / d x_d
+      Vec<3> lap = Vec<3>::Zero(), grad_p;
+      for (int dd = 0; dd < 3; ++dd) {
+        const Vec<3> e = h * Vec<3>::Unit(dd);
+        G.col(dd) = (u(x + e, t) - u(x - e, t)) / (2 * h);
+        lap += (u(x + e, t) - 2 * u(x, t) + u(x - e, t)) / (h * h);
+        grad_p[dd] = (bf.pressure(x + e, t) - bf.pressure(x - e, t)) / (2 * h);
+      }
+      CHECK(std::abs(G.trace()) < 1e-7 * scale);
+      // Beltrami: curl u = k u, so u x omega = 0
+      const Vec<3> curl(G(2, 1) - G(1, 2), G(0, 2) - G(2, 0), G(1, 0) - G(0, 1));
+      CHECK((curl - k * u(x, t)).norm() < 1e-6 * scale);
+      const Vec<3> u_t = (u(x, t + dt) - u(x, t - dt)) / (2 * dt);
+      const Vec<3> residual = u_t + G * u(x, t) + grad_p / bf.density - nu * lap;
+      CHECK(residual.norm() < 1e-6 * scale);
+    }
+  SECTION("the RMS velocity is U F(t) sqrt(A^2 + B^2 + C^2), F decays at nu k^2") {
+    BeltramiFlow unit_box;
+    unit_box.re = 10;
+    unit_box.a = 0.5;
+    unit_box.b = 2;
+    const int n = 12;
+    for (const Real t : {0.0, 0.3}) {
+      Real s = 0;
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+          for (int l = 0; l < n; ++l)
+            s += unit_box.velocity(Vec<3>((i + 0.5) / n, (j + 0.5) / n, (l + 0.5) / n), t)
+                     .squaredNorm();
+      CHECK(unit_box.velocity_rms(t) == Approx(std::sqrt(s / (n * n * n))).epsilon(1e-13));
+    }
+    CHECK(unit_box.decay(unit_box.efolding_time()) == Approx(std::exp(-1.0)).epsilon(1e-14));
+    CHECK(unit_box.efolding_time() == Approx(10 / (4 * M_PI * M_PI)).epsilon(1e-14));
+  }
 }
 
 TEST_CASE("Shear wave: solves v_t = nu v_xx and decays at nu k^2") {
