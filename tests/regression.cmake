@@ -70,6 +70,13 @@ mlsale_driver_test(driver_isentropic_vortex_quadratic isentropic_vortex ci  # me
   --set scheme.degree=2 --set scheme.reconstruction=quadratic --set check.density_l2=4.5e-3)
 mlsale_driver_test(driver_shear_wave shear_wave ci)  # measured 9.23e-3; ci.toml: check 1.2e-2
 mlsale_driver_test(driver_taylor_green taylor_green ci)  # measured 1.07e-3; ci.toml: check 1.4e-3
+# 3D (issue 20): the Beltrami (ABC) flow, measured 9.78e-3 at 8^3; ci.toml: check 1.27e-2. Jittered
+# (0.25, MLS degree 2 chosen from the cloud): measured 2.07e-2.
+mlsale_driver_test(driver_beltrami beltrami ci)
+mlsale_driver_test(driver_beltrami_jittered beltrami ci --set jitter=0.25
+  --set check.velocity_rel=2.7e-2)
+# The isentropic vortex extruded along z (ci_3d.toml): measured density L2 1.65e-2, check 2.1e-2
+mlsale_driver_test(driver_isentropic_vortex_3d isentropic_vortex ci_3d)
 mlsale_driver_test(driver_couette couette ci)  # measured 7.30e-3; ci.toml: check 9.5e-3
 # Wall rows first-moment exact and closed in the diffusive sum: measured 3.82e-3 (the default
 # areas 7.30e-3, which fail this bound).

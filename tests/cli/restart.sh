@@ -54,6 +54,13 @@ tg="$bin/bin/taylor_green"
   --out "$work/tg" | grep -E "MLS degree 2 \(scheme.irregular_degree\)"
 "$tg" --restart "$work/tg/taylor_green.h5:2" --out "$work/tg_r" | grep -E "^restart from"
 "$tool" compare "$work/tg/taylor_green.h5" "$work/tg_r/taylor_green.h5" 0
+echo "== fixed steps, 3D: the Beltrami flow on a jittered 8^3 cloud (MLS degree 2 chosen from the cloud)"
+bel="$bin/bin/beltrami"
+"$bel" --case "$src/cases/beltrami/ci.toml" --set jitter=0.25 --set t_end=0.02 \
+  --set output.interval=0.005 --set output.progress_seconds=0 --set integrator.fixed_dt=1e-3 \
+  --out "$work/beltrami" | grep -E "MLS degree 2 \(scheme.irregular_degree\)"
+"$bel" --restart "$work/beltrami/beltrami.h5:2" --out "$work/beltrami_r" | grep -E "^restart from"
+"$tool" compare "$work/beltrami/beltrami.h5" "$work/beltrami_r/beltrami.h5" 0
 echo "== adaptive steps (rtol 1e-6; measured differences about 1.5e-5 of the maximum, at the shock)"
 "$sod" --case "$src/cases/sod/ci.toml" "${common[@]}" --out "$work/adaptive" >/dev/null
 "$sod" --restart "$work/adaptive/sod.h5:2" --out "$work/adaptive_r" | grep -E "^restart from"
