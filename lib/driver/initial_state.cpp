@@ -73,19 +73,19 @@ Boundary<Dim> case_boundary(const FlowCase<Dim>& fc, const ParticleSet<Dim>& clo
   Boundary<Dim> boundary;
   if (fc.make_boundary) {
     boundary = fc.make_boundary(cloud);
-  } else if constexpr (Dim == 2) {
+  } else if constexpr (Dim >= 2) {
+    // The box's non-periodic faces (planar-face quadrature in 3D, segments in 2D).
     boundary = make_box_boundary(fc.box, dx, cloud.h[0], fc.sides);
     if (fc.wall_velocity)
       for (Index q = 0; q < boundary.size(); ++q)
         boundary.velocity.push_back(fc.wall_velocity(boundary.point[q], side_of(boundary, q)));
     if (fc.add_boundary) fc.add_boundary(cloud, boundary);
   } else {
-    // Planar-face quadrature of a box in 3D is issue 20's; until then only periodic boxes.
     for (int k = 0; k < Dim; ++k)
       if (!fc.box.periodic[k])
         throw ConfigError("a " + std::to_string(Dim) +
                           "D box with non-periodic sides needs the case's make_boundary (box "
-                          "walls exist in 2D only)");
+                          "walls exist in 2D and 3D)");
   }
   return boundary;
 }

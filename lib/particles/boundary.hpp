@@ -48,19 +48,16 @@ struct Boundary {
   Real total_measure() const;
 };
 
-// Closes every non-periodic side of a 2D box with segments of length ~spacing, two Gauss
-// points each. side_bc[2k] is the lower side in direction k, side_bc[2k+1] the upper.
-Boundary<2> make_box_boundary(const Box<2>& box, Real spacing, Real h,
-                              const std::array<BoundaryCondition<2>, 4>& side_bc);
-
-// Other dimensions have no box boundary yet: a 3D box needs planar-face quadrature (issue 20)
-// and a 1D one point walls. A periodic box needs none (pass Boundary<Dim>{}). Calls with a 2D
-// box take the overload above (a non-template is preferred over this template).
+// Closes every non-periodic side of a box with the weak-wall quadrature of Eq. 13. Each face is
+// cut into cells of side ~spacing along its tangential directions (the whole face, edges and
+// corners included), with the two-point Gauss rule per tangential direction: two points per
+// segment in 2D, a 2 x 2 tensor rule per rectangle in 3D, so that a face's weights sum to its
+// length (2D) or area (3D) and the rule integrates bilinear traces exactly on each cell.
+// side_bc[2k] is the lower side in direction k, side_bc[2k+1] the upper: in 2D left, right,
+// bottom, top; in 3D also z- (index 4) and z+ (index 5). Instantiated for Dim = 2 and 3; a
+// periodic box needs none (pass Boundary<Dim>{}).
 template <int Dim>
-Boundary<Dim> make_box_boundary(const Box<Dim>&, Real, Real,
-                                const std::array<BoundaryCondition<Dim>, 2 * Dim>&) {
-  static_assert(Dim == 2, "make_box_boundary: only 2D boxes (3D face quadrature is issue 20)");
-  return {};
-}
+Boundary<Dim> make_box_boundary(const Box<Dim>& box, Real spacing, Real h,
+                                const std::array<BoundaryCondition<Dim>, 2 * Dim>& side_bc);
 
 }  // namespace mlsale
