@@ -7,6 +7,7 @@
 #include <random>
 
 #include "analysis/couette_startup.hpp"
+#include "analysis/duct_startup.hpp"
 #include "analysis/mls_test_function.hpp"
 #include "analysis/poiseuille_startup.hpp"
 #include "analysis/shear_wave.hpp"
@@ -235,6 +236,70 @@ TEST_CASE("Poiseuille start-up: forced heat equation, walls, early and steady li
     for (const Real y : {0.05 * H, 0.5 * H, 0.97 * H})
       CHECK(std::abs(c.velocity(y, s * tau) - poiseuille_reference(y, s * tau, c.nu, H, f, 20001)) <
             1e-13 * U);
+}
+
+TEST_CASE(
+    "square-duct start-up: flow-rate constant, heat equation, walls, early and steady limits") {
+  // Published constants of the steady square duct: u_max = 0.07367 f H^2 / nu and Fanning
+  // f Re = 14.22708 (Shah & London 1978, hydraulic diameter H), i.e. Q = f H^4 / (2 nu 14.22708).
+  CHECK(DuctStartup::centreline_coefficient() == Approx(0.07367).epsilon(1e-4));
+  CHECK(1 / (2 * DuctStartup::flow_rate_coefficient()) == Approx(14.22708).epsilon(1e-6));
+  DuctStartup c;
+  c.nu = 0.03;
+  c.height = 1.5;
+  c.centreline_speed = 2;
+  const Real H = c.height, U = c.centreline_speed, f = c.body_force(), tau = c.diffusion_time();
+  CHECK(c.steady_velocity(0, 0) == Approx(U).epsilon(1e-14));
+  CHECK(std::abs(c.velocity(0, 0, 10 * tau) - U) < 1e-13 * U);
+  // The steady series is symmetric under y <-> z and y -> -y although it is summed along one
+  // coordinate: the two orientations agree.
+  for (const Real y : {-0.49 * H, -0.3 * H, 0.05 * H, 0.4 * H})
+    for (const Real z : {-0.45 * H, -0.1 * H, 0.2 * H, 0.499 * H}) {
+      CHECK(std::abs(c.steady_velocity(y, z) - c.steady_velocity(z, y)) < 1e-13 * U);
+      CHECK(std::abs(c.steady_velocity(y, z) - c.steady_velocity(-y, z)) < 1e-13 * U);
+    }
+  for (const Real s : {1e-3, 1e-2, 0.1, 1.0}) {
+    const Real t = s * tau;
+    for (const Real w : {-0.5 * H, 0.5 * H})
+      for (const Real v : {-0.3 * H, 0.0, 0.45 * H}) {
+        CHECK(std::abs(c.velocity(w, v, t)) < 1e-12 * U);
+        CHECK(std::abs(c.velocity(v, w, t)) < 1e-12 * U);
+      }
+    const Real h = 1e-3 * H, dt = 1e-4 * t;
+    for (const Real y : {-0.45 * H, 0.0, 0.3 * H})
+      for (const Real z : {-0.2 * H, 0.1 * H, 0.47 * H}) {
+        auto u = [&](Real a, Real b, Real tt) { return c.velocity(a, b, tt); };
+        const Real u_t = (u(y, z, t + dt) - u(y, z, t - dt)) / (2 * dt);
+        const Real lap =
+            (u(y + h, z, t) + u(y - h, z, t) + u(y, z + h, t) + u(y, z - h, t) - 4 * u(y, z, t)) /
+            (h * h);
+        INFO("t / tau " << s << " at (" << y << ", " << z << "): residual "
+                        << (u_t - c.nu * lap - f) / f);
+        CHECK(std::abs(u_t - c.nu * lap - f) < 1e-4 * f);
+      }
+  }
+  // The double series against the steady single series: at early times the core accelerates
+  // uniformly, u = f t, which holds only if the transient cancels u_s there to rounding.
+  const Real t_early = 1e-4 * tau;
+  for (const Real y : {0.0, 0.2 * H})
+    CHECK(std::abs(c.velocity(y, -0.1 * H, t_early) - f * t_early) < 1e-12 * U);
+  CHECK(c.velocity(0, 0, 0.0) == 0.0);
+  // The flow rate is the section integral of the velocity (Gauss-Legendre 2 x 2 per cell).
+  for (const Real s : {0.02, 0.1, 0.5, 5.0}) {
+    const int n = 60;
+    const Real g = 0.5 / std::sqrt(3.0), d = H / n;
+    Real q = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (const Real a : {-g, g})
+          for (const Real b : {-g, g})
+            q += 0.25 * d * d *
+                 c.velocity(-0.5 * H + (i + 0.5 + a) * d, -0.5 * H + (j + 0.5 + b) * d, s * tau);
+    INFO("t / tau " << s << ": quadrature " << q << ", series " << c.flow_rate(s * tau));
+    CHECK(q == Approx(c.flow_rate(s * tau)).epsilon(1e-7));
+  }
+  CHECK(c.flow_rate(10 * tau) ==
+        Approx(DuctStartup::flow_rate_coefficient() * f * std::pow(H, 4) / c.nu).epsilon(1e-14));
 }
 
 TEST_CASE("Sod shock tube: initial states, undisturbed ends, conservation of the exact solution") {
