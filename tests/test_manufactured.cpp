@@ -75,3 +75,68 @@ TEST_CASE("manufactured source equals finite differences of the Navier-Stokes fl
   INFO("largest relative difference " << worst);
   CHECK(worst < 1e-6);
 }
+
+TEST_CASE("3D manufactured source equals finite differences of the Navier-Stokes fluxes",
+          "[manufactured]") {
+  using V5 = Eigen::Matrix<Real, 5, 1>;
+  const IdealGas gas(1.4);
+  const Real mu = 0.1, bulk = 0.5, pr = 0.7, T0 = 8.0;
+  const ManufacturedNS3 ms(gas, T0, mu, bulk, pr);
+  const Real h = 1e-3, lambda = mu * (bulk - 2.0 / 3.0), k = mu * gas.cp() / pr;
+  auto field = [&](int v, const Vec<3>& x, Real t) { return ms.fields()[v].value(x, t); };
+  auto conserved = [&](const Vec<3>& x, Real t) {
+    const Real r = field(0, x, t), T = field(4, x, t);
+    const Vec<3> u(field(1, x, t), field(2, x, t), field(3, x, t));
+    V5 U;
+    U << r, r * u, r * (gas.cv() * T + 0.5 * u.squaredNorm());
+    return U;
+  };
+  auto shifted = [](const Vec<3>& x, int a, Real s) {
+    Vec<3> y = x;
+    y[a] += s;
+    return y;
+  };
+  // Total flux F - D in direction a, from finite-difference gradients of the primitive fields.
+  auto flux = [&](int a, const Vec<3>& x, Real t) {
+    const Real r = field(0, x, t), T = field(4, x, t), p = r * gas.R * T;
+    const Vec<3> u(field(1, x, t), field(2, x, t), field(3, x, t));
+    const Real E = gas.cv() * T + 0.5 * u.squaredNorm();
+    auto grad = [&](int var, int b) {
+      return d4([&](Real s) { return field(var, shifted(x, b, s), t); }, h);
+    };
+    Mat<3> G;
+    for (int i = 0; i < 3; ++i)
+      for (int b = 0; b < 3; ++b) G(i, b) = grad(1 + i, b);
+    const Mat<3> tau = mu * (G + G.transpose()) + lambda * G.trace() * Mat<3>::Identity();
+    V5 F;
+    F << r * u[a], r * u[0] * u[a], r * u[1] * u[a], r * u[2] * u[a], u[a] * (r * E + p);
+    F[1 + a] += p;
+    V5 D;
+    D << 0, tau(0, a), tau(1, a), tau(2, a), tau.col(a).dot(u) + k * grad(4, a);
+    return V5(F - D);
+  };
+  std::mt19937_64 gen(5);
+  std::uniform_real_distribution<Real> U01(0, 1);
+  Real worst = 0;
+  for (int trial = 0; trial < 25; ++trial) {
+    const Vec<3> x(U01(gen), U01(gen), U01(gen));
+    const Real t = U01(gen);
+    V5 fd = d4([&](Real s) { return conserved(x, t + s); }, h);
+    for (int a = 0; a < 3; ++a) fd += d4([&](Real s) { return flux(a, shifted(x, a, s), t); }, h);
+    V5 S;
+    ms.source(x, t, S.data());
+    for (int v = 0; v < 5; ++v) {
+      const Real scale = 1 + std::abs(fd[v]);
+      worst = std::max(worst, std::abs(S[v] - fd[v]) / scale);
+      INFO("point (" << x.transpose() << ", " << t << ") variable " << v << ": formula " << S[v]
+                     << ", finite differences " << fd[v]);
+      CHECK(std::abs(S[v] - fd[v]) < 1e-6 * scale);
+    }
+  }
+  INFO("largest relative difference " << worst);
+  CHECK(worst < 1e-6);
+  // The primitive state: p = rho R T.
+  const Vec<3> x(0.3, 0.7, 0.1);
+  const auto q = ms.primitive(x, 0.4);
+  CHECK(q[4] == Approx(field(0, x, 0.4) * gas.R * field(4, x, 0.4)).epsilon(1e-15));
+}
