@@ -106,6 +106,9 @@ foreach(t_bound 0.1:1.6e-3 0.5:2.6e-4 2:2e-4)
     --set t_diffusion=${t} --set scheme.viscous_area=consistent_closed
     --set check.velocity_rel=${bound})
 endforeach()
+# The square duct (poiseuille dim = 3, issue 20), 10 across, t = 0.1 H^2/nu, consistent_walls:
+# measured 3.17e-2 (cases/poiseuille/duct_ci.toml: bound 4.1e-2).
+mlsale_driver_test(driver_poiseuille_duct poiseuille duct_ci)
 # CI variants: measured 6.44e-3 (Poiseuille; the defaults 1.86e-2) and 2.06e-3 (Couette; 7.30e-3).
 mlsale_driver_test(driver_poiseuille_consistent_closed poiseuille ci
   --set scheme.viscous_area=consistent_closed --set check.velocity_rel=8.4e-3)
