@@ -396,3 +396,97 @@ TEST_CASE("consistent_closed: both moments exact on every row, walled and period
     }
   }
 }
+
+namespace {
+
+// A closed box with no-slip adiabatic walls (the cavity's, with its lid moving at u = 1 when
+// `lid`) and a smooth state that moves through every row.
+struct ClosedBox {
+  ParticleSet<2> p;
+  Box<2> box = testing::unit_box<2>(false);
+  Boundary<2> b;
+  FlowPhysics<2> phys;
+};
+ClosedBox closed_box(Index n, Real jitter, bool lid) {
+  ClosedBox c;
+  c.p = testing::unit_cloud<2>(n, jitter, false, 1.3);
+  std::array<BoundaryCondition<2>, 4> sides{};
+  for (auto& s : sides) s.type = BoundaryType::no_slip_wall;
+  if (lid) sides[3].velocity = Vec<2>(1, 0);
+  c.b = make_box_boundary(c.box, 1.0 / n, c.p.h[0], sides);
+  c.phys.mu = 1e-2;
+  for (Index i = 0; i < c.p.size(); ++i) {
+    const Vec<2> x = c.p.x.col(i);
+    c.p.U.col(i) = Model::to_conserved(
+        Model::primitive(1 + 0.2 * std::sin(2 * M_PI * x[0]) * x[1],
+                         Vec<2>(0.3 * std::cos(M_PI * x[1]) + 0.1, 0.2 * std::sin(M_PI * x[0])),
+                         1 + 0.1 * x[0] * x[1]),
+        c.phys.gas);
+  }
+  return c;
+}
+
+struct Rates {
+  Model::State total;        // sum_i d(V_i U_i)/dt
+  Model::State scale;        // sum_i |d(V_i U_i)/dt|
+  Real leak = 0;             // sum_i (rho u)_i . c_i, c_i = sum_j A_ij + B_i
+  Real wall_rows_share = 0;  // the part of `leak` from rows in a boundary point's support
+};
+Rates closed_box_rates(const ClosedBox& c, const SchemeSettings& s) {
+  SemiDiscreteOperator<2> op(c.p, c.box, c.b, s, c.phys);
+  const auto y = op.initial_state();
+  std::vector<Real> f(y.size());
+  op.rhs_explicit(0, y.data(), f.data());
+  Rates r;
+  r.total = op.totals(f.data());
+  r.scale.setZero();
+  for (Index i = 0; i < c.p.size(); ++i)
+    for (int v = 0; v < Model::nvar; ++v)
+      r.scale[v] += std::abs(f[static_cast<std::size_t>(i * Model::nvar + v)]);
+  const Geometry<2>& g = op.geometry();
+  std::vector<Vec<2>> cs(static_cast<std::size_t>(c.p.size()), Vec<2>::Zero());
+  const auto& nl = g.neighbors();
+  for (Index i = 0; i < c.p.size(); ++i)
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) cs[i] += g.area(k);
+  for (Index q = 0; q < c.b.size(); ++q)
+    for (Index a = g.bq_begin(q); a < g.bq_end(q); ++a)
+      cs[g.bq_particle(a)] += c.b.weight[q] * g.bq_value(a) * c.b.normal[q];
+  const std::vector<char> wall = wall_rows(g, c.b, c.p.size());
+  for (Index i = 0; i < c.p.size(); ++i) {
+    const Real l = Vec<2>(c.p.U.block<2, 1>(1, i)).dot(cs[i]);
+    r.leak += l;
+    if (wall[i]) r.wall_rows_share += l;
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("the default areas conserve mass and energy in a closed box (issue 25)", "[area]") {
+  // With G_ij - F_i (Eq. 15) the totals of the right-hand side are the wall fluxes minus
+  // sum_i F_i . c_i. The wall fluxes carry no mass (mirror states), nor energy at fixed adiabatic
+  // walls; the consistent areas leave c_i != 0 and the mass rate is exactly that leak.
+  // consistent_conservative (the mls-sph-ale default on fixed clouds) closes every row.
+  for (const Real jitter : {0.0, 0.25})
+    for (const bool lid : {false, true}) {
+      const ClosedBox c = closed_box(jitter > 0 ? 20 : 16, jitter, lid);
+      const SchemeSettings dflt = scheme_preset("mls-sph-ale");
+      REQUIRE(dflt.area == AreaForm::consistent_conservative);
+      SchemeSettings old = dflt;
+      old.area = AreaForm::consistent;
+      const Rates r = closed_box_rates(c, dflt), o = closed_box_rates(c, old);
+      const int e = Model::nvar - 1;
+      INFO("jitter " << jitter << (lid ? ", lid" : ", fixed walls") << ": mass rate / sum |rate| "
+                     << r.total[0] / r.scale[0] << " (consistent " << o.total[0] / o.scale[0]
+                     << ", of which sum F_i . c_i " << o.leak / o.scale[0] << ", wall rows "
+                     << o.wall_rows_share / o.scale[0] << "); energy " << r.total[e] / r.scale[e]
+                     << " (consistent " << o.total[e] / o.scale[e] << ")");
+      CHECK(std::abs(r.total[0]) <= 1e-13 * r.scale[0]);
+      CHECK(std::abs(o.total[0]) > 1e-6 * o.scale[0]);  // the leak the default had
+      // ... and it is the zeroth-moment defects' leak, to round-off
+      CHECK(std::abs(o.total[0] - o.leak) <= 1e-13 * o.scale[0]);
+      if (!lid) {  // no wall work: the energy total is round-off too
+        CHECK(std::abs(r.total[e]) <= 1e-13 * r.scale[e]);
+      }
+    }
+}

@@ -403,7 +403,8 @@ SchemeSettings paper_form(const std::string& preset, const std::string& riemann)
   s.low_mach = LowMachFix::none;  // the paper's plain Riemann flux, no low-Mach correction
   // the paper's Eq. 81 areas; the consistent and closed corrections are ours
   // (tests/test_area_correction.cpp)
-  if (s.area == AreaForm::consistent || s.area == AreaForm::closed)
+  if (s.area == AreaForm::consistent || s.area == AreaForm::consistent_conservative ||
+      s.area == AreaForm::closed)
     s.area = AreaForm::antisymmetric;
   s.volume_relaxation = 0;  // Eq. 20 alone; the volume relaxation is ours too
   return s;

@@ -147,7 +147,7 @@ TEST_CASE("every preset resolves from scheme.preset alone and validates", "[sche
   CHECK(s.approx.gradient == GradientStrategy::mls);
   CHECK(s.approx.degree == 1);
   CHECK(s.flux == FluxForm::g_minus_fi);
-  CHECK(s.area == AreaForm::consistent);
+  CHECK(s.area == AreaForm::consistent_conservative);
   s = scheme_preset("fvpm");
   CHECK(s.approx.gradient == GradientStrategy::shepard);
   CHECK(s.approx.degree == 0);
@@ -197,14 +197,15 @@ TEST_CASE("individual keys override the preset; the others come from the preset"
                "scheme.shifting=0.05", "scheme.preset=fvpm"});
   CHECK(t.to_toml() == s.to_toml());
 
-  // The default preset's consistent areas stay on fixed clouds; moving clouds get the closed
-  // areas unless scheme.area is given.
-  CHECK(resolve({}).area == AreaForm::consistent);
+  // The default preset's consistent (conservative) areas stay on fixed clouds; moving clouds get
+  // the closed areas unless scheme.area is given.
+  CHECK(resolve({}).area == AreaForm::consistent_conservative);
   CHECK(resolve({"scheme.transport=ale"}).area == AreaForm::closed);
   CHECK(resolve({"scheme.transport=lagrangian"}).area == AreaForm::closed);
   CHECK(resolve({"scheme.transport=ale"}).volume_relaxation == 0.05);
   CHECK(resolve({"scheme.preset=fvpm"}).volume_relaxation == 0.0);
   CHECK(resolve({"scheme.transport=ale", "scheme.area=consistent"}).area == AreaForm::consistent);
+  CHECK(resolve({"scheme.area=consistent"}).area == AreaForm::consistent);
   CHECK(resolve({"scheme.area=antisymmetric"}).area == AreaForm::antisymmetric);
 
   // A gradient strategy set without a degree brings its own degree.
@@ -328,7 +329,7 @@ TEST_CASE("viscous gradient degree and viscous areas: unset means the scheme's o
   CHECK(s.effective_viscous_degree() == 2);
   REQUIRE(s.viscous_area.has_value());
   CHECK(*s.viscous_area == AreaForm::consistent_walls);
-  CHECK(s.area == AreaForm::consistent);  // the advective areas stay the preset's
+  CHECK(s.area == AreaForm::consistent_conservative);  // the advective areas stay the preset's
 }
 
 TEST_CASE("the scheme table: every preset round-trips through to_toml and Params", "[scheme]") {

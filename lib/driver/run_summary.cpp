@@ -29,9 +29,9 @@ JsonValue correction_json(AreaForm af, const AreaCorrectionStats& ac) {
 }
 
 bool corrected(AreaForm af) {
-  return af == AreaForm::consistent || af == AreaForm::consistent_walls ||
-         af == AreaForm::consistent_walls_closed || af == AreaForm::consistent_closed ||
-         af == AreaForm::closed;
+  return af == AreaForm::consistent || af == AreaForm::consistent_conservative ||
+         af == AreaForm::consistent_walls || af == AreaForm::consistent_walls_closed ||
+         af == AreaForm::consistent_closed || af == AreaForm::closed;
 }
 
 }  // namespace

@@ -11,6 +11,7 @@ namespace {
 const EnumNames<FluxForm> flux_names{{FluxForm::g_minus_fi, "g_minus_fi"}, {FluxForm::g, "g"}};
 const EnumNames<AreaForm> area_names{{AreaForm::antisymmetric, "antisymmetric"},
                                      {AreaForm::consistent, "consistent"},
+                                     {AreaForm::consistent_conservative, "consistent_conservative"},
                                      {AreaForm::consistent_walls, "consistent_walls"},
                                      {AreaForm::consistent_walls_closed, "consistent_walls_closed"},
                                      {AreaForm::consistent_closed, "consistent_closed"},
@@ -81,8 +82,10 @@ SettingsTable<SchemeSettings> make_scheme_table() {
       .choice("flux", &S::flux, flux_names, "pair flux: G_ij - F_i (Eq. 15) or G_ij")
       .choice("area", &S::area, area_names,
               "effective area: Eq. 81 (antisymmetric), Eq. 81 with the smallest antisymmetric "
-              "correction that makes its first moment exact away from boundaries (consistent; "
-              "the mls-sph-ale preset uses it on fixed clouds and closed on moving ones, "
+              "correction that makes its first moment exact away from boundaries (consistent), "
+              "the same with every row's areas and boundary term summing to zero where the cloud "
+              "has walls (consistent_conservative: exact conservation in closed domains; the "
+              "mls-sph-ale preset uses it on fixed clouds and closed on moving ones, "
               "where the areas are re-solved at every position update), the same on the wall "
               "rows too (consistent_walls), and those rows closed as well "
               "(consistent_walls_closed), both moments exact on every row (consistent_closed: "
@@ -213,7 +216,10 @@ SchemeSettings scheme_preset(const std::string& name) {
   SchemeSettings s;
   s.preset = name;
   if (name == "mls-sph-ale") {  // Eq. 13-20, with the areas of Eq. 81 made linearly consistent
-    s.area = AreaForm::consistent;
+    // and, in walled domains, closed on every row: with `consistent` alone the wall-cut rows'
+    // zeroth-moment defects c_i made the G_ij - F_i sum lose sum_i F_i . c_i (the 16^2 cavity
+    // lost 2.7 % of its mass by t = 400; docs/schemes.md, "Conservation in closed domains").
+    s.area = AreaForm::consistent_conservative;
     // Degree 1 has an O(1) floor in the viscous fluxes on irregular clouds; degree 2 removes it
     // (Taylor-Green Re 100, jitter 0.25: order 0.4 -> 3.3) but is worse on lattices at coarse
     // resolution, so it is taken where the cloud is measured irregular (docs/viscous.md).
@@ -305,7 +311,9 @@ SchemeSettings scheme_from_parameters(const Params& p) {
   // On moving clouds the preset's areas are the closed ones unless asked for: with Eq. 81 the
   // G_ij - F_i totals drift with the disorder the motion brings (mass +61 % on the 40^2 ALE
   // vortex over 20 periods), and the consistent areas failed sooner there (docs/schemes.md).
-  if (!set("area") && s.area == AreaForm::consistent && s.transport != Transport::eulerian)
+  if (!set("area") &&
+      (s.area == AreaForm::consistent || s.area == AreaForm::consistent_conservative) &&
+      s.transport != Transport::eulerian)
     s.area = AreaForm::closed;
   // A degree given explicitly holds on every cloud. Schemes without an MLS basis or with moving
   // particles have no degree to raise (the cloud changes as they run): asking for

@@ -23,7 +23,11 @@ class SettingsTable;
 enum class FluxForm { g_minus_fi, g };
 // Effective area: `antisymmetric` A_ij = V_i g_ij - V_j g_ji (Eq. 81); `consistent` the same
 // plus the smallest antisymmetric correction that makes the first moment exact on rows without
-// boundary terms (semidiscrete/area_correction.hpp); `consistent_walls` also on the rows with
+// boundary terms (semidiscrete/area_correction.hpp); `consistent_conservative` the same, and
+// where the cloud has boundary terms every row also closes its zeroth moment with its boundary
+// term, so that G_ij - F_i conserves exactly in closed domains (the mls-sph-ale default on fixed
+// clouds, issue 25; fully periodic clouds get `consistent`'s areas bit for bit); `consistent_walls`
+// also on the rows with
 // boundary terms, the wall term included (channel flows; the lid-driven cavity is unstable with
 // it, docs/schemes.md); `consistent_walls_closed` consistent_walls whose wall rows also close
 // their zeroth moment with the boundary term (no energy lost through adiabatic walls; meant for
@@ -39,6 +43,7 @@ enum class FluxForm { g_minus_fi, g };
 enum class AreaForm {
   antisymmetric,
   consistent,
+  consistent_conservative,
   consistent_walls,
   consistent_walls_closed,
   consistent_closed,

@@ -22,7 +22,7 @@ void AreaCorrection<Dim>::apply_operator(const Multipliers& lam, Multipliers& ou
     Mat c = Mat::Zero();
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       const Index j = nl.neighbor(k);
-      if (j == i || !live_[k]) continue;
+      if (j == i || !active_[k]) continue;
       Mat L = L_i;
       if (on_[j]) L += Eigen::Map<const Mat>(lam.col(j).data());
       const Vec<Dim> r = r_.col(k);
@@ -64,7 +64,7 @@ void AreaCorrection<Dim>::apply_operator_closed(const Eigen::MatrixXd& lam,
     Vec<Dim> z = Vec<Dim>::Zero();
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       const Index j = nl.neighbor(k);
-      if (j == i || !live_[k]) continue;
+      if (j == i || !active_[k]) continue;
       const Vec<Dim> d = pair_delta(lam, i, j, k);
       c += d * r_.col(k).transpose();
       z += d;
@@ -108,6 +108,48 @@ Eigen::MatrixXd closed_block_inverse(bool on, bool closed, const Eigen::Matrix<R
   return B.ldlt().solve(Eigen::MatrixXd::Identity(nr, nr));
 }
 
+// Labels the connected parts of the graph of the pairs k with pair[k] set, over the rows with
+// row[i] set (every row when row is empty); other rows get -1. Returns the number of parts.
+template <int Dim>
+Index label_components(const NeighborList<Dim>& nl, const std::vector<char>& pair,
+                       const std::vector<char>& row, std::vector<Index>& comp) {
+  const Index n = nl.size();
+  comp.assign(static_cast<std::size_t>(n), -1);
+  std::vector<Index> stack;
+  Index ncomp = 0;
+  for (Index s = 0; s < n; ++s) {
+    if (comp[s] >= 0 || !(row.empty() || row[s])) continue;
+    comp[s] = ncomp;
+    stack.assign(1, s);
+    while (!stack.empty()) {
+      const Index i = stack.back();
+      stack.pop_back();
+      for (Index k = nl.begin(i); k < nl.end(i); ++k)
+        if (pair[k] && comp[nl.neighbor(k)] < 0) {
+          comp[nl.neighbor(k)] = ncomp;
+          stack.push_back(nl.neighbor(k));
+        }
+    }
+    ++ncomp;
+  }
+  return ncomp;
+}
+
+// Removes each part's mean from the columns of b of the rows in a part (comp >= 0).
+template <class Field>
+void remove_component_means(const std::vector<Index>& comp, Index ncomp, Field&& b) {
+  const Index n = static_cast<Index>(comp.size());
+  Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(b.rows(), ncomp);
+  Eigen::VectorXd count = Eigen::VectorXd::Zero(ncomp);
+  for (Index i = 0; i < n; ++i)
+    if (comp[i] >= 0) {
+      mean.col(comp[i]) += b.col(i);
+      count[comp[i]] += 1;
+    }
+  for (Index i = 0; i < n; ++i)
+    if (comp[i] >= 0) b.col(i) -= mean.col(comp[i]) / count[comp[i]];
+}
+
 }  // namespace
 
 // Step 1: one pass over the Eq. 81 areas that marks the live pairs, stores r_ij, and builds the
@@ -142,8 +184,11 @@ typename AreaCorrection<Dim>::Scan AreaCorrection<Dim>::assemble(
       live_[k] = 1;
       r_.col(k) = box.displacement(x.col(i), x.col(j));
       M += area.col(k) * r_.col(k).transpose();
-      R += 0.5 * r_.col(k) * r_.col(k).transpose();
       S += area.col(k);
+      // a pair outside the rows a second pass may change keeps its area (apply's `rows`)
+      active_[k] = rows_.empty() || (rows_[i] && rows_[j]);
+      if (!active_[k]) continue;
+      R += 0.5 * r_.col(k) * r_.col(k).transpose();
       rs += 0.5 * r_.col(k);
       deg += 0.5;
     }
@@ -304,7 +349,8 @@ void AreaCorrection<Dim>::solve_multipliers(const Eigen::MatrixXd& b,
   stats_.iterations = cg.iterations;
   if (!cg.converged) {
     std::ostringstream msg;
-    msg << "scheme.area or scheme.viscous_area = consistent, consistent_walls, "
+    msg << "scheme.area or scheme.viscous_area = consistent, consistent_conservative, "
+           "consistent_walls, "
            "consistent_walls_closed or consistent_closed: the "
            "area-correction system did not converge ("
         << cg.iterations << " CG iterations, residual " << cg.relative_residual
@@ -323,27 +369,34 @@ void AreaCorrection<Dim>::solve_multipliers(const Eigen::MatrixXd& b,
 // after, and the largest change relative to the largest area.
 template <int Dim>
 void AreaCorrection<Dim>::apply_multipliers(const Eigen::VectorXd& volume,
-                                            const Multipliers& boundary_moment, bool solved,
+                                            const Multipliers& boundary_moment,
+                                            const Field& boundary_sum, bool solved,
                                             const Eigen::MatrixXd& lam, Real amax, Field& area) {
   const NeighborList<Dim>& nl = *nl_;
   const Index n = nl.size();
-  double change = 0, after = 0;
+  double change = 0, after = 0, zafter = 0;
   long rev0 = 0, rev1 = 0;
-#pragma omp parallel for schedule(static) reduction(max : change, after) reduction(+ : rev0, rev1)
+  const Real d_exp = static_cast<Real>(Dim - 1) / Dim;
+#pragma omp parallel for schedule(static) reduction(max : change, after, zafter) \
+    reduction(+ : rev0, rev1)
   for (Index i = 0; i < n; ++i) {
     Mat M = Mat::Zero();
+    Vec<Dim> S = Vec<Dim>::Zero();
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       const Index j = nl.neighbor(k);
       if (j == i || !live_[k]) continue;
       if (area.col(k).dot(r_.col(k)) < 0) ++rev0;
-      if (solved && (on_[i] || on_[j] || closed_[i] || closed_[j])) {
+      if (solved && active_[k] && (on_[i] || on_[j] || closed_[i] || closed_[j])) {
         const Vec<Dim> d = pair_delta(lam, i, j, k);
         area.col(k) += d;
         change = std::max(change, d.norm());
       }
       if (area.col(k).dot(r_.col(k)) < 0) ++rev1;
       M += area.col(k) * r_.col(k).transpose();
+      S += area.col(k);
     }
+    if (closed_[i] && boundary_sum.cols() == n)
+      zafter = std::max(zafter, (S + boundary_sum.col(i)).norm() / std::pow(volume[i], d_exp));
     if (on_[i]) {
       Mat E = 2 * volume[i] * Mat::Identity() - M;
       if (target_shift_.cols() == n)
@@ -354,6 +407,7 @@ void AreaCorrection<Dim>::apply_multipliers(const Eigen::VectorXd& volume,
     }
   }
   stats_.defect_after = after;
+  stats_.closure_after = zafter;
   stats_.reversed_before = rev0;
   stats_.reversed_after = rev1;
   stats_.max_relative_change = amax > 0 ? change / amax : 0;
@@ -375,6 +429,10 @@ void AreaCorrection<Dim>::apply(
   const int nr = nm + (closing ? Dim : 0);
   r_.resize(Dim, nl.pairs());
   live_.assign(static_cast<std::size_t>(nl.pairs()), 0);
+  active_.assign(static_cast<std::size_t>(nl.pairs()), 0);
+  rows_.clear();
+  stats_.closure_before = stats_.closure_after = 0;
+  stats_.closed_rows = 0;
   const bool all = closing && std::all_of(on_.begin(), on_.end(), [](char c) { return c != 0; }) &&
                    std::all_of(closed_.begin(), closed_.end(), [](char c) { return c != 0; });
   Eigen::MatrixXd b, block_inv;
@@ -395,7 +453,58 @@ void AreaCorrection<Dim>::apply(
   const bool solve = bnorm > 1e-13 * bscale;  // lattices: the defect is round-off
   Eigen::MatrixXd lam = Eigen::MatrixXd::Zero(nr, n);
   if (solve) solve_multipliers(b, block_inv, closing, scan, lam);
-  apply_multipliers(volume, boundary_moment, solve, lam, scan.amax, area);
+  apply_multipliers(volume, boundary_moment, boundary_sum, solve, lam, scan.amax, area);
+}
+
+// consistent_conservative's second pass (Geometry::build_areas): the rows `rows` whose areas and
+// boundary term do not sum to zero after the consistent correction, and one layer of neighbours,
+// are closed, their first moments kept where they are constrained, by changes on the pairs
+// between two of those rows only, so every other row keeps its areas bit for bit (the Sod tube's
+// interior, where the waves run). Each connected part of those rows must carry a zero net
+// defect: exact where the rows outside are closed and the part's own divergence theorem holds
+// (the box lattices: one ring along the walls; a wall band of the periodic strip); otherwise
+// the part's mean is left, and reported by closure_after.
+template <int Dim>
+void AreaCorrection<Dim>::close_rows(const NeighborList<Dim>& nl, const Box<Dim>& box,
+                                     const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x,
+                                     const Eigen::VectorXd& volume,
+                                     const std::vector<char>& constrained,
+                                     const std::vector<char>& rows,
+                                     const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& boundary_sum,
+                                     Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area) {
+  const AreaCorrectionStats first = stats_;
+  nl_ = &nl;
+  const Index n = nl.size();
+  rows_ = rows;
+  closed_ = rows;
+  on_.assign(static_cast<std::size_t>(n), 0);
+  for (Index i = 0; i < n; ++i) on_[i] = constrained[i] && rows[i];
+  r_.resize(Dim, nl.pairs());
+  live_.assign(static_cast<std::size_t>(nl.pairs()), 0);
+  active_.assign(static_cast<std::size_t>(nl.pairs()), 0);
+  Eigen::MatrixXd b, block_inv;
+  const Multipliers no_moment;
+  const Scan scan = assemble(box, x, volume, no_moment, area, boundary_sum, true, b, block_inv);
+  // The constant l of each connected part changes no area: remove each part's mean.
+  std::vector<Index> comp;
+  const Index ncomp = label_components(nl, active_, rows, comp);
+  remove_component_means(comp, ncomp, b.block(nm, 0, Dim, n));
+  target_shift_.resize(nm, 0);
+  ++stats_.solves;
+  Eigen::MatrixXd lam = Eigen::MatrixXd::Zero(nm + Dim, n);
+  solve_multipliers(b, block_inv, true, scan, lam);
+  const int it = stats_.iterations;
+  apply_multipliers(volume, no_moment, boundary_sum, true, lam, scan.amax, area);
+  rows_.clear();
+  stats_.iterations = first.iterations + it;
+  stats_.defect_before = first.defect_before;
+  stats_.reversed_before = first.reversed_before;
+  stats_.max_relative_change = std::max(first.max_relative_change, stats_.max_relative_change);
+  stats_.closure_before = scan.zdefect;
+  stats_.closed_rows = std::count(rows.begin(), rows.end(), 1);
+  stats_.components = ncomp;
+  // the first moments of the constrained rows the pass left out (they keep the first pass's)
+  stats_.defect_after = std::max(first.defect_after, stats_.defect_after);
 }
 
 template class AreaCorrection<2>;
@@ -461,33 +570,9 @@ typename AreaClosure<Dim>::Scan AreaClosure<Dim>::assemble(const Eigen::VectorXd
 // diverged.
 template <int Dim>
 void AreaClosure<Dim>::project_components(Field& b) {
-  const NeighborList<Dim>& nl = *nl_;
-  const Index n = nl.size();
-  std::vector<Index> comp(static_cast<std::size_t>(n), -1);
-  std::vector<Index> stack;
-  Index ncomp = 0;
-  for (Index s = 0; s < n; ++s) {
-    if (comp[s] >= 0) continue;
-    comp[s] = ncomp;
-    stack.assign(1, s);
-    while (!stack.empty()) {
-      const Index i = stack.back();
-      stack.pop_back();
-      for (Index k = nl.begin(i); k < nl.end(i); ++k)
-        if (live_[k] && comp[nl.neighbor(k)] < 0) {
-          comp[nl.neighbor(k)] = ncomp;
-          stack.push_back(nl.neighbor(k));
-        }
-    }
-    ++ncomp;
-  }
-  Field mean = Field::Zero(Dim, ncomp);
-  Eigen::VectorXd count = Eigen::VectorXd::Zero(ncomp);
-  for (Index i = 0; i < n; ++i) {
-    mean.col(comp[i]) += b.col(i);
-    count[comp[i]] += 1;
-  }
-  for (Index i = 0; i < n; ++i) b.col(i) -= mean.col(comp[i]) / count[comp[i]];
+  std::vector<Index> comp;
+  const Index ncomp = label_components(*nl_, live_, {}, comp);
+  remove_component_means(comp, ncomp, b);
   stats_.components = ncomp;
 }
 

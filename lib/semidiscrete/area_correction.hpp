@@ -52,6 +52,11 @@ struct AreaCorrectionStats {
   // discrete divergence theorem's defect for linear and quadratic functions; 0 up to round-off
   // on the box lattices, area_correction.cpp)
   double compatibility = 0;
+  // consistent_conservative (close_rows): rows closed by the second pass, and the largest
+  // zeroth-moment defect |sum_j A_ij + B_i| / V_i^((Dim - 1) / Dim) among them before and after.
+  long closed_rows = 0;
+  double closure_before = 0;
+  double closure_after = 0;
 };
 
 template <int Dim>
@@ -72,6 +77,15 @@ class AreaCorrection {
              const Eigen::Matrix<Real, Dim * Dim, Eigen::Dynamic>& boundary_moment,
              Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area, const std::vector<char>& closed = {},
              const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& boundary_sum = {});
+  // scheme.area = consistent_conservative, after apply: closes every row flagged in `rows`
+  // (sum_j A_ij + boundary_sum_i = 0), keeping the first moment of those also `constrained`,
+  // with changes on the pairs between two flagged rows only (area_correction.cpp). Adds to the
+  // statistics of the apply before it.
+  void close_rows(const NeighborList<Dim>& nl, const Box<Dim>& box,
+                  const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& x, const Eigen::VectorXd& volume,
+                  const std::vector<char>& constrained, const std::vector<char>& rows,
+                  const Eigen::Matrix<Real, Dim, Eigen::Dynamic>& boundary_sum,
+                  Eigen::Matrix<Real, Dim, Eigen::Dynamic>& area);
   const AreaCorrectionStats& stats() const { return stats_; }
 
   static constexpr int nm = Dim * Dim;         // multipliers per row: vec(L_i)
@@ -101,7 +115,8 @@ class AreaCorrection {
   void solve_multipliers(const Eigen::MatrixXd& b, const Eigen::MatrixXd& block_inv, bool closing,
                          const Scan& scan, Eigen::MatrixXd& lam);
   void apply_multipliers(const Eigen::VectorXd& volume, const Multipliers& boundary_moment,
-                         bool solved, const Eigen::MatrixXd& lam, Real amax, Field& area);
+                         const Field& boundary_sum, bool solved, const Eigen::MatrixXd& lam,
+                         Real amax, Field& area);
 
   const NeighborList<Dim>* nl_ = nullptr;
   std::vector<char> on_;
@@ -110,8 +125,10 @@ class AreaCorrection {
   // projection of the null directions out of b.
   void make_compatible(const Box<Dim>& box, const Field& x, const Eigen::VectorXd& volume,
                        Eigen::MatrixXd& b);
-  Multipliers target_shift_;                    // D_i per row (consistent_closed), empty otherwise
-  std::vector<char> live_;                      // pair k has a nonzero area (and j != i)
+  Multipliers target_shift_;  // D_i per row (consistent_closed), empty otherwise
+  std::vector<char> live_;    // pair k has a nonzero area (and j != i)
+  std::vector<char> active_;  // live and changed by the solve (close_rows: both rows flagged)
+  std::vector<char> rows_;    // close_rows' flagged rows; empty in apply
   Eigen::Matrix<Real, Dim, Eigen::Dynamic> r_;  // x_j - x_i per stored pair
   AreaCorrectionStats stats_;
 };

@@ -150,15 +150,17 @@ void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::
     }
   }
 
-  if (form == AreaForm::consistent || form == AreaForm::consistent_walls ||
+  const bool interior_only =
+      form == AreaForm::consistent || form == AreaForm::consistent_conservative;
+  if (interior_only || form == AreaForm::consistent_walls ||
       form == AreaForm::consistent_walls_closed || form == AreaForm::consistent_closed) {
     std::vector<char> constrained(static_cast<std::size_t>(n), 1);
-    if (form == AreaForm::consistent)  // rows in the support of a boundary point stay free
+    if (interior_only)  // rows in the support of a boundary point stay free
       for (Index i = 0; i < n; ++i) constrained[static_cast<std::size_t>(i)] = !near_wall_[i];
     Eigen::Matrix<Real, Dim * Dim, Eigen::Dynamic> bmom;
     std::vector<char> closed;
     Eigen::Matrix<Real, Dim, Eigen::Dynamic> bsum;
-    if (form != AreaForm::consistent && nq > 0) {
+    if (!interior_only && nq > 0) {
       // consistent_walls: those rows carry the boundary term of Eq. 13,
       // sum_q w_q N_i(x_q) (G_b - F_i) . n_q, in their first moment, and are made exact too:
       //   sum_j A_ij r_ij^T + 2 sum_q w_q N_i(x_q) n_q (x_q - x_i)^T = 2 V_i I.
@@ -186,10 +188,47 @@ void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::
       if (nq > 0) bsum = boundary_sum(n);
     }
     w.correction.apply(nl_, box_, x, volume, constrained, bmom, area, closed, bsum);
+    if (form == AreaForm::consistent_conservative && nq > 0)
+      close_defect_rows(x, volume, constrained, w);
   } else if (form == AreaForm::closed) {
     w.closure.apply(nl_, volume,
                     nq > 0 ? boundary_sum(n) : Eigen::Matrix<Real, Dim, Eigen::Dynamic>(), area);
   }
+}
+
+// consistent_conservative, after the consistent correction: with G_ij - F_i (Eq. 15) the totals
+// of the right-hand side are the wall fluxes minus sum_i F_i . c_i, c_i = sum_j A_ij + B_i, so
+// every row with c_i != 0 leaks (the cavity lost sum_i rho_i u_i . c_i of mass,
+// docs/schemes.md). Those rows are the ones the walls cut and their neighbours, whose g_ji the
+// truncated supports change (a lattice's other rows close by symmetry, to round-off), and every
+// row of an irregular cloud. They and one layer of neighbours are closed by the smallest change
+// on the pairs among them, the first moment staying exact where `consistent` made it so
+// (AreaCorrection::close_rows); the wall rows' first moments stay free as under `consistent`, so
+// the two conditions need no discrete divergence theorem (unlike consistent_closed). A fully
+// periodic cloud (no boundary points) keeps consistent's areas: closing every row there would
+// be consistent_closed, which does not converge on jittered periodic clouds.
+template <int Dim>
+void Geometry<Dim>::close_defect_rows(const Positions& x, const Eigen::VectorXd& volume,
+                                      const std::vector<char>& constrained, PairWeights<Dim>& w) {
+  const Index n = x.cols();
+  const Eigen::Matrix<Real, Dim, Eigen::Dynamic> bsum = boundary_sum(n);
+  Real amax = 0;
+  for (Index k = 0; k < w.area.cols(); ++k) amax = std::max(amax, w.area.col(k).norm());
+  // Round-off of a closed row is a few 1e-16 amax; the threshold leaves at most 1e-13 amax per
+  // row unclosed.
+  const Real tol = 1e-13 * amax;
+  std::vector<char> defect(static_cast<std::size_t>(n), 0), rows;
+  for (Index i = 0; i < n; ++i) {
+    Vec<Dim> c = bsum.col(i);
+    for (Index k = nl_.begin(i); k < nl_.end(i); ++k) c += w.area.col(k);
+    defect[i] = c.norm() > tol;
+  }
+  rows = defect;
+  for (Index i = 0; i < n; ++i)
+    if (defect[i])
+      for (Index k = nl_.begin(i); k < nl_.end(i); ++k) rows[nl_.neighbor(k)] = 1;
+  if (std::none_of(rows.begin(), rows.end(), [](char c) { return c != 0; })) return;
+  w.correction.close_rows(nl_, box_, x, volume, constrained, rows, bsum, w.area);
 }
 
 template class Geometry<2>;

@@ -102,6 +102,9 @@ class Geometry {
   // Eq. 81 areas from the scheme's shape functions, then the correction of `form`, into w.
   void build_areas(AreaForm form, const Positions& x, const Eigen::VectorXd& volume,
                    PairWeights<Dim>& w);
+  // consistent_conservative's second pass: closes the rows the consistent areas leave open.
+  void close_defect_rows(const Positions& x, const Eigen::VectorXd& volume,
+                         const std::vector<char>& constrained, PairWeights<Dim>& w);
 
   Box<Dim> box_;
   Boundary<Dim> boundary_;
