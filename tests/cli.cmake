@@ -134,11 +134,18 @@ foreach(case cavity cylinder)
   set_tests_properties(steady_sameness_${case} PROPERTIES LABELS "regression;cli"
     ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
 endforeach()
-# A steady solve that cannot converge says why: the default areas leak mass through the cavity's
-# walls (no steady state at fixed mass), and the hint names the fix.
+# A steady solve that cannot converge says why: the consistent areas (the default before
+# consistent_conservative, issue 25) leak mass through the cavity's walls (no steady state at
+# fixed mass), and the hint names the fix.
 mlsale_cli_test(cli_steady_plateau 7 "hint: the mass residual is a net leak.*in this closed domain the g_minus_fi flux" ""
   ${PROJECT_BINARY_DIR}/bin/cavity --case ${PROJECT_SOURCE_DIR}/cases/cavity/ci.toml --check
-  --set integrator.method=steady)
+  --set integrator.method=steady --set scheme.area=consistent)
+# The default areas conserve mass in the closed cavity (consistent_conservative, docs/schemes.md):
+# the CI march's mass drift is round-off, measured 6.2e-15 at t = 12.07 (the consistent areas:
+# 6.85e-4); the pattern accepts below 1e-13.
+mlsale_cli_test(cli_cavity_mass_conserved 0
+  "conservation drift \\(mass, momentum\\.\\.\\., energy\\): [0-9.]+e-1[4-9] " ""
+  ${PROJECT_BINARY_DIR}/bin/cavity --case ${PROJECT_SOURCE_DIR}/cases/cavity/ci.toml --check)
 # With a steady target on an open domain, integrator.method = auto picks the steady solve.
 mlsale_cli_test(cli_auto_steady 0 "method: steady \\(auto\\)" "method: explicit"
   ${PROJECT_BINARY_DIR}/bin/cylinder --case ${PROJECT_SOURCE_DIR}/cases/cylinder/ci.toml --check

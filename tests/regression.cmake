@@ -130,7 +130,9 @@ mlsale_driver_test(driver_taylor_green_ale_imex taylor_green ci --set scheme.tra
 # ~ h/|u|: measured 6.07e-4 (at Mach 0.1 1.29e-3; the default explicit run at Mach 0.1 1.07e-3).
 mlsale_driver_test(driver_taylor_green_acoustic taylor_green ci --set integrator.method=imex
   --set integrator.split=acoustic --set mach=0.01 --set check.velocity_rel=8e-4)
-mlsale_driver_test(driver_cavity cavity ci)  # measured 1.66e-2 at 16^2; ci.toml: check 2.5e-2
+# measured 1.643e-2 at 16^2 (consistent_conservative; the consistent areas 1.659e-2); ci.toml:
+# check 2.5e-2
+mlsale_driver_test(driver_cavity cavity ci)
 # The cavity is stable with consistent wall rows in the diffusive sum only (measured 2.03e-2;
 # scheme.area = consistent_walls fails at t = 1.38 with a negative density at a lid corner).
 mlsale_driver_test(driver_cavity_viscous_area cavity ci --set scheme.viscous_area=consistent_walls)
@@ -149,12 +151,15 @@ mlsale_driver_test(driver_ns_manufactured_default ns_manufactured ci --set check
 mlsale_driver_test(driver_cylinder_steady cylinder ci --set t_end=60 --set steady.tolerance=1e-3
   --set check.cd_expected=2.05 --set check.cd_tolerance=0.03 --set integrator.method=explicit)
 # Steady solves (integrator.method = steady, docs/steady.md), from the impulsive start with the
-# default CFL law. Cavity 16^2 with the closed areas (the consistent ones leak mass through the
-# walls, so no steady state of the initial mass exists): measured ghia_max_deviation 1.66e-2
+# default CFL law. Cavity 16^2 with the closed areas: measured ghia_max_deviation 1.66e-2
 # (ci.toml bound 2.5e-2), converged to 1e-8 in 16 iterations, 0.21 CPU s. Cylinder resolution 10,
 # Re 20: cd 2.0417 in 17 iterations, 0.49 CPU s, against the same 2.05 +- 0.03 as the march.
 mlsale_driver_test(driver_cavity_steady cavity ci --set integrator.method=steady
   --set scheme.area=closed)
+# The same with the default areas (consistent_conservative: no mass leaks through the walls, so
+# the steady state of the initial mass exists; the consistent areas stall, cli_steady_plateau):
+# measured 1.665e-2, converged to 1e-8 in 16 iterations, mass drift 5.6e-16.
+mlsale_driver_test(driver_cavity_steady_default cavity ci --set integrator.method=steady)
 # With a steady target, auto picks the steady solve for the cylinder (open domain).
 mlsale_driver_test(driver_cylinder_steady_solve cylinder ci --set steady.tolerance=1e-4
   --set check.cd_expected=2.05 --set check.cd_tolerance=0.03)

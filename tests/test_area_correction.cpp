@@ -64,6 +64,24 @@ WalledCloud walled_cloud() {
   return w;
 }
 
+// An n^2 lattice in the same box.
+WalledCloud lattice_box(Index n) {
+  WalledCloud l;
+  l.p = testing::unit_cloud<2>(n, 0.0, false, 1.3);
+  l.box = testing::unit_box<2>(false);
+  l.b = make_box_boundary(l.box, 1.0 / n, l.p.h[0], std::array<BoundaryCondition<2>, 4>{});
+  return l;
+}
+
+// One cloud of a sweep over walled clouds.
+struct CloudCase {
+  const char* name;
+  const ParticleSet<2>* p;
+  Box<2> box;
+  const Boundary<2>* b;
+  bool lattice;
+};
+
 // Rows in the support of a boundary quadrature point.
 std::vector<char> wall_rows(const Geometry<2>& g, const Boundary<2>& b, Index n) {
   std::vector<char> wall(static_cast<std::size_t>(n), 0);
@@ -339,24 +357,13 @@ TEST_CASE("consistent_closed: both moments exact on every row, walled and period
   jchannel.spec.seed = 5;
   jchannel.particles = make_lattice(jchannel.spec);
   const WalledCloud w = walled_cloud();
-  WalledCloud lattice;
-  lattice.p = testing::unit_cloud<2>(16, 0.0, false, 1.3);
-  lattice.box = testing::unit_box<2>(false);
-  lattice.b = make_box_boundary(lattice.box, 1.0 / 16, lattice.p.h[0],
-                                std::array<BoundaryCondition<2>, 4>{});
-  struct Case {
-    const char* name;
-    const ParticleSet<2>* p;
-    Box<2> box;
-    const Boundary<2>* b;
-    bool lattice;
-  };
-  for (const Case& c :
-       {Case{"channel 6 x 40", &channel.particles, channel.spec.box, &channel.walls, true},
-        Case{"box 16^2", &lattice.p, lattice.box, &lattice.b, true},
-        Case{"channel 6 x 20, jitter 0.25", &jchannel.particles, jchannel.spec.box, &jchannel.walls,
-             false},
-        Case{"box 20^2, jitter 0.25", &w.p, w.box, &w.b, false}}) {
+  const WalledCloud lattice = lattice_box(16);
+  for (const CloudCase& c :
+       {CloudCase{"channel 6 x 40", &channel.particles, channel.spec.box, &channel.walls, true},
+        CloudCase{"box 16^2", &lattice.p, lattice.box, &lattice.b, true},
+        CloudCase{"channel 6 x 20, jitter 0.25", &jchannel.particles, jchannel.spec.box,
+                  &jchannel.walls, false},
+        CloudCase{"box 20^2, jitter 0.25", &w.p, w.box, &w.b, false}}) {
     const ParticleSet<2>& p = *c.p;
     Geometry<2> g(c.box, *c.b, with_area(AreaForm::consistent_closed));
     g.update(p.x, p.volume, p.h);
@@ -489,4 +496,47 @@ TEST_CASE("the default areas conserve mass and energy in a closed box (issue 25)
         CHECK(std::abs(r.total[e]) <= 1e-13 * r.scale[e]);
       }
     }
+}
+
+TEST_CASE("consistent_conservative: every row closed, interior first moments kept", "[area]") {
+  // The second pass changes only the pairs among the rows the consistent areas leave open and
+  // their neighbours (on these small clouds every row; on larger lattices a band along the
+  // walls, in the channel strip one per wall, each of which must carry a zero net defect).
+  auto channel = testing::channel_strip(40);
+  const WalledCloud w = walled_cloud();
+  const WalledCloud lattice = lattice_box(16);
+  for (const CloudCase& c :
+       {CloudCase{"channel 6 x 40", &channel.particles, channel.spec.box, &channel.walls, true},
+        CloudCase{"box 16^2", &lattice.p, lattice.box, &lattice.b, true},
+        CloudCase{"box 20^2, jitter 0.25", &w.p, w.box, &w.b, false}}) {
+    const ParticleSet<2>& p = *c.p;
+    Geometry<2> g0(c.box, *c.b, with_area(AreaForm::consistent));
+    g0.update(p.x, p.volume, p.h);
+    Geometry<2> g(c.box, *c.b, with_area(AreaForm::consistent_conservative));
+    g.update(p.x, p.volume, p.h);
+    const std::vector<char> all(static_cast<std::size_t>(p.size()), 1);
+    const std::vector<char> wall = wall_rows(g, *c.b, p.size());
+    const auto& st = g.area_correction();
+    const auto& nl = g.neighbors();
+    long rows_changed = 0;
+    for (Index i = 0; i < p.size(); ++i) {
+      bool same = true;
+      for (Index k = nl.begin(i); k < nl.end(i); ++k) same = same && g.area(k) == g0.area(k);
+      rows_changed += !same;
+    }
+    const Real zeroth0 = zeroth_moment_defect(g0, p, *c.b, all);
+    const Real zeroth = zeroth_moment_defect(g, p, *c.b, all);
+    INFO(c.name << ": zeroth-moment defect " << zeroth0 << " (consistent) -> " << zeroth
+                << "; closed rows " << st.closed_rows << " of " << p.size() << " in "
+                << st.components << " parts, rows changed " << rows_changed << "; CG "
+                << st.iterations << ", change " << st.max_relative_change << " (consistent "
+                << g0.area_correction().max_relative_change << "), reversed " << st.reversed_before
+                << " -> " << st.reversed_after << "; closure after " << st.closure_after);
+    CHECK(zeroth0 > 1e-4);
+    CHECK(zeroth < 1e-10);
+    CHECK(st.closure_after < 1e-10);
+    CHECK(first_moment_defect(g, p, wall) < 1e-10);  // the rows without a boundary term
+    CHECK(antisymmetry_defect(g) == 0.0);
+    CHECK(rows_changed <= st.closed_rows);
+  }
 }

@@ -344,7 +344,8 @@ void AreaCorrection<Dim>::solve_multipliers(const Eigen::MatrixXd& b,
     auto op = [&](const Eigen::MatrixXd& l, Eigen::MatrixXd& out) {
       apply_operator_closed(l, out);
     };
-    cg = pcg(op, precondition, b, lam, tolerance, max_iterations);
+    cg = pcg(op, precondition, b, lam, tolerance,
+             rows_.empty() ? max_iterations : close_rows_max_iterations);
   }
   stats_.iterations = cg.iterations;
   if (!cg.converged) {
@@ -357,7 +358,7 @@ void AreaCorrection<Dim>::solve_multipliers(const Eigen::MatrixXd& b,
         << " of the right-hand side; largest first-moment defect " << scan.defect;
     if (closing) msg << ", largest zeroth-moment defect of the closed rows " << scan.zdefect;
     msg << "); the cloud is too irregular for this correction, use scheme.area = "
-           "antisymmetric";
+        << (rows_.empty() ? "antisymmetric" : "consistent (not conservative at walls)");
     throw GeometryError(msg.str());
   }
 }

@@ -91,6 +91,9 @@ class AreaCorrection {
   static constexpr int nm = Dim * Dim;         // multipliers per row: vec(L_i)
   static constexpr double tolerance = 1e-12;   // CG: residual / right-hand side
   static constexpr int max_iterations = 5000;  // consistent_closed at 80 across: see docs
+  // close_rows: the iterations grow about 2.2x per doubling of a lattice cavity's resolution
+  // (66, 1865, 6987 and 15474 at 16^2, 64^2, 96^2, 128^2; docs/schemes.md)
+  static constexpr int close_rows_max_iterations = 50000;
 
  private:
   using Mat = Eigen::Matrix<Real, Dim, Dim>;
