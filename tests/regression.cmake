@@ -143,9 +143,10 @@ mlsale_driver_test(driver_ns_manufactured ns_manufactured ci --set scheme.degree
 # this coarse 16^2: measured 4.49e-2 (degree 1: 3.70e-2; docs/viscous.md).
 mlsale_driver_test(driver_ns_manufactured_default ns_manufactured ci --set check.velocity_rel=5e-2)
 # The cylinder's CI variant run to steady state (tests/cli/cylinder.sh checks the format of the
-# t = 2 run): Re 20, 10 across, 20 D far field, steady tolerance 1e-3. Measured cd 2.0450 at
-# t = 26.1 (1.3018 pressure + 0.7432 viscous; 3578 steps, 19 CPU s) against the reference 2.05
-# (docs/cases/cylinder.md). The 0.005 is partly a cancellation: resolution 20 on the same far
+# t = 2 run): Re 20, 10 across, 20 D far field, steady tolerance 1e-3. Measured cd 2.0259 at
+# t = 26.05 (1.3007 pressure + 0.7252 viscous) with the consistent_conservative areas (issue 25;
+# the consistent areas gave 2.0450 at t = 26.1, 1.3018 + 0.7432, 3578 steps, 19 CPU s) against
+# the reference 2.05 (docs/cases/cylinder.md). The 0.005 is partly a cancellation: resolution 20 on the same far
 # field gives 2.075, so the bound is 1.2x that spread of the measured cd, 0.03, not 1.3x the
 # 0.005. The code before the low-Mach wall correction gave cd 0.077 higher at resolution 20.
 mlsale_driver_test(driver_cylinder_steady cylinder ci --set t_end=60 --set steady.tolerance=1e-3
@@ -153,7 +154,8 @@ mlsale_driver_test(driver_cylinder_steady cylinder ci --set t_end=60 --set stead
 # Steady solves (integrator.method = steady, docs/steady.md), from the impulsive start with the
 # default CFL law. Cavity 16^2 with the closed areas: measured ghia_max_deviation 1.66e-2
 # (ci.toml bound 2.5e-2), converged to 1e-8 in 16 iterations, 0.21 CPU s. Cylinder resolution 10,
-# Re 20: cd 2.0417 in 17 iterations, 0.49 CPU s, against the same 2.05 +- 0.03 as the march.
+# Re 20: cd 2.0224 in 17 iterations with the consistent_conservative areas (the consistent ones
+# 2.0417, 0.49 CPU s), against the same 2.05 +- 0.03 as the march.
 mlsale_driver_test(driver_cavity_steady cavity ci --set integrator.method=steady
   --set scheme.area=closed)
 # The same with the default areas (consistent_conservative: no mass leaks through the walls, so
