@@ -199,9 +199,10 @@ void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::
 // consistent_conservative, after the consistent correction: with G_ij - F_i (Eq. 15) the totals
 // of the right-hand side are the wall fluxes minus sum_i F_i . c_i, c_i = sum_j A_ij + B_i, so
 // every row with c_i != 0 leaks (the cavity lost sum_i rho_i u_i . c_i of mass,
-// docs/schemes.md). Those rows are the ones the walls cut and their neighbours, whose g_ji the
-// truncated supports change (a lattice's other rows close by symmetry, to round-off), and every
-// row of an irregular cloud. They and one layer of neighbours are closed by the smallest change
+// docs/schemes.md). Those rows are the ones the walls cut, the rows near them that the
+// consistent correction opens (on a lattice the rest close by symmetry, to round-off; on the
+// unit tests' 16^2 box every row ends up marked), and every row of an irregular cloud. They and
+// one layer of neighbours are closed by the smallest change
 // on the pairs among them, the first moment staying exact where `consistent` made it so
 // (AreaCorrection::close_rows); the wall rows' first moments stay free as under `consistent`, so
 // the two conditions need no discrete divergence theorem (unlike consistent_closed). A fully
