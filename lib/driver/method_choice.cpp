@@ -28,7 +28,8 @@ namespace {
 // solve, back to back): cylinder Re 40, resolution 20: 123.6 s against 3.0 s; cylinder Re 20,
 // resolution 10, far field 6.6 D, march to 1e-8: 11.5 s against 0.3 s; the 16^2 closed-area
 // cavity, march to 1e-8: 11.1 s against 0.2 s. Not where a closed domain's discrete operator loses
-// mass (the g_minus_fi flux with areas other than closed leaks through walls): there no steady
+// mass (the g_minus_fi flux with the plain consistent areas leaks through walls; the default
+// consistent_conservative areas and closed ones do not, docs/schemes.md): there no steady
 // state of the initial mass exists (the 16^2 cavity with the default consistent areas plateaus at
 // 7e-4), and marching to the velocity criterion is what still works.
 template <int Dim>
@@ -36,7 +37,8 @@ bool steady_solve_applies(const Params& P, const SemiDiscreteOperator<Dim>& op) 
   if (!P.is_declared("steady.tolerance") || !(P.get_real("steady.tolerance") > 0)) return false;
   if (op.moving() || !op.has_steady_jacobian()) return false;
   const SchemeSettings& sc = op.scheme();
-  const bool conserves = sc.flux == FluxForm::g || sc.area == AreaForm::closed;
+  const bool conserves = sc.flux == FluxForm::g || sc.area == AreaForm::closed ||
+                         sc.area == AreaForm::consistent_conservative;
   return !op.closed_domain() || conserves;
 }
 
