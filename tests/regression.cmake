@@ -170,6 +170,11 @@ mlsale_driver_test(driver_ns_manufactured_order ns_manufactured ci --set jitter=
 # measure; the plain Eq. 81 areas give 1.69-2.21. Velocity error 7.03e-3 at 32, 2.10e-3 at 48.
 mlsale_driver_test(driver_ns_manufactured_order_jittered ns_manufactured ci --set jitter=0.25
   --ladder 32,48 --set check.min_order=2.2 --set check.velocity_rel=9e-3)
+# 3D (dim = 3, the unit cube, issue 20), the jittered cloud of ci.toml (MLS degree 2 chosen
+# from the cloud), 8^3 -> 12^3: measured orders 2.05-2.22 in every measure, relative velocity
+# error 0.220 at 8, 8.98e-2 at 12 (bound at every rung 1.3x the coarser; ~10 CPU s).
+mlsale_driver_test(driver_ns_manufactured_3d ns_manufactured ci --set dim=3 --ladder 8,12
+  --set check.min_order=1.8 --set check.velocity_rel=0.29)
 # The same cloud with MLS degree 1 everywhere except the gradients inside the viscous flux
 # (scheme.viscous_degree = 2), 32 -> 48: measured 2.03-2.79 in every measure (the issue's 1.8 for
 # degree 1); with degree-1 viscous gradients the velocity stalls (2.07e-3 at 48^2, 2.08e-3 at 64^2).

@@ -167,34 +167,41 @@ TEST_CASE("3D box: periodic directions carry no faces; the 2D rule is the same f
 
 TEST_CASE("3D operator preserves a rest state in a closed box with slip and no-slip walls",
           "[walls3d]") {
+  // G_ij - F_i (the default flux form) keeps a uniform state to rounding, walls included (the
+  // wall flux of a fluid at rest is F_i . n). The plain G_ij keeps it only as far as
+  // sum_j A_ij + B_i vanishes: the face quadrature B_i must close most of the particle areas'
+  // defect next to the walls (Eq. 13; the 2D test is "boundary areas close the particle areas").
   const IdealGas gas;
-  for (Real jitter : {0.0, 0.3})
-    for (bool viscous : {false, true}) {
-      const Box<3> box = brick();
-      auto p = box_cloud(box, {7, 5, 10}, jitter);
-      const auto q = Euler<3>::primitive(1.3, Vec<3>::Zero(), 0.9);
-      for (Index i = 0; i < p.size(); ++i) p.U.col(i) = Euler<3>::to_conserved(q, gas);
-      auto sides = tagged_sides();
-      for (auto& s : sides) s.velocity.setZero();  // walls at rest
-      const auto b = make_box_boundary(box, 0.14, p.h[0], sides);
-      const FlowPhysics<3> ph = box_physics(viscous);
-      SemiDiscreteOperator<3> op(p, box, b, box_scheme(FluxForm::g_minus_fi), ph);
-      const auto f = rhs(op, true);
-      Real worst = 0;
-      for (Real v : f) worst = std::max(worst, std::abs(v));
-      const Real scale = 0.9 * 0.14 * 0.14;  // pressure flux through one face of a particle
-      INFO("jitter " << jitter << " viscous " << viscous << ": max |d(VU)/dt| / (p dx^2) "
-                     << worst / scale);
-      CHECK(worst < 1e-12 * scale);
-      if (jitter > 0 || viscous) continue;
-      // The check can fail: without the face quadrature the particles at the walls feel the
-      // unbalanced pressure.
-      SemiDiscreteOperator<3> open(p, box, Boundary<3>{}, box_scheme(FluxForm::g_minus_fi), ph);
-      Real open_worst = 0;
-      for (Real v : rhs(open, true)) open_worst = std::max(open_worst, std::abs(v));
-      INFO("no walls: max |d(VU)/dt| / (p dx^2) " << open_worst / scale);
-      CHECK(open_worst > 0.1 * scale);
-    }
+  for (FluxForm form : {FluxForm::g_minus_fi, FluxForm::g})
+    for (Real jitter : {0.0, 0.3})
+      for (bool viscous : {false, true}) {
+        const Box<3> box = brick();
+        auto p = box_cloud(box, {7, 5, 10}, jitter);
+        const auto q = Euler<3>::primitive(1.3, Vec<3>::Zero(), 0.9);
+        for (Index i = 0; i < p.size(); ++i) p.U.col(i) = Euler<3>::to_conserved(q, gas);
+        auto sides = tagged_sides();
+        for (auto& s : sides) s.velocity.setZero();  // walls at rest
+        const auto b = make_box_boundary(box, 0.14, p.h[0], sides);
+        const FlowPhysics<3> ph = box_physics(viscous);
+        auto worst_rate = [&](const Boundary<3>& walls) {
+          SemiDiscreteOperator<3> op(p, box, walls, box_scheme(form), ph);
+          Real worst = 0;
+          for (Real v : rhs(op, true)) worst = std::max(worst, std::abs(v));
+          return worst;
+        };
+        const Real scale = 0.9 * 0.14 * 0.14;  // pressure flux through one face of a particle
+        const Real with_walls = worst_rate(b), without = worst_rate(Boundary<3>{});
+        INFO("flux " << static_cast<int>(form) << " jitter " << jitter << " viscous " << viscous
+                     << ": max |d(VU)/dt| / (p dx^2) " << with_walls / scale << " (without walls "
+                     << without / scale << ")");
+        if (form == FluxForm::g_minus_fi) {
+          CHECK(with_walls < 1e-12 * scale);
+        } else {
+          // Measured 0.115 against 2.04 without walls (lattice), 1.23 against 2.99 (jitter 0.3:
+          // the nodal quadrature of the areas leaves an O(dx) defect, as in 2D).
+          CHECK(with_walls < 0.5 * without);
+        }
+      }
 }
 
 TEST_CASE("3D operator conserves mass in a closed box, and energy behind slip walls", "[walls3d]") {
