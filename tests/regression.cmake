@@ -15,6 +15,9 @@ mlsale_driver_test(driver_mls_convergence_periodic mls_convergence ci --set peri
 mlsale_driver_test(driver_sod sod ci)  # measured 5.70e-3; ci.toml: check 7.5e-3
 # ALE through a shock, limited (the default closed areas): measured density L1 6.54e-3. Before
 # the closure projected each connected component of the pair graph, its CG diverged here.
+# Sod extruded in 3D (dim = 3, issue 20): 100 x 6 x 6 particles, periodic in y and z, the 3D box
+# walls at the tube's ends. Measured density L1 5.84e-3 (2D strip 6 wide: 5.70e-3), 8.4 CPU s.
+mlsale_driver_test(driver_sod_3d sod ci --set dim=3 --set strip_width=6 --set check.density_l1=7.6e-3)
 mlsale_driver_test(driver_sod_ale sod ci --set scheme.transport=ale --set check.density_l1=8.5e-3)
 # The moving presets on Sod (issue 23; cases/sod/moving.toml, here at 200 particles to stay fast):
 # star plateaus within 2 % of the exact state, no particle outside the tube. Measured density L1
