@@ -52,7 +52,8 @@ struct Boundary {
 // cut into cells of side ~spacing along its tangential directions (the whole face, edges and
 // corners included), with the two-point Gauss rule per tangential direction: two points per
 // segment in 2D, a 2 x 2 tensor rule per rectangle in 3D, so that a face's weights sum to its
-// length (2D) or area (3D) and the rule integrates bilinear traces exactly on each cell.
+// length (2D) or area (3D) and the rule is exact on each cell for traces of degree 3 in each
+// tangential direction.
 // side_bc[2k] is the lower side in direction k, side_bc[2k+1] the upper: in 2D left, right,
 // bottom, top; in 3D also z- (index 4) and z+ (index 5). Instantiated for Dim = 2 and 3; a
 // periodic box needs none (pass Boundary<Dim>{}).
