@@ -11,6 +11,8 @@
 // --check: that relative error below check.velocity_rel.
 //   beltrami --case cases/beltrami/default.toml
 //   beltrami --case cases/beltrami/ci.toml --ladder 8,12
+#include <algorithm>
+
 #include "analysis/beltrami.hpp"
 #include "driver/flow_case.hpp"
 #include "driver/flow_physics_params.hpp"
@@ -45,6 +47,17 @@ int main(int argc, char** argv) {
     fc.exact = [bf](const Vec<3>& x, Real t) { return bf.primitive(x, t); };
     ctx.report() << "beltrami: e-folding time 1/(nu k^2) = " << bf.efolding_time() << "\n";
     const FlowResult<3> r = run_flow_case<3>(ctx, fc);
+    // The ladder's measures (--ladder, check.min_order) are the velocity's only. The reference is
+    // incompressible: the compressible run's density and pressure differ from it by the viscous
+    // heating (and O(Ma^2)), a model error that does not fall with the resolution (density L2
+    // 1.31e-3 at 16^3, 1.33e-3 at 24^3, jitter 0.25). The summary keeps every norm.
+    auto& m = ctx.metrics;
+    m.erase(std::remove_if(m.begin(), m.end(),
+                           [](const auto& e) {
+                             return e.first.rfind("density_", 0) == 0 ||
+                                    e.first.rfind("pressure_", 0) == 0;
+                           }),
+            m.end());
     return check_relative_velocity_error<3>(ctx, fc, r);
   };
   return run_driver(argc, argv, spec);
