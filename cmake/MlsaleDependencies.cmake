@@ -20,6 +20,17 @@ find_package(SuiteSparse MODULE REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 
+# MPI (issue 21, docs/scaling.md): ON where an MPI implementation is found. With it the drivers
+# run on several ranks under mpirun (lib/parallel, NVECTOR_PARALLEL); OFF builds the serial
+# library exactly as without MPI (lib/parallel then holds its one-rank stand-ins).
+find_package(MPI QUIET COMPONENTS C)
+option(MLSALE_MPI "Build with MPI (domain decomposition, NVECTOR_PARALLEL)" ${MPI_C_FOUND})
+if(MLSALE_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
+  find_library(MLSALE_NVECPARALLEL_LIBRARY sundials_nvecparallel REQUIRED)
+  find_program(MLSALE_MPIEXEC NAMES mpirun mpiexec REQUIRED)
+endif()
+
 # The names the tests and fuzz targets link.
 add_library(mlsale_hdf5 ALIAS hdf5::hdf5)
 

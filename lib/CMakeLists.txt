@@ -74,11 +74,29 @@ mlsale_module(linalg DEPS core PRIVATE_LIBS SUNDIALS::SUNDIALS SuiteSparse::Suit
 # preconditioner): below both, so that neither knows the other.
 mlsale_module(ode DEPS linalg)
 mlsale_module(semidiscrete DEPS scheme ode)
-mlsale_module(time DEPS ode params PRIVATE_LIBS SUNDIALS::SUNDIALS SuiteSparse::SuiteSparse)
+# MLSALE_MPI (cmake/MlsaleDependencies.cmake): only the two modules that include mpi.h see MPI
+# and the definition, privately (lib/time for NVECTOR_PARALLEL, lib/parallel); every other
+# module compiles exactly as in a build without MPI.
+set(MLSALE_TIME_MPI_LIBS "")
+if(MLSALE_MPI)
+  set(MLSALE_TIME_MPI_LIBS ${MLSALE_NVECPARALLEL_LIBRARY} MPI::MPI_C)
+endif()
+mlsale_module(time DEPS ode params PRIVATE_LIBS SUNDIALS::SUNDIALS SuiteSparse::SuiteSparse
+  ${MLSALE_TIME_MPI_LIBS})
 mlsale_module(analysis DEPS approx physics)
 mlsale_module(io DEPS core PRIVATE_LIBS hdf5::hdf5 nlohmann_json::nlohmann_json)
 mlsale_module(observers DEPS semidiscrete time io)
-mlsale_module(driver DEPS observers analysis)
+# MPI domain decomposition (issue 21): partition, halos, the operator on owned particles.
+mlsale_module(parallel DEPS semidiscrete)
+if(MLSALE_MPI)
+  target_link_libraries(mlsale_parallel PRIVATE MPI::MPI_C)
+  # The C API only: OpenMPI's and MPICH's mpi.h otherwise pull in the deprecated C++ bindings.
+  target_compile_definitions(mlsale_parallel PRIVATE MLSALE_MPI=1 OMPI_SKIP_MPICXX=1
+    MPICH_SKIP_MPICXX=1)
+  target_compile_definitions(mlsale_time PRIVATE MLSALE_MPI=1 OMPI_SKIP_MPICXX=1
+    MPICH_SKIP_MPICXX=1)
+endif()
+mlsale_module(driver DEPS observers analysis parallel)
 
 # What drivers, tests and benchmarks link: the whole library.
 add_library(mlsale INTERFACE)

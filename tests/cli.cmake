@@ -239,3 +239,25 @@ mlsale_cli_test(cli_flow_probe_line 2 "probes.line: a line is two points" "parti
 mlsale_cli_test(cli_irregular_degree_strip 0 "MLS degree 1 kept: degree 2" "error:"
   ${PROJECT_BINARY_DIR}/bin/couette --case ${PROJECT_SOURCE_DIR}/cases/couette/ci.toml
   --set jitter=0.25)
+
+# MPI (issue 21; docs/scaling.md): CI cases on 1, 2 and 4 ranks (tests/cli/mpi_sameness.sh)
+# against the serial run, final snapshot and step counts. With a fixed step the ranks' runs are
+# the serial one bit for bit (each owned particle's right-hand side is the serial one). Adaptive,
+# ARKODE's error norms sum over the ranks in another order, so a step moves by an ulp; measured
+# 6e-16 relative on Taylor-Green at 2 ranks, checked to 1e-12 with the same steps and RHS counts.
+# Couette and Sod have walls: their quadrature points go with the particles of their support.
+if(MLSALE_MPI)
+  function(mlsale_mpi_test name rtol driver case)
+    add_test(NAME ${name} COMMAND bash ${MLSALE_CLI}/mpi_sameness.sh ${PROJECT_BINARY_DIR}
+      ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/${name} ${MLSALE_MPIEXEC} ${rtol} ${driver}
+      --case ${PROJECT_SOURCE_DIR}/cases/${driver}/${case}.toml --set integrator.method=explicit
+      ${ARGN})
+    set_tests_properties(${name} PROPERTIES LABELS "regression;cli;mpi"
+      ENVIRONMENT "OMP_NUM_THREADS=1" PROCESSORS 2)
+  endfunction()
+  mlsale_mpi_test(mpi_taylor_green 1e-12 taylor_green ci)
+  mlsale_mpi_test(mpi_taylor_green_fixed_step 0 taylor_green ci --set integrator.fixed_dt=2e-3)
+  mlsale_mpi_test(mpi_couette_fixed_step 0 couette ci --set integrator.fixed_dt=1e-4)
+  mlsale_mpi_test(mpi_sod_fixed_step 0 sod ci --set integrator.fixed_dt=1e-3)
+  mlsale_mpi_test(mpi_sod 1e-12 sod ci)
+endif()

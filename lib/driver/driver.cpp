@@ -19,6 +19,7 @@
 #include "driver/plots.hpp"
 #include "driver/restart.hpp"
 #include "observers/checkpoint.hpp"
+#include "parallel/communicator.hpp"
 #include "scheme/scheme_settings.hpp"
 #include "time/integrator_settings.hpp"
 
@@ -151,7 +152,13 @@ std::string DriverContext::output_path(const std::string& ext) const {
   return (std::filesystem::path(out_dir) / (name + "." + ext)).string();
 }
 
-std::ostream& DriverContext::report() const { return summary_json ? std::cerr : std::cout; }
+std::ostream& DriverContext::report() const {
+  if (quiet) {
+    static std::ostream null_stream(nullptr);  // badbit: every output is dropped
+    return null_stream;
+  }
+  return summary_json ? std::cerr : std::cout;
+}
 
 void declare_common_parameters(Params& p, long resolution, double t_end) {
   p.declare_int("resolution", resolution,
@@ -289,8 +296,15 @@ void resolve_parameters(const DriverSpec& spec, DriverContext& ctx, const Comman
 }  // namespace
 
 int run_driver(int argc, char** argv, const DriverSpec& spec) {
+  // Under mpirun (a build with MLSALE_MPI): MPI for the whole run; rank 0 speaks for it.
+  const parallel::Session mpi(&argc, &argv);
   DriverContext ctx;
   ctx.name = spec.name;
+  ctx.quiet = !parallel::is_root();
+  // Errors are reported by every rank that meets them, marked with its rank.
+  const std::string who = parallel::world_size() > 1
+                              ? spec.name + " [rank " + std::to_string(parallel::world_rank()) + "]"
+                              : spec.name;
   const Timer wall;
   const double cpu0 = cpu_seconds();
   try {
@@ -309,20 +323,20 @@ int run_driver(int argc, char** argv, const DriverSpec& spec) {
     ctx.summary.set("wall_seconds", wall.seconds());
     ctx.summary.set("cpu_seconds", cpu_seconds() - cpu0);
     if (ctx.check) ctx.summary.set("check_passed", passed);
-    if (ctx.summary_json) std::cout << ctx.summary.dump() << std::endl;
+    if (ctx.summary_json && !ctx.quiet) std::cout << ctx.summary.dump() << std::endl;
     // Pictures also of a run that missed its check: they show how.
-    if (!cl.plot_field.empty()) plot_run(ctx, cl.plot_field);
+    if (!cl.plot_field.empty() && !ctx.quiet) plot_run(ctx, cl.plot_field);
     if (ctx.check && !passed) {
-      std::cerr << spec.name << ": check failed (see the error report above)\n";
+      if (!ctx.quiet) std::cerr << spec.name << ": check failed (see the error report above)\n";
       return exit_check_failed;
     }
     return 0;
   } catch (const Error& e) {
     // Exit code 6 is an orderly stop (checkpoint written), not an error.
-    std::cerr << spec.name << (e.exit_code() == 6 ? ": " : ": error: ") << e.what() << "\n";
+    std::cerr << who << (e.exit_code() == 6 ? ": " : ": error: ") << e.what() << "\n";
     return e.exit_code();
   } catch (const std::exception& e) {
-    std::cerr << spec.name << ": internal error: " << e.what() << "\n";
+    std::cerr << who << ": internal error: " << e.what() << "\n";
     return 1;
   }
 }

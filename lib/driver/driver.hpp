@@ -37,6 +37,9 @@ struct DriverContext {
   // Human-readable report: stdout, or stderr when --summary-json keeps stdout for the JSON line.
   std::ostream& report() const;
   bool summary_json = false;
+  // MPI runs: ranks other than 0 report nothing (report() is a null stream), print no summary
+  // and write no files; rank 0 speaks for the run.
+  bool quiet = false;
 };
 
 struct DriverSpec {

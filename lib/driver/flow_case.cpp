@@ -6,6 +6,8 @@
 
 #include "core/errors.hpp"
 #include "core/timer.hpp"
+#include "driver/flow_case_distributed.hpp"
+#include "driver/flow_summary.hpp"
 #include "driver/initial_state.hpp"
 #include "driver/method_choice.hpp"
 #include "driver/output_settings.hpp"
@@ -14,6 +16,7 @@
 #include "observers/progress.hpp"
 #include "observers/signal_checkpoint.hpp"
 #include "observers/steady_solve.hpp"
+#include "parallel/communicator.hpp"
 
 namespace mlsale {
 
@@ -62,6 +65,7 @@ Real integrate(const std::string& name, const SemiDiscreteOperator<Dim>& op, Int
 
 template <int Dim>
 FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
+  if (parallel::world_size() > 1) return run_flow_case_distributed<Dim>(ctx, fc);  // under mpirun
   const Params& P = ctx.params;
   std::ostream& out = ctx.report();
   const SchemeSettings requested = scheme_from_parameters(P);
@@ -127,16 +131,30 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
 
   // Summarise: the run's own record, then each observer's, then /summary.
   FlowResult<Dim> res;
-  res.t_end = t;
   res.steady = (steady && steady->steady()) || (solve && solve->converged());
   res.steady_solve = steady_solve;
   res.steady_time = res.steady ? t : 0;
+  return summarise_flow_run(ctx, fc, ic, op, integ, end, observers, conservation,
+                            steady ? &*steady : nullptr, wall.seconds(), file, std::move(res));
+}
+
+template <int Dim>
+FlowResult<Dim> summarise_flow_run(DriverContext& ctx, const FlowCase<Dim>& fc,
+                                   const InitialCloud<Dim>& ic, const SemiDiscreteOperator<Dim>& op,
+                                   const Integrator& integ, const RunView<Dim>& end,
+                                   const std::vector<Observer<Dim>*>& observers,
+                                   const ConservationMonitor<Dim>& conservation,
+                                   const SteadyState<Dim>* steady, double wall_seconds,
+                                   SnapshotWriter* file, FlowResult<Dim> res) {
+  std::ostream& out = ctx.report();
+  const SchemeSettings& scheme = ic.scheme;
+  const Real t = end.t, t_end = end.t_end;
+  res.t_end = t;
   res.conservation_drift = conservation.drift();
   res.steps = end.steps();
   res.final_state = end.particles();
   std::map<std::string, double> numbers = summarise_run(
-      ctx, op, integ, scheme,
-      RunEnd<Dim>{t, t_end, wall.seconds(), res.conservation_drift, steady ? &*steady : nullptr});
+      ctx, op, integ, scheme, RunEnd<Dim>{t, t_end, wall_seconds, res.conservation_drift, steady});
   if (ic.regularity.interior > 0) {
     numbers["cloud_irregularity"] = ic.regularity.irregularity;
     ctx.summary.set("cloud_irregularity", ic.regularity.irregularity);
@@ -190,5 +208,11 @@ bool check_relative_velocity_error(DriverContext& ctx, const FlowCase<Dim>& fc,
 template bool check_relative_velocity_error<2>(DriverContext&, const FlowCase<2>&,
                                                const FlowResult<2>&);
 template FlowResult<2> run_flow_case<2>(DriverContext&, const FlowCase<2>&);
+template FlowResult<2> summarise_flow_run<2>(DriverContext&, const FlowCase<2>&,
+                                             const InitialCloud<2>&, const SemiDiscreteOperator<2>&,
+                                             const Integrator&, const RunView<2>&,
+                                             const std::vector<Observer<2>*>&,
+                                             const ConservationMonitor<2>&, const SteadyState<2>*,
+                                             double, SnapshotWriter*, FlowResult<2>);
 
 }  // namespace mlsale

@@ -34,18 +34,28 @@ class RunView {
   RunView(Real t, Real t_end, const SemiDiscreteOperator<Dim>& op, const Integrator& integ,
           long steps_before)
       : t(t), t_end(t_end), op_(&op), integ_(&integ), steps_before_(steps_before) {}
+  // An MPI run (lib/parallel): the integrator's state is this rank's part only; `global` is the
+  // whole state (gathered, in the serial order), which state() and particles() then return.
+  RunView(Real t, Real t_end, const SemiDiscreteOperator<Dim>& op, const Integrator& integ,
+          long steps_before, const std::vector<Real>& global)
+      : t(t),
+        t_end(t_end),
+        op_(&op),
+        integ_(&integ),
+        steps_before_(steps_before),
+        global_(&global) {}
   // Particles only, without an operator or integrator (unit tests of observers).
   RunView(Real t, Real t_end, ParticleSet<Dim> particles)
       : t(t), t_end(t_end), particles_(std::move(particles)) {}
 
   Real t, t_end;
   const ParticleSet<Dim>& particles() const {
-    if (!particles_) particles_ = op_->particles_of(integ_->state().data());
+    if (!particles_) particles_ = op_->particles_of(state().data());
     return *particles_;
   }
   bool has_integrator() const { return integ_ != nullptr; }
   const SemiDiscreteOperator<Dim>& op() const { return *op_; }
-  const std::vector<Real>& state() const { return integ_->state(); }
+  const std::vector<Real>& state() const { return global_ ? *global_ : integ_->state(); }
   IntegratorStats stats() const { return integ_ ? integ_->stats() : IntegratorStats{}; }
   // method = steady: where the solve stands (nullptr otherwise).
   const SteadyReport* steady_report() const { return integ_ ? integ_->steady_report() : nullptr; }
@@ -56,6 +66,7 @@ class RunView {
   const SemiDiscreteOperator<Dim>* op_ = nullptr;
   const Integrator* integ_ = nullptr;
   long steps_before_ = 0;
+  const std::vector<Real>* global_ = nullptr;
   mutable std::optional<ParticleSet<Dim>> particles_;
 };
 

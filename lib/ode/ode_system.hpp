@@ -19,6 +19,12 @@ class OdeSystem {
 
   virtual Index size() const = 0;
 
+  // Distributed systems (lib/parallel, MPI): size() is this rank's part of the state,
+  // global_size() the whole state over all ranks, and mpi_communicator() the address of the
+  // MPI_Comm the integrator's vectors live on (NVECTOR_PARALLEL). nullptr: a serial system.
+  virtual Index global_size() const { return size(); }
+  virtual const void* mpi_communicator() const { return nullptr; }
+
   virtual void rhs_explicit(Real t, const Real* y, Real* ydot) = 0;
 
   // A system without an implicit part is integrated by ERKStep: no Jacobian, no linear solver.

@@ -192,6 +192,28 @@ void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::
   }
 }
 
+template <int Dim>
+void Geometry<Dim>::adopt_areas(const Geometry& whole, const std::vector<Index>& local_to_global) {
+  if (separate_viscous_area_ != whole.separate_viscous_area_)
+    throw Error("Geometry::adopt_areas: the two geometries differ in their viscous areas");
+  const NeighborList<Dim>& g = whole.nl_;
+  for (Index i = 0; i < nl_.size(); ++i) {
+    const Index gi = local_to_global[static_cast<std::size_t>(i)];
+    const auto row = g.indices().begin();
+    for (Index k = nl_.begin(i); k < nl_.end(i); ++k) {
+      const Index gj = local_to_global[static_cast<std::size_t>(nl_.neighbor(k))];
+      // Rows are sorted (neighbor_list.hpp), and every local pair is a pair of the whole cloud.
+      const auto it = std::lower_bound(row + g.begin(gi), row + g.end(gi), gj);
+      if (it == row + g.end(gi) || *it != gj)
+        throw Error("Geometry::adopt_areas: a pair of this cloud is missing from the whole one");
+      const Index gk = static_cast<Index>(it - row);
+      w_.area.col(k) = whole.w_.area.col(gk);
+      if (separate_viscous_area_) vw_.area.col(k) = whole.vw_.area.col(gk);
+    }
+  }
+  ++updates_;
+}
+
 template class Geometry<2>;
 template class Geometry<3>;
 

@@ -75,6 +75,12 @@ class Geometry {
   // truncated by the wall), recomputed with the boundary shape functions at each update.
   const std::vector<char>& near_wall() const { return near_wall_; }
 
+  // Replaces the areas of every stored pair by those of the same pair in `whole`, the geometry
+  // of the whole cloud this one's particles are a subset of (local_to_global[i]: i's index
+  // there; ascending). MPI runs (lib/parallel): the consistent and closed corrections are
+  // global solves, which a rank's truncated cloud cannot repeat. Counts as an update.
+  void adopt_areas(const Geometry& whole, const std::vector<Index>& local_to_global);
+
   // Calls of update(): terms that cache per-pair data derived from the geometry (AdvectiveTerm's
   // pair table) rebuild it when this changes.
   long updates() const { return updates_; }

@@ -153,6 +153,10 @@ class SemiDiscreteOperator : public OdeSystem {
   State totals(const Real* y) const;
 
   const Geometry<Dim>& geometry() const { return geom_; }
+  // MPI runs: the areas of the operator on the whole cloud (Geometry::adopt_areas).
+  void adopt_areas(const SemiDiscreteOperator& whole, const std::vector<Index>& local_to_global) {
+    geom_.adopt_areas(whole.geom_, local_to_global);
+  }
   const SchemeSettings& scheme() const { return scheme_; }
   const FlowPhysics<Dim>& physics() const { return phys_; }
   const OperatorCounters& counters() const;

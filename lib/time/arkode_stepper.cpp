@@ -9,6 +9,11 @@
 
 #include "core/timer.hpp"
 
+#ifdef MLSALE_MPI
+#include <mpi.h>
+#include <nvector/nvector_parallel.h>
+#endif
+
 namespace mlsale::stepping {
 namespace {
 
@@ -19,7 +24,7 @@ constexpr Real kCflFraction = 0.5;
 int stability_cb(N_Vector y, realtype t, realtype* hstab, void* data) {
   auto* d = static_cast<ArkodeStepper*>(data);
   return d->guarded([&] {
-    Real dt = d->system().explicit_stable_dt(t, NV_DATA_S(y));
+    Real dt = d->system().explicit_stable_dt(t, N_VGetArrayPointer(y));
     // A non-positive value tells ARKODE there is no stability limit.
     *hstab = (std::isfinite(dt) && dt > 0) ? d->settings().cfl_safety * dt / kCflFraction : -1.0;
   });
@@ -76,7 +81,8 @@ void check_flag(int flag, const std::string& call) {
 
 int rhs_explicit_cb(realtype t, N_Vector y, N_Vector ydot, void* data) {
   auto* d = static_cast<ArkodeStepper*>(data);
-  return d->guarded([&] { d->system().rhs_explicit(t, NV_DATA_S(y), NV_DATA_S(ydot)); });
+  return d->guarded(
+      [&] { d->system().rhs_explicit(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)); });
 }
 
 // ---- construction -------------------------------------------------------------------------
@@ -88,6 +94,21 @@ ArkodeStepper::ArkodeStepper(OdeSystem& sys, Real t0, std::vector<Real> y0,
 ArkodeStepper::~ArkodeStepper() { release_memory(); }
 
 N_Vector ArkodeStepper::state_vector() {
+  if (const void* comm = sys_.mpi_communicator()) {
+#ifdef MLSALE_MPI
+    // A distributed system (lib/parallel): this rank's n_ entries of a global vector; ARKODE's
+    // norms and dot products then reduce over the ranks. ERKStep only so far: the implicit
+    // steppers' linear solvers assemble serial matrices.
+    if (std::string(fns_.prefix) != "ERKStep")
+      throw ConfigError("MPI runs support the explicit method only (integrator.method = explicit)");
+    y_nv_.reset(N_VMake_Parallel(*static_cast<const MPI_Comm*>(comm), n_, sys_.global_size(),
+                                 y_.data(), context_.ctx));
+    if (!y_nv_) throw NumericalError("N_VMake_Parallel failed");
+    return y_nv_.get();
+#else
+    throw ConfigError("a distributed system needs a build with MLSALE_MPI");
+#endif
+  }
   y_nv_.reset(N_VMake_Serial(n_, y_.data(), context_.ctx));
   if (!y_nv_) throw NumericalError("N_VMake_Serial failed");
   return y_nv_.get();

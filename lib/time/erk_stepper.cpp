@@ -35,8 +35,9 @@ const StepFunctions kErkStepFunctions = {
 // method = explicit on a system with an implicit part: one ERK right-hand side f_E + f_I.
 int rhs_sum_cb(realtype t, N_Vector y, N_Vector ydot, void* data) {
   auto* d = static_cast<ArkodeStepper*>(data);
-  return d->guarded(
-      [&] { static_cast<ErkStepper*>(d)->rhs_sum(t, NV_DATA_S(y), NV_DATA_S(ydot)); });
+  return d->guarded([&] {
+    static_cast<ErkStepper*>(d)->rhs_sum(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  });
 }
 
 }  // namespace
