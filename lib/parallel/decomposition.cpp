@@ -67,6 +67,32 @@ std::vector<int> morton_owners(const std::vector<std::uint64_t>& keys, int ranks
   return owner;
 }
 
+std::vector<int> halo_levels(const std::vector<int>& owner, const std::vector<Index>& offsets,
+                             const std::vector<Index>& indices, int layers, int rank) {
+  // Breadth-first over the neighbour graph from the owned particles, `layers` steps.
+  std::vector<int> level(owner.size(), -1);
+  std::vector<Index> front;
+  for (std::size_t i = 0; i < owner.size(); ++i)
+    if (owner[i] == rank) {
+      level[i] = 0;
+      front.push_back(static_cast<Index>(i));
+    }
+  for (int l = 1; l <= layers; ++l) {
+    std::vector<Index> next;
+    for (Index i : front)
+      for (Index k = offsets[static_cast<std::size_t>(i)];
+           k < offsets[static_cast<std::size_t>(i) + 1]; ++k) {
+        const auto j = static_cast<std::size_t>(indices[static_cast<std::size_t>(k)]);
+        if (level[j] < 0) {
+          level[j] = l;
+          next.push_back(static_cast<Index>(j));
+        }
+      }
+    front.swap(next);
+  }
+  return level;
+}
+
 Decomposition::Decomposition(std::vector<int> owner, const std::vector<Index>& offsets,
                              const std::vector<Index>& indices, int layers, int rank, int ranks)
     : rank_(rank), ranks_(ranks), layers_(layers), owner_(std::move(owner)) {
@@ -74,27 +100,7 @@ Decomposition::Decomposition(std::vector<int> owner, const std::vector<Index>& o
   if (layers < 1) throw ConfigError("parallel decomposition: halo layers must be >= 1");
   if (static_cast<Index>(offsets.size()) != n + 1)
     throw Error("Decomposition: neighbour list and owner array differ in size");
-  // Breadth-first over the neighbour graph from the owned particles, `layers` steps.
-  std::vector<int> level(static_cast<std::size_t>(n), -1);
-  std::vector<Index> front;
-  for (Index i = 0; i < n; ++i)
-    if (owner_[static_cast<std::size_t>(i)] == rank) {
-      level[static_cast<std::size_t>(i)] = 0;
-      front.push_back(i);
-    }
-  for (int l = 1; l <= layers; ++l) {
-    std::vector<Index> next;
-    for (Index i : front)
-      for (Index k = offsets[static_cast<std::size_t>(i)];
-           k < offsets[static_cast<std::size_t>(i) + 1]; ++k) {
-        const Index j = indices[static_cast<std::size_t>(k)];
-        if (level[static_cast<std::size_t>(j)] < 0) {
-          level[static_cast<std::size_t>(j)] = l;
-          next.push_back(j);
-        }
-      }
-    front.swap(next);
-  }
+  const std::vector<int> level = halo_levels(owner_, offsets, indices, layers, rank);
   std::vector<Index> global_to_local(static_cast<std::size_t>(n), -1);
   for (Index i = 0; i < n; ++i)
     if (level[static_cast<std::size_t>(i)] >= 0) {

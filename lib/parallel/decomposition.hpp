@@ -36,6 +36,11 @@ std::vector<std::uint64_t> morton_keys(const Box<Dim>& box,
 // owner[i] in [0, ranks): contiguous pieces of the Morton order of equal size (+-1).
 std::vector<int> morton_owners(const std::vector<std::uint64_t>& keys, int ranks);
 
+// Neighbour-graph distance of every particle from the particles owned by `rank` (0 for those),
+// up to `layers`; -1 beyond. offsets/indices: the neighbour list (CSR).
+std::vector<int> halo_levels(const std::vector<int>& owner, const std::vector<Index>& offsets,
+                             const std::vector<Index>& indices, int layers, int rank);
+
 class Decomposition {
  public:
   // owner: of every global particle; offsets/indices: the global neighbour list (CSR, rows

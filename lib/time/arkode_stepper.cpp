@@ -106,6 +106,7 @@ N_Vector ArkodeStepper::state_vector() {
     if (!y_nv_) throw NumericalError("N_VMake_Parallel failed");
     return y_nv_.get();
 #else
+    (void)comm;
     throw ConfigError("a distributed system needs a build with MLSALE_MPI");
 #endif
   }
