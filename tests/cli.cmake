@@ -262,3 +262,19 @@ if(MLSALE_MPI)
   mlsale_mpi_test(mpi_sod_fixed_step 0 sod ci --set integrator.fixed_dt=1e-3)
   mlsale_mpi_test(mpi_sod 1e-12 sod ci)
 endif()
+# What MPI runs refuse in this version: a configuration error (exit 2) on every rank, before any
+# step, and mpirun passes the exit status on.
+if(MLSALE_MPI)
+  foreach(entry "imex:integrator.method=imex:explicit only"
+      "lagrangian:scheme.transport=lagrangian:fixed cloud")
+    string(REPLACE ":" ";" parts "${entry}")
+    list(GET parts 0 what)
+    list(GET parts 1 setting)
+    list(GET parts 2 message)
+    mlsale_cli_test(mpi_refuses_${what} 2 "${message}" "^run:"
+      ${MLSALE_MPIEXEC} --oversubscribe -np 2 ${PROJECT_BINARY_DIR}/bin/taylor_green
+      --case ${PROJECT_SOURCE_DIR}/cases/taylor_green/ci.toml --set ${setting})
+    set_tests_properties(mpi_refuses_${what} PROPERTIES LABELS "regression;cli;mpi"
+      ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endforeach()
+endif()

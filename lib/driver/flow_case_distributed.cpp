@@ -33,6 +33,40 @@ int halo_layers() {
   return 2;
 }
 
+// Per rank, on rank 0: owned and halo particles, what one exchange sends, and the CPU seconds
+// in the local operator and in communication (report and summary key `mpi`).
+template <int Dim>
+void report_ranks(DriverContext& ctx, const parallel::DistributedOperator<Dim>& dop) {
+  const parallel::Decomposition& dec = dop.decomposition();
+  const std::vector<Real> all = parallel::all_ranks(
+      {Real(dec.owned_size()), Real(dec.halo_size()), Real(dec.sent_per_exchange()),
+       Real(dec.peers()), dop.compute_seconds(), dop.communication_seconds()});
+  const char* names[] = {"owned",
+                         "halo",
+                         "sent_per_exchange",
+                         "peers",
+                         "compute_cpu_seconds",
+                         "communication_cpu_seconds"};
+  std::ostream& out = ctx.report();
+  out << "MPI: " << dop.exchanges() << " halo exchanges of " << Dim + 2 << " values a particle\n";
+  JsonValue per_rank = JsonValue::array();
+  for (int r = 0; r < dec.ranks(); ++r) {
+    const Real* v = all.data() + 6 * r;
+    out << "  rank " << r << ": " << v[0] << " owned, " << v[1] << " halo, " << v[2]
+        << " particles sent per exchange to " << v[3] << " peers; " << v[4]
+        << " CPU s in the operator, " << v[5] << " CPU s in communication\n";
+    JsonValue row = JsonValue::object();
+    for (int k = 0; k < 6; ++k) row.set(names[k], v[k]);
+    per_rank.push(row);
+  }
+  JsonValue mpi = JsonValue::object();
+  mpi.set("ranks", dec.ranks());
+  mpi.set("halo_layers", dec.layers());
+  mpi.set("exchanges", dop.exchanges());
+  mpi.set("per_rank", per_rank);
+  ctx.summary.set("mpi", mpi);
+}
+
 }  // namespace
 
 template <int Dim>
@@ -82,36 +116,8 @@ FlowResult<Dim> run_flow_case_distributed(DriverContext& ctx, const FlowCase<Dim
   parallel::DistributedOperator<Dim> dop(local_op, dec);
   Integrator integ(dop, t0, dop.owned_part(local_op.initial_state()), is);
   out << "integrator: " << integ.describe() << "\n";
-  {  // owned and halo particles of every rank, on rank 0
-    std::vector<Real> mine = {Real(dec.owned_size()), Real(dec.halo_size()),
-                              Real(dec.sent_per_exchange()), Real(dec.peers())},
-                      all;
-    const int ranks = dec.ranks();
-    all.assign(4 * static_cast<std::size_t>(ranks), 0.0);
-    for (int r = 0; r < ranks; ++r) {
-      std::vector<Real> v = mine;
-      parallel::broadcast(v.data(), 4, r);
-      std::copy(v.begin(), v.end(), all.begin() + 4 * r);
-    }
-    out << "MPI: " << ranks << " ranks, Morton decomposition, " << dec.layers()
-        << " halo layers, set-up " << setup.seconds() << " s\n";
-    JsonValue per_rank = JsonValue::array();
-    for (int r = 0; r < ranks; ++r) {
-      out << "  rank " << r << ": " << all[4 * r] << " owned, " << all[4 * r + 1] << " halo, "
-          << all[4 * r + 2] << " particles sent per exchange to " << all[4 * r + 3] << " peers\n";
-      JsonValue row = JsonValue::object();
-      row.set("owned", all[4 * r]);
-      row.set("halo", all[4 * r + 1]);
-      row.set("sent_per_exchange", all[4 * r + 2]);
-      row.set("peers", all[4 * r + 3]);
-      per_rank.push(row);
-    }
-    JsonValue mpi = JsonValue::object();
-    mpi.set("ranks", ranks);
-    mpi.set("halo_layers", dec.layers());
-    mpi.set("per_rank", per_rank);
-    ctx.summary.set("mpi", mpi);
-  }
+  out << "MPI: " << dec.ranks() << " ranks, Morton decomposition, " << dec.layers()
+      << " halo layers, set-up " << setup.seconds() << " s\n";
   std::optional<SnapshotWriter> writer;
   if (root) writer = open_run_file<Dim>(ctx, scheme);
   SnapshotWriter* file = writer ? &*writer : nullptr;
@@ -160,6 +166,8 @@ FlowResult<Dim> run_flow_case_distributed(DriverContext& ctx, const FlowCase<Dim
   }
   const RunView<Dim> end(t, t_end, op, integ, 0, global);
   for (Observer<Dim>* o : observers) o->finish(end);
+
+  report_ranks(ctx, dop);
 
   // Summarise as the serial run does (the same on every rank; rank 0 writes).
   FlowResult<Dim> res;

@@ -76,6 +76,14 @@ void broadcast(Real* data, int count, int root) {
   if (world_size() > 1) MPI_Bcast(data, count, MPI_DOUBLE, root, MPI_COMM_WORLD);
 }
 
+std::vector<Real> all_ranks(const std::vector<Real>& mine) {
+  std::vector<Real> all(mine.size() * static_cast<std::size_t>(world_size()));
+  if (world_size() == 1) return mine;
+  MPI_Allgather(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, all.data(),
+                static_cast<int>(mine.size()), MPI_DOUBLE, MPI_COMM_WORLD);
+  return all;
+}
+
 const void* world_communicator() { return &world; }
 
 #else  // one rank, no MPI
@@ -90,6 +98,7 @@ Real global_min(Real x) { return x; }
 Real global_max(Real x) { return x; }
 int global_max(int x) { return x; }
 void broadcast(Real*, int, int) {}
+std::vector<Real> all_ranks(const std::vector<Real>& mine) { return mine; }
 const void* world_communicator() { return nullptr; }
 
 #endif

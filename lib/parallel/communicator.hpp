@@ -41,6 +41,8 @@ Real global_min(Real x);
 Real global_max(Real x);
 int global_max(int x);
 void broadcast(Real* data, int count, int root = 0);
+// Every rank's `mine` (the same length on all), rank after rank: MPI_Allgather.
+std::vector<Real> all_ranks(const std::vector<Real>& mine);
 
 // Address of the MPI_Comm (MPI_COMM_WORLD) the distributed vectors use, as the opaque pointer
 // OdeSystem::mpi_communicator() returns; nullptr without MPI.

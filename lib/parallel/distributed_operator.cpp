@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/errors.hpp"
+#include "core/timer.hpp"
 #include "parallel/communicator.hpp"
 
 namespace mlsale::parallel {
@@ -84,7 +85,9 @@ void DistributedOperator<Dim>::load(const Real* y) const {
   const std::vector<Index>& owned = dec_.owned();
   for (std::size_t k = 0; k < owned.size(); ++k)
     std::copy(y + k * nvar, y + (k + 1) * nvar, state_.begin() + owned[k] * nvar);
+  const double c0 = cpu_seconds();
   dec_.exchange(state_.data(), nvar);
+  communication_seconds_ += cpu_seconds() - c0;
   ++exchanges_;
 }
 
@@ -93,14 +96,20 @@ template <class F>
 void DistributedOperator<Dim>::collectively(F&& f) const {
   int failed = 0;
   std::string message;
+  const double c0 = cpu_seconds();
   try {
     f();
   } catch (const NumericalError& e) {
     failed = 1;
     message = e.what();
   }
-  if (global_max(failed) > 0)
-    throw NumericalError(failed ? message : std::string("a numerical failure on another MPI rank"));
+  const double c1 = cpu_seconds();
+  compute_seconds_ += c1 - c0;
+  failed = global_max(failed);
+  communication_seconds_ += cpu_seconds() - c1;
+  if (failed > 0)
+    throw NumericalError(!message.empty() ? message
+                                          : std::string("a numerical failure on another MPI rank"));
 }
 
 template <int Dim>
@@ -127,7 +136,11 @@ void DistributedOperator<Dim>::rhs_implicit(Real t, const Real* y, Real* ydot) {
 template <int Dim>
 Real DistributedOperator<Dim>::explicit_stable_dt(Real t, const Real* y) const {
   load(y);
-  return global_min(local_.explicit_stable_dt(t, state_.data()));
+  const Real dt = local_.explicit_stable_dt(t, state_.data());
+  const double c0 = cpu_seconds();
+  const Real global = global_min(dt);
+  communication_seconds_ += cpu_seconds() - c0;
+  return global;
 }
 
 template <int Dim>

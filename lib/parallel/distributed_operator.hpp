@@ -64,6 +64,11 @@ class DistributedOperator : public OdeSystem {
   std::vector<Real> owned_part(const std::vector<Real>& local_state) const;
   const Decomposition& decomposition() const { return dec_; }
   long exchanges() const { return exchanges_; }
+  // CPU seconds of this rank (one thread) in the local operator (compute, halo rows included)
+  // and in the halo exchanges and reductions (communication: MPI polls while it waits for a
+  // slower rank, so waiting counts too). CPU, not wall: the machine may be shared.
+  double compute_seconds() const { return compute_seconds_; }
+  double communication_seconds() const { return communication_seconds_; }
 
  private:
   // Owned entries of y into state_, then the halo exchange.
@@ -79,6 +84,7 @@ class DistributedOperator : public OdeSystem {
   const Decomposition& dec_;
   mutable std::vector<Real> state_, dot_;
   mutable long exchanges_ = 0;
+  mutable double compute_seconds_ = 0, communication_seconds_ = 0;
 };
 
 }  // namespace mlsale::parallel
