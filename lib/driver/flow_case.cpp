@@ -40,9 +40,11 @@ Real integrate(const std::string& name, const SemiDiscreteOperator<Dim>& op, Int
       for (Observer<Dim>* o : observers) o->observe(v);
       if (std::any_of(observers.begin(), observers.end(), [](auto* o) { return o->stop_run(); }))
         break;
-      // A restart starts ARKODE afresh at a hard stop (an output time). With a fixed step the
-      // uninterrupted run does the same, so that its continuation is the restart's, bit for bit
-      // (issue 21): no stage predictor, Newton history or preconditioner age carries over.
+      // A restart starts ARKODE afresh at a hard stop (an output time). With a fixed IMEX step
+      // the uninterrupted run does the same, so that its continuation is the restart's, bit for
+      // bit (issue 21): no Newton history or preconditioner age carries over. Explicit fixed
+      // steps carry no such history (bit-identical without), and a reset would cost them one
+      // extra right-hand side per stop (the first stage is no longer the last one's).
       if (reset_at_hard_stops && stop.hard && t < t_end) integ.reset(t, integ.state().data());
     }
   } catch (const Error& e) {
@@ -129,7 +131,7 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   // solutions and the last snapshot are taken there); its pseudo-time is not time.
   const Timer wall;
   Real t = integrate(ctx.name, op, integ, observers, snapshots, t0, t_end, steps_before,
-                     is.fixed_dt > 0 && !steady_solve);
+                     is.fixed_dt > 0 && is.method == IntegratorMethod::imex);
   if (steady_solve) t = t_end;
   const RunView<Dim> end(t, t_end, op, integ, steps_before);
   for (Observer<Dim>* o : observers) o->finish(end);
