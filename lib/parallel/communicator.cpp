@@ -22,8 +22,19 @@ MPI_Comm world = MPI_COMM_WORLD;
 
 bool mpi_built() { return true; }
 
+// Whether a process manager started us (mpirun/mpiexec of Open MPI, PMIx or MPICH's hydra set
+// these). A plain serial start does not call MPI_Init: Open MPI's singleton start-up costs about
+// 0.35 s of wall time per run (measured on the Taylor-Green default, 1.07 s against 1.44 s),
+// which every small serial run and test would pay. MLSALE_MPI_INIT=1 forces the call.
+bool launched_by_mpirun() {
+  for (const char* v :
+       {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE", "MLSALE_MPI_INIT"})
+    if (std::getenv(v) != nullptr) return true;
+  return false;
+}
+
 Session::Session(int* argc, char*** argv) {
-  if (initialised()) return;
+  if (initialised() || !launched_by_mpirun()) return;
   MPI_Init(argc, argv);
   owns_ = true;
 }
