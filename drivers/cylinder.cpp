@@ -147,7 +147,10 @@ void CylinderForces::unsteady_measures(RunOutputs& out) const {
   }
   out.summary.set("cd_mean", cd_sum / std::max(1, count));
   out.summary.set("cl_amplitude", 0.5 * (cl_max - cl_min));
-  if (crossings.size() >= 3) {
+  // A symmetric steady wake has a lift at round-off whose sign flips at random: those zero
+  // crossings are not shedding (the CI cylinder at Re 20 gave a "Strouhal 2.5" from cl ~ 1e-17).
+  const bool shedding = 0.5 * (cl_max - cl_min) > 1e-6 * std::abs(cd_sum / std::max(1, count));
+  if (shedding && crossings.size() >= 3) {
     const Real period = 2 * (crossings.back() - crossings.front()) / (crossings.size() - 1.0);
     out.summary.set("strouhal", s_.D / (s_.U * period));
     char line[200];
