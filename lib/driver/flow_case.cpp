@@ -20,32 +20,32 @@
 
 namespace mlsale {
 
-namespace {
-
-// The time loop: from t0 to t_end (or a steady state), stopping where the observers ask
-// (next_stop: the earliest wish, landing exactly on the earliest hard one) and calling all of
-// them at every stop. Returns the final time.
 template <int Dim>
-Real integrate(const std::string& name, const SemiDiscreteOperator<Dim>& op, Integrator& integ,
+Real integrate(const RunLoop<Dim>& loop, Integrator& integ,
                const std::vector<Observer<Dim>*>& observers, Snapshots<Dim>& snapshots, Real t0,
-               Real t_end, long steps_before, bool reset_at_hard_stops) {
+               Real t_end) {
   Real t = t0;
-  const RunView<Dim> initial(t, t_end, op, integ, steps_before);
-  for (Observer<Dim>* o : observers) o->start(initial);
+  {
+    const RunView<Dim> initial = loop.view(t);
+    for (Observer<Dim>* o : observers) o->start(initial);
+  }
   try {
     while (t < t_end) {
-      const Stop stop = next_stop(observers, t_end);
+      const Stop stop = loop.agree(next_stop(observers, t_end));
       t = integ.advance_until(stop.target, stop.hard);
-      const RunView<Dim> v(t, t_end, op, integ, steps_before);
+      const RunView<Dim> v = loop.view(t);
       for (Observer<Dim>* o : observers) o->observe(v);
-      if (std::any_of(observers.begin(), observers.end(), [](auto* o) { return o->stop_run(); }))
+      if (loop.agree_halt(std::any_of(observers.begin(), observers.end(),
+                                      [](auto* o) { return o->stop_run(); })))
         break;
       // A restart starts ARKODE afresh at a hard stop (an output time). With a fixed IMEX step
       // the uninterrupted run does the same, so that its continuation is the restart's, bit for
       // bit (issue 21): no Newton history or preconditioner age carries over. Explicit fixed
       // steps carry no such history (bit-identical without), and a reset would cost them one
-      // extra right-hand side per stop (the first stage is no longer the last one's).
-      if (reset_at_hard_stops && stop.hard && t < t_end) integ.reset(t, integ.state().data());
+      // extra right-hand side per stop (the first stage is no longer the last one's). Only where
+      // the loop landed on the hard stop: soft stops (progress lines) follow the wall clock.
+      if (loop.reset_at_hard_stops && t == stop.hard && t < t_end)
+        integ.reset(t, integ.state().data());
     }
   } catch (const Error& e) {
     // Numerical failures, and a moving cloud that degraded inside a right-hand side (singular MLS
@@ -53,21 +53,20 @@ Real integrate(const std::string& name, const SemiDiscreteOperator<Dim>& op, Int
     // accepted step. Other errors (configuration, I/O) pass through untouched.
     const bool geometry = dynamic_cast<const GeometryError*>(&e) != nullptr;
     if (!geometry && !dynamic_cast<const NumericalError*>(&e)) throw;
+    const RunView<Dim> last = loop.view(integ.time());  // on every rank: MPI gathers it
     if (SnapshotWriter* w = snapshots.writer()) {
-      snapshots.write_now(RunView<Dim>(integ.time(), t_end, op, integ, steps_before));
-      std::cerr << name << ": last good state (t = " << integ.time() << ") written to " << w->path()
-                << "\n";
+      snapshots.write_now(last);
+      std::cerr << loop.name << ": last good state (t = " << integ.time() << ") written to "
+                << w->path() << "\n";
     }
     if (!geometry) throw;
     std::ostringstream m;  // geometry messages gain the time and step they happened at
-    m << e.what() << " (during the step from t = " << integ.time() << ", step "
-      << steps_before + integ.stats().steps + 1 << ")";
+    m << e.what() << " (during the step from t = " << integ.time() << ", step " << last.steps() + 1
+      << ")";
     throw GeometryError(m.str());
   }
   return t;
 }
-
-}  // namespace
 
 template <int Dim>
 FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
@@ -130,8 +129,11 @@ FlowResult<Dim> run_flow_case(DriverContext& ctx, const FlowCase<Dim>& fc) {
   // Integrate. A steady solve stands for the state at t_end (its t -> infinity limit: exact
   // solutions and the last snapshot are taken there); its pseudo-time is not time.
   const Timer wall;
-  Real t = integrate(ctx.name, op, integ, observers, snapshots, t0, t_end, steps_before,
-                     is.fixed_dt > 0 && is.method == IntegratorMethod::imex);
+  RunLoop<Dim> loop;
+  loop.name = ctx.name;
+  loop.view = [&](Real at) { return RunView<Dim>(at, t_end, op, integ, steps_before); };
+  loop.reset_at_hard_stops = is.fixed_dt > 0 && is.method == IntegratorMethod::imex;
+  Real t = integrate(loop, integ, observers, snapshots, t0, t_end);
   if (steady_solve) t = t_end;
   const RunView<Dim> end(t, t_end, op, integ, steps_before);
   for (Observer<Dim>* o : observers) o->finish(end);
@@ -216,9 +218,13 @@ bool check_relative_velocity_error(DriverContext& ctx, const FlowCase<Dim>& fc,
 template bool check_relative_velocity_error<2>(DriverContext&, const FlowCase<2>&,
                                                const FlowResult<2>&);
 template FlowResult<2> run_flow_case<2>(DriverContext&, const FlowCase<2>&);
+template Real integrate<2>(const RunLoop<2>&, Integrator&, const std::vector<Observer<2>*>&,
+                           Snapshots<2>&, Real, Real);
 template bool check_relative_velocity_error<3>(DriverContext&, const FlowCase<3>&,
                                                const FlowResult<3>&);
 template FlowResult<3> run_flow_case<3>(DriverContext&, const FlowCase<3>&);
+template Real integrate<3>(const RunLoop<3>&, Integrator&, const std::vector<Observer<3>*>&,
+                           Snapshots<3>&, Real, Real);
 template FlowResult<2> summarise_flow_run<2>(DriverContext&, const FlowCase<2>&,
                                              const InitialCloud<2>&, const SemiDiscreteOperator<2>&,
                                              const Integrator&, const RunView<2>&,

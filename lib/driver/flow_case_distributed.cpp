@@ -142,29 +142,28 @@ FlowResult<Dim> run_flow_case_distributed(DriverContext& ctx, const FlowCase<Dim
   observers.push_back(&conservation);
   if (root) observers.push_back(&progress);
 
-  // The time loop: rank 0 decides the stops, every rank steps and observes the gathered state.
+  // The shared time loop: every rank steps and observes the gathered state; rank 0 decides the
+  // stops and the end.
   const Timer wall;
   std::vector<Real> global;
-  dec.gather_all(integ.state().data(), SemiDiscreteOperator<Dim>::nvar, global);
-  Real t = t0;
-  {
-    const RunView<Dim> initial(t, t_end, op, integ, 0, global);
-    for (Observer<Dim>* o : observers) o->start(initial);
-  }
-  while (t < t_end) {
-    const Stop stop = next_stop(observers, t_end);
+  RunLoop<Dim> loop;
+  loop.name = ctx.name;
+  loop.view = [&](Real at) {
+    dec.gather_all(integ.state().data(), SemiDiscreteOperator<Dim>::nvar, global);
+    return RunView<Dim>(at, t_end, op, integ, 0, global);
+  };
+  loop.agree = [](Stop stop) {
     Real s[2] = {stop.target, stop.hard};
     parallel::broadcast(s, 2);
-    t = integ.advance_until(s[0], s[1]);
-    dec.gather_all(integ.state().data(), SemiDiscreteOperator<Dim>::nvar, global);
-    const RunView<Dim> v(t, t_end, op, integ, 0, global);
-    for (Observer<Dim>* o : observers) o->observe(v);
-    Real halt =
-        std::any_of(observers.begin(), observers.end(), [](auto* o) { return o->stop_run(); });
-    parallel::broadcast(&halt, 1);
-    if (halt != 0) break;
-  }
-  const RunView<Dim> end(t, t_end, op, integ, 0, global);
+    return Stop{s[0], s[1]};
+  };
+  loop.agree_halt = [](bool halt) {
+    Real h = halt;
+    parallel::broadcast(&h, 1);
+    return h != 0;
+  };
+  const Real t = integrate(loop, integ, observers, snapshots, t0, t_end);
+  const RunView<Dim> end = loop.view(t);
   for (Observer<Dim>* o : observers) o->finish(end);
 
   report_ranks(ctx, dop);
