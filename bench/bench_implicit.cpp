@@ -2,12 +2,17 @@
 // nonzeros per row, KLU (AMD) fill, analysis, factorisation and solve times of
 //   - the exact two-ring 4x4-block Jacobian, I - gamma J          (linear_solver = direct), and
 //   - the scalar one-ring diffusion preconditioner S = D - gamma K  (preconditioner = diffusion),
+//     by KLU and by CHOLMOD's simplicial and supernodal factorisations (the BLAS CHOLMOD loads:
+//     OpenBLAS where installed; LD_LIBRARY_PATH=/usr/lib/x86_64-linux-gnu/blas pins the
+//     reference one),
 // with the cost of one f_E and one f_I evaluation as the unit the linear algebra competes with.
 // Periodic 2D lattice with a Taylor-Green state, Re = 1 on the unit box, Mach 0.1, gamma =
 // 0.4359 dt_adv (ARK324's diagonal coefficient times the advective step). One thread.
 // Usage: bench_implicit [max_particles=100000] [max_direct=10000] [max_klu_preconditioner=20000]
+//                       [first_particles=1000] [size_factor=10]
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -40,13 +45,15 @@ int main(int argc, char** argv) {
   const Index max_n = argc > 1 ? std::atol(argv[1]) : 100000;
   const Index max_direct = argc > 2 ? std::atol(argv[2]) : 10000;
   const Index max_klu_prec = argc > 3 ? std::atol(argv[3]) : 20000;
+  const Index first_n = argc > 4 ? std::atol(argv[4]) : 1000;
+  const Index size_factor = argc > 5 ? std::max(2L, std::atol(argv[5])) : 10;
   omp_set_num_threads(1);
   using Model = Euler<2>;
   IdealGas gas;
   const Real mach = 0.1, re = 1.0;
   std::printf("%9s %8s %6s %9s %8s %7s %10s %10s %10s %10s\n", "particles", "matrix", "nnz/row",
               "nnz", "fill", "assem_s", "analyse_s", "factor_s", "solve_s", "f_I_s");
-  for (Index n = 1000; n <= max_n; n *= 10) {
+  for (Index n = first_n; n <= max_n; n *= size_factor) {
     const Index side = static_cast<Index>(std::llround(std::sqrt(static_cast<double>(n))));
     LatticeSpec<2> spec;
     spec.box.periodic = {true, true};
@@ -93,21 +100,33 @@ int main(int argc, char** argv) {
                   static_cast<long>(S.nnz()), static_cast<double>(probe.lu_nnz()) / S.nnz(), "-",
                   probe.analyse_seconds(), t_factor, t_solve, t_fi);
     }
-    // The same S by CHOLMOD (S is symmetric positive definite by construction).
-    SparseCholesky chol;
-    chol.factor(S);
-    const double t_cfactor = seconds_per_call([&] { chol.factor(S); });
-    std::vector<Real> rhs(3 * np);
+    // The same S by CHOLMOD, simplicial and supernodal (S is symmetric positive definite by
+    // construction), and the largest difference of their solves relative to the solution.
+    std::vector<Real> rhs(3 * np), x_simplicial;
     for (Index i = 0; i < 3 * np; ++i) rhs[i] = f[i % f.size()];
-    const double t_csolve = seconds_per_call([&] {
-      std::vector<Real> b = rhs;
-      chol.solve(b.data(), 3);
-    });
-    std::printf("%9ld %8s %6.1f %9ld %8.2f %7s %10.3e %10.3e %10.3e %10.3e\n",
-                static_cast<long>(np), "diff-chol", static_cast<double>(S.nnz()) / np,
-                static_cast<long>(S.nnz()), static_cast<double>(chol.factor_nnz()) / S.nnz(), "-",
-                chol.analyse_seconds(), t_cfactor, t_csolve, t_fi);
-    std::fflush(stdout);
+    for (auto kind : {CholeskyKind::simplicial, CholeskyKind::supernodal}) {
+      SparseCholesky chol(kind);
+      chol.factor(S);
+      const double t_cfactor = seconds_per_call([&] { chol.factor(S); });
+      const double t_csolve = seconds_per_call([&] {
+        std::vector<Real> b = rhs;
+        chol.solve(b.data(), 3);
+      });
+      std::vector<Real> x = rhs;
+      chol.solve(x.data(), 3);
+      Real diff = 0, scale = 0;
+      if (kind == CholeskyKind::simplicial) x_simplicial = x;
+      for (Index k = 0; k < 3 * np; ++k) {
+        diff = std::max(diff, std::abs(x[k] - x_simplicial[k]));
+        scale = std::max(scale, std::abs(x_simplicial[k]));
+      }
+      std::printf("%9ld %8s %6.1f %9ld %8.2f %7s %10.3e %10.3e %10.3e %10.3e  solve diff %.1e\n",
+                  static_cast<long>(np), chol.supernodal() ? "chol-sup" : "chol-smp",
+                  static_cast<double>(S.nnz()) / np, static_cast<long>(S.nnz()),
+                  static_cast<double>(chol.factor_nnz()) / S.nnz(), "-", chol.analyse_seconds(),
+                  t_cfactor, t_csolve, t_fi, diff / scale);
+      std::fflush(stdout);
+    }
 
     if (np > max_direct) continue;
     CsrMatrix J = op.jacobian_pattern();

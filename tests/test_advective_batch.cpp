@@ -10,6 +10,7 @@
 #include <random>
 
 #include "semidiscrete/operator.hpp"
+#include "support/bitwise.hpp"
 #include "support/clouds.hpp"
 
 using namespace mlsale;
@@ -65,19 +66,7 @@ TEST_CASE("advective batched kernel: the same bits as the per-pair path", "[adve
           s.flux = flux;
           CAPTURE(to_string(recon), static_cast<int>(lm), to_string(tr), to_string(flux));
           const auto a = rhs(p, s, gas, true), b = rhs(p, s, gas, false);
-          REQUIRE(a.size() == b.size());
-          Real scale = 0;
-          for (Real v : a) scale = std::max(scale, std::abs(v));
-          CHECK(scale > 0);  // the comparison is not between two zero vectors
-          Index differ = 0;
-          for (std::size_t k = 0; k < a.size(); ++k)
-#if defined(__FMA__)
-            // -mfma (e.g. -march=native) contracts the two paths differently: round-off only.
-            if (!(std::abs(a[k] - b[k]) <= 1e-12 * scale)) ++differ;
-#else
-            if (std::memcmp(&a[k], &b[k], sizeof(Real)) != 0) ++differ;
-#endif
-          CHECK(differ == 0);
+          CHECK(testing::differing_entries(a, b) == 0);
         }
 }
 

@@ -14,13 +14,14 @@ namespace mlsale {
 // itself, so the CSR arrays are handed to CHOLMOD as CSC with stype = 1 (upper triangle used).
 struct SparseCholesky::Impl {
   cholmod_common common{};
-  // Simplicial LL' factor. With the reference BLAS the supernodal factorisation pays only for
-  // dense fronts, and the pruned preconditioner (9 nonzeros a row on lattices) has none worth
-  // it: measured in bench_implicit, simplicial against supernodal, factor and solve seconds:
+  // Simplicial or supernodal LL' factor. With the reference BLAS the supernodal factorisation
+  // paid only for dense fronts, and the pruned preconditioner (9 nonzeros a row on lattices)
+  // had none worth it: simplicial against supernodal, factor and solve seconds:
   //   10^4 rows: 0.045 / 0.104-0.18 factor, 0.94e-3 / 1.39e-3 solve;
   //   10^5 rows: 0.69 / 1.74 factor, 1.59e-2 / 2.78e-2 solve.
-  // (The supernodal solve was the slower part of the two before, so the code used to copy the
-  // supernodal factor to a simplicial one for solves; factoring simplicial removes the copy.)
+  // With OpenBLAS the large fronts of big clouds pay (CholeskyKind::automatic and
+  // docs/performance.md for the crossover).
+  CholeskyKind kind;
   cholmod_factor* L = nullptr;
   cholmod_sparse A{};
   Index n = 0, nnz = 0;
@@ -29,7 +30,7 @@ struct SparseCholesky::Impl {
   double t_analyse = 0, t_factor = 0;
   bool ok = false;
 
-  Impl() {
+  explicit Impl(CholeskyKind k) : kind(k) {
     cholmod_start(&common);
     common.print = 0;
     common.error_handler = nullptr;  // failures are read from common.status
@@ -69,7 +70,7 @@ struct SparseCholesky::Impl {
   }
 };
 
-SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) {}
+SparseCholesky::SparseCholesky(CholeskyKind kind) : impl_(std::make_unique<Impl>(kind)) {}
 SparseCholesky::~SparseCholesky() = default;
 
 void SparseCholesky::reset_pattern() { impl_->release(); }
@@ -89,6 +90,9 @@ void SparseCholesky::factor(const CsrMatrix& M) {
   d.val.assign(M.val.begin(), M.val.end());
   d.wrap(M);
   if (new_pattern) {
+    const bool super = d.kind == CholeskyKind::supernodal ||
+                       (d.kind == CholeskyKind::automatic && M.rows >= supernodal_min_rows);
+    d.common.supernodal = super ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
     Timer timer;
     d.L = cholmod_analyze(&d.A, &d.common);
     d.t_analyse += timer.seconds();
@@ -126,6 +130,7 @@ long SparseCholesky::factor_nnz() const {
   if (d.L->is_super) return static_cast<long>(d.L->xsize);
   return static_cast<long>(d.L->nzmax);
 }
+bool SparseCholesky::supernodal() const { return impl_->L && impl_->L->is_super; }
 double SparseCholesky::analyse_seconds() const { return impl_->t_analyse; }
 double SparseCholesky::factor_seconds() const { return impl_->t_factor; }
 

@@ -1,17 +1,28 @@
 #pragma once
 // Sparse Cholesky factorisation A = L L^T of a symmetric positive definite CsrMatrix with
-// CHOLMOD (SuiteSparse): simplicial, fill-reducing ordering chosen by CHOLMOD (AMD, and METIS
-// nested dissection when AMD fills badly). Only the upper triangle of A is read. Behind a pimpl
-// like SparseLu; measured against it in bench/bench_implicit.cpp (docs/performance.md).
+// CHOLMOD (SuiteSparse), fill-reducing ordering chosen by CHOLMOD (AMD, and METIS nested
+// dissection when AMD fills badly). Only the upper triangle of A is read. Simplicial (column by
+// column) or supernodal (dense fronts through the BLAS: OpenBLAS where installed, see ./mlsale);
+// automatic picks by size, from bench/bench_implicit (docs/performance.md). Behind a pimpl like
+// SparseLu.
 #include <memory>
 
 #include "linalg/csr_matrix.hpp"
 
 namespace mlsale {
 
+enum class CholeskyKind { automatic, simplicial, supernodal };
+
 class SparseCholesky {
  public:
-  SparseCholesky();
+  // automatic: supernodal from supernodal_min_rows rows on, simplicial below.
+  explicit SparseCholesky(CholeskyKind kind = CholeskyKind::automatic);
+  // Crossover on the diffusion preconditioner's matrix (9 nonzeros a row on 2D lattices) with
+  // OpenBLAS, one thread (bench_implicit, docs/performance.md): supernodal factors 1.7x faster
+  // at 10^5 rows but solves 1.7x slower, which a setup's ~50 preconditioner solves outweigh;
+  // at 3.2 10^5 it factors 4.8x faster (2.4 against 11.6 s) and solves 1.4x slower, at 10^6
+  // 5.7x and 1.2x faster.
+  static constexpr long supernodal_min_rows = 150000;
   ~SparseCholesky();
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;
@@ -26,6 +37,7 @@ class SparseCholesky {
 
   bool factored() const;
   long factor_nnz() const;  // nonzeros in L
+  bool supernodal() const;  // of the current factor (the kind chosen at the last analysis)
   double analyse_seconds() const;
   double factor_seconds() const;
 

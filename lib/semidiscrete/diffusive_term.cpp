@@ -27,6 +27,7 @@
 
 #include "semidiscrete/diffusive_flux.hpp"
 #include "semidiscrete/diffusive_term.hpp"
+#include "semidiscrete/diffusive_term_batch.hpp"
 
 namespace mlsale {
 
@@ -106,6 +107,13 @@ void DiffusiveTerm<Dim>::add_pairs(const TermContext<Dim>& c, Real* ydot) const 
   for (Index i = 0; i < n; ++i)
     diffusive_flux<Dim, Real>(wv_.col(i).data(), wgrad_.col(i).data(), vc, true,
                               dflux_.col(i).data());
+  if (halve && batched_kernels) {  // the pair table and its batched kernel (same bits)
+    if (!table_) table_ = std::make_shared<detail::DiffusivePairTable<Dim>>();
+    detail::update_pair_table(*table_, geom, c.particles, n);
+    detail::add_pairs_table(*table_, vc, compact, minus_fi, wv_.data(), wgrad_.data(),
+                            dflux_.data(), c.layout, ydot);
+    return;
+  }
   auto interface_flux = [&](Index i, Index j) {
     Flux Dij;
     if (!compact) {

@@ -7,10 +7,17 @@
 //   diffusive_term.cpp      right-hand side and stable step
 //   diffusive_jacobian.cpp  pattern, exact Jacobian, LU-size estimate
 // The diffusion preconditioner's matrix is DiffusionPreconditioner's (diffusion_preconditioner).
+#include <memory>
+
 #include "linalg/csr_matrix.hpp"
 #include "semidiscrete/term_context.hpp"
 
 namespace mlsale {
+
+namespace detail {
+template <int Dim>
+struct DiffusivePairTable;  // diffusive_term_batch.hpp
+}
 
 template <int Dim>
 class DiffusiveTerm {
@@ -21,6 +28,10 @@ class DiffusiveTerm {
 
   // The geometry of the (fixed) cloud: the weights of phi_i in grad w_i for the Jacobian.
   DiffusiveTerm(const Geometry<Dim>& geom, Index n);
+
+  // Test hook: false sends the pair sum through the per-pair loop instead of the pair table and
+  // its batched kernel (tests/test_diffusive_batch.cpp compares the two bit for bit).
+  static inline bool batched_kernels = true;
 
   // w = (u, T) of every particle from the V U block of y, and grad w (Eq. 97).
   void prepare(const TermContext<Dim>& c, const Real* y);
@@ -59,6 +70,9 @@ class DiffusiveTerm {
   // j > i only; the pair (j, i) reads it with the opposite sign)
   mutable Eigen::Matrix<Real, nvar * Dim, Eigen::Dynamic> dflux_;
   mutable Eigen::Matrix<Real, nvar, Eigen::Dynamic> pair_dflux_;
+  // The pair table of the batched pair sum (diffusive_term_batch.hpp), built on first use and
+  // rebuilt after each geometry update. shared_ptr: its type is complete only there.
+  mutable std::shared_ptr<detail::DiffusivePairTable<Dim>> table_;
 
   mutable CsrMatrix ring_;  // scalar two-ring pattern (n x n), empty until first needed
   mutable CsrMatrix pattern_;
