@@ -92,15 +92,17 @@ TEST_CASE("sparse Cholesky: supernodal and simplicial solves agree to round-off"
 }
 
 TEST_CASE("sparse Cholesky: the automatic kind picks by size and keeps it", "[linalg]") {
-  SparseCholesky small, large;
-  const CsrMatrix As = lattice_matrix(20, 1);
-  small.factor(As);
+  const Index m = SparseCholesky::supernodal_min_rows;
+  CHECK_FALSE(SparseCholesky::supernodal_for(CholeskyKind::automatic, m - 1));
+  CHECK(SparseCholesky::supernodal_for(CholeskyKind::automatic, m));
+  CHECK(SparseCholesky::supernodal_for(CholeskyKind::supernodal, 10));
+  CHECK_FALSE(SparseCholesky::supernodal_for(CholeskyKind::simplicial, 10 * m));
+  SparseCholesky small, super(CholeskyKind::supernodal);
+  CsrMatrix A = lattice_matrix(20, 1);
+  small.factor(A);
+  super.factor(A);
   CHECK_FALSE(small.supernodal());
-  const Index m = static_cast<Index>(std::ceil(std::sqrt(SparseCholesky::supernodal_min_rows)));
-  CsrMatrix Al = lattice_matrix(m, 2);
-  large.factor(Al);
-  CHECK(large.supernodal());
-  for (Real& v : Al.val) v *= 2;  // same pattern: numeric refactorisation only
-  large.factor(Al);
-  CHECK(large.supernodal());
+  for (Real& v : A.val) v *= 2;  // same pattern: numeric refactorisation only
+  super.factor(A);
+  CHECK(super.supernodal());
 }

@@ -90,9 +90,7 @@ void SparseCholesky::factor(const CsrMatrix& M) {
   d.val.assign(M.val.begin(), M.val.end());
   d.wrap(M);
   if (new_pattern) {
-    const bool super = d.kind == CholeskyKind::supernodal ||
-                       (d.kind == CholeskyKind::automatic && M.rows >= supernodal_min_rows);
-    d.common.supernodal = super ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+    d.common.supernodal = supernodal_for(d.kind, M.rows) ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
     Timer timer;
     d.L = cholmod_analyze(&d.A, &d.common);
     d.t_analyse += timer.seconds();

@@ -23,6 +23,11 @@ class SparseCholesky {
   // at 3.2 10^5 it factors 4.8x faster (2.4 against 11.6 s) and solves 1.4x slower, at 10^6
   // 5.7x and 1.2x faster.
   static constexpr long supernodal_min_rows = 150000;
+  // Whether a factor of that kind and size is supernodal.
+  static bool supernodal_for(CholeskyKind kind, Index rows) {
+    return kind == CholeskyKind::supernodal ||
+           (kind == CholeskyKind::automatic && rows >= supernodal_min_rows);
+  }
   ~SparseCholesky();
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;
