@@ -7,7 +7,8 @@
 //     reference one),
 // with the cost of one f_E and one f_I evaluation as the unit the linear algebra competes with.
 // Periodic 2D lattice with a Taylor-Green state, Re = 1 on the unit box, Mach 0.1, gamma =
-// 0.4359 dt_adv (ARK324's diagonal coefficient times the advective step). One thread.
+// 0.4359 dt_adv (ARK324's diagonal coefficient times the advective step). One thread; times are
+// process CPU seconds per call (analysis and the exact Jacobian's assembly: wall clock, once).
 // Usage: bench_implicit [max_particles=100000] [max_direct=10000] [max_klu_preconditioner=20000]
 //                       [first_particles=1000] [size_factor=10]
 #include <omp.h>
@@ -27,16 +28,18 @@ using namespace mlsale;
 
 namespace {
 
+// Process CPU seconds per call (one thread: the figure that holds on a shared machine, where
+// the wall clock also measures the other jobs).
 template <class F>
 double seconds_per_call(F&& f, double min_seconds = 0.5) {
   f();  // warm up
   int reps = 0;
-  Timer t;
+  const double c0 = cpu_seconds();
   do {
     f();
     ++reps;
-  } while (t.seconds() < min_seconds);
-  return t.seconds() / reps;
+  } while (cpu_seconds() - c0 < min_seconds);
+  return (cpu_seconds() - c0) / reps;
 }
 
 }  // namespace

@@ -61,6 +61,8 @@ void DiffusiveTerm<Dim>::prepare(const TermContext<Dim>& c, const Real* y) {
     wv_(Dim, i) = temperature_of_conserved<Dim>(y + L.conserved(i), cv, u);
     for (int b = 0; b < Dim; ++b) wv_(b, i) = u[b];
   }
+  if (batched_kernels)
+    return detail::viscous_gradients<Dim>(nl, vg.data(), wv_.data(), wgrad_.data(), n);
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     Eigen::Matrix<Real, nw * Dim, 1> g = Eigen::Matrix<Real, nw * Dim, 1>::Zero();

@@ -277,6 +277,31 @@ void pairs(const Inputs<Dim>& in, Index begin, Index end) {
 
 }  // namespace diffusive_batch
 
+// grad w_i = sum_{j != i} (w_j - w_i) g_ij (Eq. 97) of DiffusiveTerm::prepare, with the sums in
+// the same order (the same bits): plain arrays and the row's w_i held in registers.
+template <int Dim>
+void viscous_gradients(const NeighborList<Dim>& nl, const Real* vg, const Real* wv, Real* wgrad,
+                       Index n) {
+  constexpr int nw = Dim + 1;
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    Real wi[nw], g[nw * Dim];
+    for (int v = 0; v < nw; ++v) wi[v] = wv[nw * i + v];
+    for (int s = 0; s < nw * Dim; ++s) g[s] = 0;
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      const Index j = nl.neighbor(k);
+      if (j == i) continue;
+      const Real* wj = wv + nw * j;
+      const Real* gk = vg + Dim * k;
+      for (int v = 0; v < nw; ++v) {
+        const Real d = wj[v] - wi[v];
+        for (int a = 0; a < Dim; ++a) g[v * Dim + a] += d * gk[a];
+      }
+    }
+    for (int s = 0; s < nw * Dim; ++s) wgrad[nw * Dim * i + s] = g[s];
+  }
+}
+
 // The pair sum of DiffusiveTerm::add_pairs for antisymmetric areas over the table t (built by
 // update_pair_table): sum_j D_ij . A_ij [- D_i . sum_j A_ij] into the V U block of ydot.
 // dflux: D(w_i, grad w_i) per particle (read for the average form and g_minus_fi).
