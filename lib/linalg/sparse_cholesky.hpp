@@ -18,10 +18,10 @@ class SparseCholesky {
   // automatic: supernodal from supernodal_min_rows rows on, simplicial below.
   explicit SparseCholesky(CholeskyKind kind = CholeskyKind::automatic);
   // Crossover on the diffusion preconditioner's matrix (9 nonzeros a row on 2D lattices) with
-  // OpenBLAS, one thread (bench_implicit, docs/performance.md): supernodal factors 1.7x faster
-  // at 10^5 rows but solves 1.7x slower, which a setup's ~50 preconditioner solves outweigh;
-  // at 3.2 10^5 it factors 4.8x faster (2.4 against 11.6 s) and solves 1.4x slower, at 10^6
-  // 5.7x and 1.2x faster.
+  // OpenBLAS, one thread, CPU seconds (bench_implicit, docs/performance.md): the supernodal
+  // factor is 1.5x faster at 10^5 rows but its solves 1.4x slower, which the ~50 preconditioner
+  // solves of a setup outweigh; at 3.2 10^5 it factors 4.7x faster (1.2 against 5.5 s), at
+  // 9.5 10^5 5.6x (5.0 against 28 s), its solves still 1.4-1.5x slower.
   static constexpr long supernodal_min_rows = 150000;
   // Whether a factor of that kind and size is supernodal.
   static bool supernodal_for(CholeskyKind kind, Index rows) {
