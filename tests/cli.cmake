@@ -111,6 +111,16 @@ mlsale_cli_test(cli_viscous_gradient_degree2_jitter_quiet 0 "^viscous_degree = 2
 mlsale_cli_test(cli_viscous_degree_kernel 2 "scheme.viscous_degree = 2 needs scheme.gradient = mls" ""
   ${PROJECT_BINARY_DIR}/bin/taylor_green --set resolution=12 --set t_end=0.001
   --scheme sph-ale --set scheme.viscous_degree=2)
+# Bad input: consistent_walls_conservative changes the viscous wall flux's spreading weights, so
+# it is a scheme.viscous_area only (exit 2, naming the key), and it needs a fixed cloud.
+mlsale_cli_test(cli_walls_conservative_area 2
+  "scheme.area = consistent_walls_conservative is for scheme.viscous_area only" ""
+  ${PROJECT_BINARY_DIR}/bin/couette --set resolution=8 --set t_diffusion=0.001
+  --set scheme.area=consistent_walls_conservative)
+mlsale_cli_test(cli_walls_conservative_moving 2
+  "consistent_walls_conservative needs a fixed cloud" ""
+  ${PROJECT_BINARY_DIR}/bin/couette --set resolution=8 --set t_diffusion=0.001
+  --set scheme.transport=ale --set scheme.viscous_area=consistent_walls_conservative)
 # Viscous flow on a moving cloud: IMEX runs with GMRES (auto's linear solver there); a direct
 # solve, which needs the assembled Jacobian, is refused with the reason (exit 2).
 mlsale_cli_test(cli_viscous_moving_imex 0 "linear_solver=gmres" "warning"

@@ -37,6 +37,18 @@ foreach(t 0.1 0.5 2)
   set_tests_properties(long_couette_reference_t${t} PROPERTIES LABELS long
     ENVIRONMENT "OMP_NUM_THREADS=2")
 endforeach()
+# Issue 25: the same with scheme.viscous_area = consistent_walls_conservative (consistent and
+# conservative wall band; degree-2 viscous gradients on the wall rows come with it): measured
+# 5.68e-5 at t = 0.1 (docs/viscous.md).
+foreach(t 0.1 0.5 2)
+  add_test(NAME long_couette_reference_walls_conservative_t${t} COMMAND bash
+    ${PROJECT_SOURCE_DIR}/tests/cli/channel_reference.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+    ${CMAKE_CURRENT_BINARY_DIR}/out/long_couette_reference_walls_conservative_t${t} couette 1e-3
+    --set resolution=40 --set t_diffusion=${t}
+    --set scheme.viscous_area=consistent_walls_conservative)
+  set_tests_properties(long_couette_reference_walls_conservative_t${t} PROPERTIES LABELS long
+    ENVIRONMENT "OMP_NUM_THREADS=2")
+endforeach()
 # Issue 4: manufactured Navier-Stokes solution on a jittered cloud, MLS degree 2: order >= 1.8 in
 # every measure over 24 -> 32 -> 48 (measured 2.47-2.98 over 32 -> 48), relative L2 velocity
 # error <= 2e-2 at every resolution (measured 1.54e-2 at 24).

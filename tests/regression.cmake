@@ -10,6 +10,18 @@ function(mlsale_driver_test name driver case)
   set_tests_properties(${name} PROPERTIES LABELS regression ENVIRONMENT "OMP_NUM_THREADS=1")
 endfunction()
 
+# The 40-across Poiseuille start-up (cases/poiseuille/default.toml) at several diffusion times,
+# each with its own bound: t_bounds is a list of t:bound, the rest are the run's settings.
+function(mlsale_poiseuille_times prefix t_bounds)
+  foreach(t_bound ${t_bounds})
+    string(REPLACE ":" ";" pair ${t_bound})
+    list(GET pair 0 t)
+    list(GET pair 1 bound)
+    mlsale_driver_test(${prefix}${t} poiseuille default --set t_diffusion=${t} ${ARGN}
+      --set check.velocity_rel=${bound})
+  endforeach()
+endfunction()
+
 mlsale_driver_test(driver_mls_convergence mls_convergence ci)
 mlsale_driver_test(driver_mls_convergence_periodic mls_convergence ci --set periodic=true)
 mlsale_driver_test(driver_sod sod ci)  # measured 5.70e-3; ci.toml: check 7.5e-3
@@ -96,26 +108,27 @@ mlsale_driver_test(driver_poiseuille_viscous_area poiseuille ci
 # The issue's channel target (1e-3), 40 across, with viscous_area = consistent_walls and degree-2
 # viscous gradients: measured 5.82e-4, 1.30e-4, 1.53e-4 at t = 0.1, 0.5, 2 H^2/nu, so each time
 # gets its own bound. The default scheme gives 3.45e-3 to 3.52e-3 (docs/viscous.md).
-foreach(t_bound 0.1:7.5e-4 0.5:1.7e-4 2:2e-4)
-  string(REPLACE ":" ";" pair ${t_bound})
-  list(GET pair 0 t)
-  list(GET pair 1 bound)
-  mlsale_driver_test(driver_poiseuille_target_t${t} poiseuille default
-    --set t_diffusion=${t} --set scheme.viscous_area=consistent_walls
-    --set scheme.viscous_degree=2 --set check.velocity_rel=${bound})
-endforeach()
+mlsale_poiseuille_times(driver_poiseuille_target_t "0.1:7.5e-4;0.5:1.7e-4;2:2e-4"
+  --set scheme.viscous_area=consistent_walls --set scheme.viscous_degree=2)
 # viscous_area = consistent_closed (both moments on every row, degree-2 viscous gradients on the
 # wall rows; docs/viscous.md, issue 25), 40 across: measured 1.20e-3, 2.01e-4, 1.55e-4 at
 # t = 0.1, 0.5, 2 H^2/nu (the defaults 3.45e-3 to 3.52e-3). t = 0.1 misses the issue's 1e-3
 # target: these bounds guard the measured values, not the target.
-foreach(t_bound 0.1:1.6e-3 0.5:2.6e-4 2:2e-4)
-  string(REPLACE ":" ";" pair ${t_bound})
-  list(GET pair 0 t)
-  list(GET pair 1 bound)
-  mlsale_driver_test(driver_poiseuille_consistent_closed_t${t} poiseuille default
-    --set t_diffusion=${t} --set scheme.viscous_area=consistent_closed
-    --set check.velocity_rel=${bound})
-endforeach()
+mlsale_poiseuille_times(driver_poiseuille_consistent_closed_t "0.1:1.6e-3;0.5:2.6e-4;2:2e-4"
+  --set scheme.viscous_area=consistent_closed)
+# viscous_area = consistent_walls_conservative (issue 25 items 2-3: the wall band's first moments
+# exact and every row closed, with the viscous wall flux's spreading weights as unknowns beside
+# the areas; degree-2 viscous gradients on the wall rows; docs/viscous.md), 40 across: measured
+# 6.13e-4, 1.26e-4, 1.55e-4 at t = 0.1, 0.5, 2 H^2/nu (the defaults 3.42e-3 to 3.48e-3), so the
+# issue's 1e-3 target is met at every time; bounds 1.3x the measured values.
+mlsale_poiseuille_times(driver_poiseuille_walls_conservative_t "0.1:8e-4;0.5:1.65e-4;2:2e-4"
+  --set scheme.viscous_area=consistent_walls_conservative)
+# CI variants with it: measured 9.49e-4 (Poiseuille, 16 across; the defaults 1.848e-2) and
+# 1.736e-3 (Couette, against the series; the defaults 7.21e-3).
+mlsale_driver_test(driver_poiseuille_walls_conservative poiseuille ci
+  --set scheme.viscous_area=consistent_walls_conservative --set check.velocity_rel=1.25e-3)
+mlsale_driver_test(driver_couette_walls_conservative couette ci
+  --set scheme.viscous_area=consistent_walls_conservative --set check.velocity_rel=2.3e-3)
 # The square duct (poiseuille dim = 3, issue 20), 10 across, t = 0.1 H^2/nu, consistent_walls:
 # measured 3.17e-2 (cases/poiseuille/duct_ci.toml: bound 4.1e-2).
 mlsale_driver_test(driver_poiseuille_duct poiseuille duct_ci)

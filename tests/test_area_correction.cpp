@@ -82,6 +82,25 @@ struct CloudCase {
   bool lattice;
 };
 
+// A channel strip n across (no-slip walls) jittered by 0.25.
+testing::ChannelStrip jittered_channel(Index n) {
+  auto c = testing::channel_strip(n);
+  c.spec.jitter = 0.25;
+  c.spec.seed = 5;
+  c.particles = make_lattice(c.spec);
+  return c;
+}
+
+// The sweep of the moment tests: two lattices (channel, box) and two jittered clouds.
+std::vector<CloudCase> four_clouds(const testing::ChannelStrip& channel, const WalledCloud& lattice,
+                                   const testing::ChannelStrip& jchannel, const WalledCloud& w) {
+  return {CloudCase{"channel 6 x 40", &channel.particles, channel.spec.box, &channel.walls, true},
+          CloudCase{"box 16^2", &lattice.p, lattice.box, &lattice.b, true},
+          CloudCase{"channel 6 x 20, jitter 0.25", &jchannel.particles, jchannel.spec.box,
+                    &jchannel.walls, false},
+          CloudCase{"box 20^2, jitter 0.25", &w.p, w.box, &w.b, false}};
+}
+
 // Rows in the support of a boundary quadrature point.
 std::vector<char> wall_rows(const Geometry<2>& g, const Boundary<2>& b, Index n) {
   std::vector<char> wall(static_cast<std::size_t>(n), 0);
@@ -352,18 +371,10 @@ TEST_CASE("consistent_closed: both moments exact on every row, walled and period
   // shift by D_i (measured 6.2e-3 and 8.0e-3 below) so that CG converges on the singular system.
   // The channel is periodic in x: its wrapping pairs carry that column.
   auto channel = testing::channel_strip(40);
-  auto jchannel = testing::channel_strip(20);
-  jchannel.spec.jitter = 0.25;
-  jchannel.spec.seed = 5;
-  jchannel.particles = make_lattice(jchannel.spec);
+  auto jchannel = jittered_channel(20);
   const WalledCloud w = walled_cloud();
   const WalledCloud lattice = lattice_box(16);
-  for (const CloudCase& c :
-       {CloudCase{"channel 6 x 40", &channel.particles, channel.spec.box, &channel.walls, true},
-        CloudCase{"box 16^2", &lattice.p, lattice.box, &lattice.b, true},
-        CloudCase{"channel 6 x 20, jitter 0.25", &jchannel.particles, jchannel.spec.box,
-                  &jchannel.walls, false},
-        CloudCase{"box 20^2, jitter 0.25", &w.p, w.box, &w.b, false}}) {
+  for (const CloudCase& c : four_clouds(channel, lattice, jchannel, w)) {
     const ParticleSet<2>& p = *c.p;
     Geometry<2> g(c.box, *c.b, with_area(AreaForm::consistent_closed));
     g.update(p.x, p.volume, p.h);
@@ -538,5 +549,90 @@ TEST_CASE("consistent_conservative: every row closed, interior first moments kep
     CHECK(first_moment_defect(g, p, wall) < 1e-10);  // the rows without a boundary term
     CHECK(antisymmetry_defect(g) == 0.0);
     CHECK(rows_changed <= st.closed_rows);
+  }
+}
+
+TEST_CASE("consistent_walls_conservative: the wall band closes and has exact first moments",
+          "[area]") {
+  // The diffusive areas of scheme.viscous_area = consistent_walls_conservative
+  // (WallSpreadCorrection): with the spreading weights beta_iq of the viscous wall flux, every row
+  // closes, sum_j A_ij + sum_q w_q beta_iq n_q = 0, every row in a no-slip point's support has
+  // the first moment 2 V_i I with its wall term, and sum_i beta_iq = 1 at every point, so the
+  // diffusive sum is exact for linear fluxes and adds exactly the wall fluxes. The pairs with a
+  // row off the band keep consistent_conservative's areas bit for bit. On the lattices (the
+  // discrete divergence theorem exact) the first moments are exact; on jittered clouds only the
+  // part of the targets in the band system's null space is left (the least-squares moments).
+  std::array<BoundaryCondition<2>, 4> no_slip{};
+  for (auto& b : no_slip) b.type = BoundaryType::no_slip_wall;
+  auto channel = testing::channel_strip(40);  // its walls are no-slip
+  auto jchannel = jittered_channel(20);
+  WalledCloud w = walled_cloud();
+  w.b = make_box_boundary(w.box, 1.0 / 20, w.p.h[0], no_slip);
+  WalledCloud lattice = lattice_box(16);
+  lattice.b = make_box_boundary(lattice.box, 1.0 / 16, lattice.p.h[0], no_slip);
+  SchemeSettings s = scheme_preset("mls-sph-ale");
+  s.viscous_area = AreaForm::consistent_walls_conservative;
+  for (const CloudCase& c : four_clouds(channel, lattice, jchannel, w)) {
+    const ParticleSet<2>& p = *c.p;
+    const Boundary<2>& b = *c.b;
+    Geometry<2> g(c.box, b, s);
+    g.update(p.x, p.volume, p.h);
+    REQUIRE(g.separate_viscous_area());
+    const auto& nl = g.neighbors();
+    const Index n = p.size();
+    std::vector<Vec<2>> zeroth(static_cast<std::size_t>(n), Vec<2>::Zero());
+    std::vector<Eigen::Matrix2d> first(static_cast<std::size_t>(n), Eigen::Matrix2d::Zero());
+    Real unity = 0, spread_change = 0;
+    for (Index q = 0; q < b.size(); ++q) {
+      Real sum = 0;
+      for (Index a = g.bq_begin(q); a < g.bq_end(q); ++a) {
+        const Index i = g.bq_particle(a);
+        const Vec<2> wn = b.weight[q] * g.bq_viscous_spread(a) * b.normal[q];
+        zeroth[i] += wn;
+        first[i] += 2 * wn * c.box.displacement(p.x.col(i), b.point[q]).transpose();
+        sum += g.bq_viscous_spread(a);
+        spread_change = std::max(spread_change, std::abs(g.bq_viscous_spread(a) - g.bq_value(a)));
+      }
+      unity = std::max(unity, std::abs(sum - 1));
+    }
+    const std::vector<char> wall = wall_rows(g, b, n);
+    std::vector<char> band = wall;
+    for (Index i = 0; i < n; ++i)
+      if (wall[i])
+        for (Index k = nl.begin(i); k < nl.end(i); ++k) band[nl.neighbor(k)] = 1;
+    Real z = 0, f = 0, anti = 0;
+    long off_band_changed = 0;
+    for (Index i = 0; i < n; ++i) {
+      for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+        const Index j = nl.neighbor(k);
+        zeroth[i] += g.viscous_area(k);
+        first[i] += g.viscous_area(k) * c.box.displacement(p.x.col(i), p.x.col(j)).transpose();
+        anti = std::max(anti, (g.viscous_area(k) + g.viscous_area(nl.reverse(k))).norm());
+        if (!(band[i] && band[j]) && g.viscous_area(k) != g.area(k)) ++off_band_changed;
+      }
+      z = std::max(z, zeroth[i].norm() / std::sqrt(p.volume[i]));
+      if (wall[i])
+        f = std::max(
+            f, (2 * p.volume[i] * Eigen::Matrix2d::Identity() - first[i]).norm() / p.volume[i]);
+    }
+    const auto& st = g.viscous_area_correction();
+    INFO(c.name << ": zeroth " << z << ", wall rows' first moment " << f << " (before "
+                << st.defect_before << "), sum of beta - 1 " << unity << ", largest beta - N "
+                << spread_change << ", area change " << st.max_relative_change
+                << ", incompatible share " << st.incompatible << ", band rows " << st.closed_rows);
+    CHECK(z < 1e-11);  // round-off of the band solve: measured up to 9.3e-13
+    CHECK(unity < 1e-11);  // measured up to 1.7e-12
+    CHECK(anti == 0.0);
+    CHECK(off_band_changed == 0);
+    CHECK(spread_change > 1e-3);  // the weights do move
+    CHECK(st.defect_before > 0.5);
+    if (c.lattice) {
+      CHECK(f < 1e-10);
+      CHECK(st.incompatible < 1e-10);
+    } else {
+      // the jittered box meets the linear divergence theorem as well (measured 9.1e-12); the
+      // jittered channel misses it a little (incompatible share 3.6e-3): 1.14e-2 from 3.26
+      CHECK(f < 0.01 * st.defect_before);
+    }
   }
 }

@@ -211,7 +211,8 @@ TEST_CASE("exact Jacobian of rhs_implicit matches central differences, periodic 
 
 TEST_CASE("exact Jacobian with no-slip walls (moving, isothermal, adiabatic)", "[viscous]") {
   for (auto vf : {ViscousFlux::average, ViscousFlux::compact})
-    for (int vdeg : {0, 2, -1}) {  // -1: mls-sph-ale with viscous_area = consistent_closed
+    for (int vdeg : {0, 2, -1, -2}) {  // -1, -2: mls-sph-ale, viscous_area = consistent_closed,
+                                       // consistent_walls_conservative
       // Degree 2 needs six neighbours at the corner quadrature points: h = 1.6 dx, its default.
       // consistent_closed at h = 1.3 dx falls back to degree 1 at the corner points lacking them.
       auto p = testing::unit_cloud<2>(9, 0.3, false, vdeg == 2 ? 1.6 : 1.3, 13);
@@ -224,7 +225,9 @@ TEST_CASE("exact Jacobian with no-slip walls (moving, isothermal, adiabatic)", "
       const Box<2> box = testing::unit_box<2>(false);
       const auto b = make_box_boundary(box, 1.0 / 9, p.h[0], sides);
       SchemeSettings s = vdeg < 0 ? scheme_preset("mls-sph-ale") : SchemeSettings{};
-      if (vdeg < 0) s.viscous_area = AreaForm::consistent_closed;
+      if (vdeg < 0)
+        s.viscous_area =
+            vdeg == -1 ? AreaForm::consistent_closed : AreaForm::consistent_walls_conservative;
       s.viscous_flux = vf;
       s.viscous_degree = std::max(vdeg, 0);  // 2: the wall values and gradients from degree 2 too
       if (vdeg == 2) s.viscous_area = AreaForm::consistent_walls;  // its own areas in the pair sum
@@ -477,75 +480,82 @@ TEST_CASE("energy input of a quadratic shear: the default areas conserve, wall-r
   CHECK(e_closed < e_walls);
 }
 
-TEST_CASE("consistent_closed walls: the parabola balances on every row, adiabatic walls conserve",
+TEST_CASE("consistent and conservative walls: the parabola balances, adiabatic walls conserve",
           "[viscous]") {
-  // The mls-sph-ale preset with scheme.viscous_area = consistent_closed (both moments of every
-  // row, the wall term included), which brings degree-2 viscous gradients on the wall rows and
-  // wall points and leaves degree 1 elsewhere. The compact flux is then exact for the parabola on
-  // every row of a lattice channel, where the defaults leave the first two rows at 1.163 and
-  // 0.592.
-  SchemeSettings defaults = scheme_preset("mls-sph-ale");
-  defaults.viscous_area = AreaForm::consistent_closed;
-  for (Index n : {20, 40}) {
-    auto c = parabola_channel(n);
-    auto& p = c.particles;
-    FlowPhysics<2> ph;
-    ph.mu = 1.0;
-    SemiDiscreteOperator<2> op(p, c.spec.box, c.walls, defaults, ph);
-    const Real worst = worst_parabola_force(op, p);
-    const auto& st = op.geometry().viscous_area_correction();
-    INFO(n << " across: largest |force / body force - 1| " << worst << "; CG " << st.iterations
-           << ", change " << st.max_relative_change << ", reversed " << st.reversed_after);
-    CHECK(worst < 1e-5);  // measured 1.9e-6 and 2.6e-6 (the degree-2 MLS at the wall points)
-  }
-  // Adiabatic walls: the diffusive part's energy input is exactly the wall work
-  // sum_q w_q (tau_q n_q) . u_b, because every row closes. With u_b = (U, 0) on both walls that
-  // is U times the x-momentum input, to round-off, for any state: checked on a random smooth
-  // state, lattice and jittered. And with u = y^2 (the upper wall at 1, the lower at rest) the
-  // input is the exact wall work 2 mu L_x up to the degree-2 MLS wall gradient (measured 2.4e-7
-  // on the lattice, 9e-12 jittered); with consistent_walls it was off by 6.8e-3.
-  for (Real jitter : {0.0, 0.25}) {
-    auto c = testing::channel_strip(20);
-    c.spec.jitter = jitter;
-    c.spec.seed = 11;
-    auto& p = c.particles;
-    p = make_lattice(c.spec);
-    const FlowPhysics<2> ph = viscous_physics(false);
-    IdealGas gas;
-    for (int state = 0; state < 2; ++state) {
-      std::array<BoundaryCondition<2>, 4> sides{};
-      for (auto& b : sides) b.type = BoundaryType::no_slip_wall;
-      if (state == 0) {
-        random_smooth_state(p, gas, 3);
-        sides[2].velocity = sides[3].velocity = Vec<2>(0.7, 0.0);
-      } else {
-        for (Index i = 0; i < p.size(); ++i)
-          p.U.col(i) = Model::to_conserved(
-              Model::primitive(1.0, Vec<2>(std::pow(p.x(1, i), 2), 0.0), 100.0 / gas.gamma), gas);
-        sides[3].velocity = Vec<2>(1.0, 0.0);
-      }
-      const auto walls = make_box_boundary(c.spec.box, 1.0 / 20, p.h[0], sides);
-      SemiDiscreteOperator<2> op(p, c.spec.box, walls, defaults, ph);
-      auto y = op.initial_state();
-      std::vector<Real> f(y.size());
-      op.rhs_implicit(0, y.data(), f.data());
-      Real energy = 0, momentum = 0, scale = 0;
-      for (Index i = 0; i < p.size(); ++i) {
-        energy += f[i * 4 + 3];
-        momentum += f[i * 4 + 1];
-        scale = std::max(scale, std::abs(f[i * 4 + 3]));
-      }
-      if (state == 0) {
-        INFO("jitter " << jitter << ", random state: energy input " << energy
-                       << ", U x momentum input " << 0.7 * momentum << ", difference "
-                       << energy - 0.7 * momentum << ", largest row " << scale);
-        // round-off and the CG tolerance of the closure (1e-12 of its right-hand side)
-        CHECK(std::abs(energy - 0.7 * momentum) < 1e-12 * scale);  // measured 1e-13
-      } else {
-        const Real expected = 2 * ph.mu * c.spec.box.length()[0];
-        INFO("jitter " << jitter << ", u = y^2: relative error of the energy input "
-                       << std::abs(energy / expected - 1));
-        CHECK(std::abs(energy / expected - 1) < 1e-6);
+  // Two forms: consistent_closed and consistent_walls_conservative.
+  // consistent_walls_conservative: the same two properties from the wall band alone, with the
+  // wall flux's spreading weights as unknowns beside the areas (WallSpreadCorrection); every
+  // other row keeps consistent_conservative's areas.
+  for (AreaForm form : {AreaForm::consistent_closed, AreaForm::consistent_walls_conservative}) {
+    INFO(to_string(form));
+    // The mls-sph-ale preset with scheme.viscous_area = consistent_closed (both moments of every
+    // row, the wall term included), which brings degree-2 viscous gradients on the wall rows and
+    // wall points and leaves degree 1 elsewhere. The compact flux is then exact for the parabola on
+    // every row of a lattice channel, where the defaults leave the first two rows at 1.163 and
+    // 0.592.
+    SchemeSettings defaults = scheme_preset("mls-sph-ale");
+    defaults.viscous_area = form;
+    for (Index n : {20, 40}) {
+      auto c = parabola_channel(n);
+      auto& p = c.particles;
+      FlowPhysics<2> ph;
+      ph.mu = 1.0;
+      SemiDiscreteOperator<2> op(p, c.spec.box, c.walls, defaults, ph);
+      const Real worst = worst_parabola_force(op, p);
+      const auto& st = op.geometry().viscous_area_correction();
+      INFO(n << " across: largest |force / body force - 1| " << worst << "; CG " << st.iterations
+             << ", change " << st.max_relative_change << ", reversed " << st.reversed_after);
+      CHECK(worst < 1e-5);  // measured 1.9e-6 and 2.6e-6 (the degree-2 MLS at the wall points)
+    }
+    // Adiabatic walls: the diffusive part's energy input is exactly the wall work
+    // sum_q w_q (tau_q n_q) . u_b, because every row closes. With u_b = (U, 0) on both walls that
+    // is U times the x-momentum input, to round-off, for any state: checked on a random smooth
+    // state, lattice and jittered. And with u = y^2 (the upper wall at 1, the lower at rest) the
+    // input is the exact wall work 2 mu L_x up to the degree-2 MLS wall gradient (measured 2.4e-7
+    // on the lattice, 9e-12 jittered); with consistent_walls it was off by 6.8e-3.
+    for (Real jitter : {0.0, 0.25}) {
+      auto c = testing::channel_strip(20);
+      c.spec.jitter = jitter;
+      c.spec.seed = 11;
+      auto& p = c.particles;
+      p = make_lattice(c.spec);
+      const FlowPhysics<2> ph = viscous_physics(false);
+      IdealGas gas;
+      for (int state = 0; state < 2; ++state) {
+        std::array<BoundaryCondition<2>, 4> sides{};
+        for (auto& b : sides) b.type = BoundaryType::no_slip_wall;
+        if (state == 0) {
+          random_smooth_state(p, gas, 3);
+          sides[2].velocity = sides[3].velocity = Vec<2>(0.7, 0.0);
+        } else {
+          for (Index i = 0; i < p.size(); ++i)
+            p.U.col(i) = Model::to_conserved(
+                Model::primitive(1.0, Vec<2>(std::pow(p.x(1, i), 2), 0.0), 100.0 / gas.gamma), gas);
+          sides[3].velocity = Vec<2>(1.0, 0.0);
+        }
+        const auto walls = make_box_boundary(c.spec.box, 1.0 / 20, p.h[0], sides);
+        SemiDiscreteOperator<2> op(p, c.spec.box, walls, defaults, ph);
+        auto y = op.initial_state();
+        std::vector<Real> f(y.size());
+        op.rhs_implicit(0, y.data(), f.data());
+        Real energy = 0, momentum = 0, scale = 0;
+        for (Index i = 0; i < p.size(); ++i) {
+          energy += f[i * 4 + 3];
+          momentum += f[i * 4 + 1];
+          scale = std::max(scale, std::abs(f[i * 4 + 3]));
+        }
+        if (state == 0) {
+          INFO("jitter " << jitter << ", random state: energy input " << energy
+                         << ", U x momentum input " << 0.7 * momentum << ", difference "
+                         << energy - 0.7 * momentum << ", largest row " << scale);
+          // round-off and the CG tolerance of the closure (1e-12 of its right-hand side)
+          CHECK(std::abs(energy - 0.7 * momentum) < 1e-12 * scale);  // measured 1e-13
+        } else {
+          const Real expected = 2 * ph.mu * c.spec.box.length()[0];
+          INFO("jitter " << jitter << ", u = y^2: relative error of the energy input "
+                         << std::abs(energy / expected - 1));
+          CHECK(std::abs(energy / expected - 1) < 1e-6);
+        }
       }
     }
   }

@@ -25,13 +25,21 @@ JsonValue correction_json(AreaForm af, const AreaCorrectionStats& ac) {
   c.set("reversed_pairs_after", ac.reversed_after);
   if (af == AreaForm::closed) c.set("graph_components", ac.components);
   if (af == AreaForm::consistent_closed) c.set("target_shift", ac.compatibility);
+  if (af == AreaForm::consistent_walls_conservative) {
+    c.set("band_rows", ac.closed_rows);
+    c.set("closure_defect_before", ac.closure_before);
+    c.set("closure_defect_after", ac.closure_after);
+    c.set("max_spread_change", ac.compatibility);
+    c.set("incompatible_share", ac.incompatible);
+  }
   return c;
 }
 
 bool corrected(AreaForm af) {
   return af == AreaForm::consistent || af == AreaForm::consistent_conservative ||
          af == AreaForm::consistent_walls || af == AreaForm::consistent_walls_closed ||
-         af == AreaForm::consistent_closed || af == AreaForm::closed;
+         af == AreaForm::consistent_closed || af == AreaForm::consistent_walls_conservative ||
+         af == AreaForm::closed;
 }
 
 }  // namespace

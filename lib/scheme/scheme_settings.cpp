@@ -9,14 +9,16 @@ namespace mlsale {
 namespace {
 
 const EnumNames<FluxForm> flux_names{{FluxForm::g_minus_fi, "g_minus_fi"}, {FluxForm::g, "g"}};
-const EnumNames<AreaForm> area_names{{AreaForm::antisymmetric, "antisymmetric"},
-                                     {AreaForm::consistent, "consistent"},
-                                     {AreaForm::consistent_conservative, "consistent_conservative"},
-                                     {AreaForm::consistent_walls, "consistent_walls"},
-                                     {AreaForm::consistent_walls_closed, "consistent_walls_closed"},
-                                     {AreaForm::consistent_closed, "consistent_closed"},
-                                     {AreaForm::closed, "closed"},
-                                     {AreaForm::collocation, "collocation"}};
+const EnumNames<AreaForm> area_names{
+    {AreaForm::antisymmetric, "antisymmetric"},
+    {AreaForm::consistent, "consistent"},
+    {AreaForm::consistent_conservative, "consistent_conservative"},
+    {AreaForm::consistent_walls, "consistent_walls"},
+    {AreaForm::consistent_walls_closed, "consistent_walls_closed"},
+    {AreaForm::consistent_closed, "consistent_closed"},
+    {AreaForm::consistent_walls_conservative, "consistent_walls_conservative"},
+    {AreaForm::closed, "closed"},
+    {AreaForm::collocation, "collocation"}};
 const EnumNames<Transport> transport_names{{Transport::eulerian, "eulerian"},
                                            {Transport::lagrangian, "lagrangian"},
                                            {Transport::ale, "ale"}};
@@ -90,7 +92,10 @@ SettingsTable<SchemeSettings> make_scheme_table() {
               "rows too (consistent_walls), and those rows closed as well "
               "(consistent_walls_closed), both moments exact on every row (consistent_closed: "
               "linearly consistent and conservative, with degree-2 viscous gradients on the wall "
-              "rows; meant for scheme.viscous_area), Eq. 81 corrected so "
+              "rows; meant for scheme.viscous_area), consistent_conservative with the wall band's "
+              "first "
+              "moments exact and its rows closed through the wall flux's spreading weights "
+              "(consistent_walls_conservative, scheme.viscous_area only), Eq. 81 corrected so "
               "that every row's areas and "
               "boundary term sum to zero (closed: exact conservation, the Eq. 20 volumes "
               "keep their total), or FPM collocation 2 V_i grad N_ji (Eq. 113)")
@@ -197,6 +202,16 @@ void SchemeSettings::validate() const {
     fail("scheme.viscous_area = " + to_string(*viscous_area) +
          " with scheme.area = " + to_string(area) +
          ": collocation areas are not antisymmetric and cannot be mixed with pair-sum areas");
+  if (area == AreaForm::consistent_walls_conservative)
+    fail(
+        "scheme.area = consistent_walls_conservative is for scheme.viscous_area only: it "
+        "changes the weights that spread the viscous wall flux, which the advective wall flux "
+        "does not use");
+  if (viscous_area && *viscous_area == AreaForm::consistent_walls_conservative &&
+      (transport != Transport::eulerian || approx.gradient != GradientStrategy::mls))
+    fail(
+        "scheme.viscous_area = consistent_walls_conservative needs a fixed cloud "
+        "(scheme.transport = eulerian) and scheme.gradient = mls");
   if (viscous_degree < 0 || viscous_degree > 3) fail("scheme.viscous_degree must be 0..3");
   if (viscous_degree > 0 && approx.gradient != GradientStrategy::mls)
     fail("scheme.viscous_degree = " + std::to_string(viscous_degree) +

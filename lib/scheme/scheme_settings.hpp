@@ -38,7 +38,10 @@ enum class FluxForm { g_minus_fi, g };
 // scheme.viscous_area, not the default: the cylinder and the cavity are worse with it and a
 // jittered periodic cloud does not converge); `closed` Eq. 81 plus the smallest antisymmetric
 // correction that closes every row's zeroth moment with its boundary term (exact conservation;
-// moving clouds keep their total volume); `collocation` A_ij = 2 V_i g_ij, the Finite Point
+// moving clouds keep their total volume); `consistent_walls_conservative` (scheme.viscous_area
+// only) consistent_conservative whose wall band also has exact first moments, closed with the
+// weights that spread the viscous wall flux as unknowns beside the areas (consistent and
+// conservative at once, docs/viscous.md); `collocation` A_ij = 2 V_i g_ij, the Finite Point
 // Method's strong form (Eq. 113) multiplied by V_i.
 enum class AreaForm {
   antisymmetric,
@@ -47,6 +50,7 @@ enum class AreaForm {
   consistent_walls,
   consistent_walls_closed,
   consistent_closed,
+  consistent_walls_conservative,
   closed,
   collocation
 };

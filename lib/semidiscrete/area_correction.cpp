@@ -1,8 +1,12 @@
 #include "semidiscrete/area_correction.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <sstream>
 
 #include "core/errors.hpp"
@@ -653,5 +657,233 @@ void AreaClosure<Dim>::apply(const NeighborList<Dim>& nl, const Eigen::VectorXd&
 
 template class AreaClosure<2>;
 template class AreaClosure<3>;
+
+// WallSpreadCorrection (area_correction.hpp): one sparse least-norm problem. Unknowns: delta_ij
+// (Dim per pair of two band rows) and u_a = w_q (beta_a - N_a) (one per support entry of a
+// no-slip point; area-like, so both kinds weigh alike). Constraints, per band row i: the closure
+// sum_j A_ij + sum_q w_q beta_iq n_q = 0 (Dim) and, where the first moment is kept (wall rows
+// and the band rows `consistent` constrained), sum_j A_ij r_ij^T + 2 sum_q w_q beta_iq n_q
+// (x_q - x_i)^T = 2 V_i I (Dim^2, scaled by V_i^(-1/Dim) to the closure's units); per no-slip
+// point: sum_a u_a = 0. The change is C^T lam with (C C^T) lam = b.
+template <int Dim>
+void WallSpreadCorrection<Dim>::apply(const NeighborList<Dim>& nl, const Box<Dim>& box,
+                                      const Field& x, const Eigen::VectorXd& volume,
+                                      const Boundary<Dim>& boundary,
+                                      const std::vector<Index>& bq_offsets,
+                                      const std::vector<Index>& bq_index,
+                                      const std::vector<char>& constrained, Field& area,
+                                      std::vector<Real>& spread) {
+  using Mat = Eigen::Matrix<Real, Dim, Dim>;
+  constexpr int nc = Dim + Dim * Dim;
+  const Index n = nl.size();
+  const Index nq = boundary.size();
+  stats_ = AreaCorrectionStats{};
+  auto no_slip = [&](Index q) {
+    return boundary.conditions[boundary.condition[q]].type == BoundaryType::no_slip_wall;
+  };
+  std::vector<char> wall_row(static_cast<std::size_t>(n), 0);
+  for (Index q = 0; q < nq; ++q)
+    if (no_slip(q))
+      for (Index a = bq_offsets[q]; a < bq_offsets[q + 1]; ++a) wall_row[bq_index[a]] = 1;
+  std::vector<char> band = wall_row;
+  for (Index i = 0; i < n; ++i)
+    if (wall_row[i])
+      for (Index k = nl.begin(i); k < nl.end(i); ++k) band[nl.neighbor(k)] = 1;
+  std::vector<Index> row_of(static_cast<std::size_t>(n), -1),
+      q_of(static_cast<std::size_t>(nq), -1);
+  Index nr = 0, nwq = 0;
+  for (Index i = 0; i < n; ++i)
+    if (band[i]) row_of[i] = nr++;
+  for (Index q = 0; q < nq; ++q)
+    if (no_slip(q)) q_of[q] = nwq++;
+  if (nr == 0) return;
+  std::vector<char> moment(static_cast<std::size_t>(n), 0);
+  for (Index i = 0; i < n; ++i) moment[i] = band[i] && (wall_row[i] || constrained[i]);
+  Eigen::VectorXd scale(n);
+  for (Index i = 0; i < n; ++i) scale[i] = std::pow(volume[i], -1.0 / Dim);
+  Real amax = 0;
+  for (Index k = 0; k < area.cols(); ++k) amax = std::max(amax, area.col(k).norm());
+  const Real d_exp = static_cast<Real>(Dim - 1) / Dim;
+
+  // The band's defects with the current areas and spreading weights: b (scaled) and the
+  // statistics' largest closure and first-moment defects.
+  auto defects = [&](Eigen::VectorXd& b, double& zmax, double& mmax) {
+    b.setZero(nr * nc + nwq);
+    Field bs = Field::Zero(Dim, n);
+    Eigen::Matrix<Real, Dim * Dim, Eigen::Dynamic> bm =
+        Eigen::Matrix<Real, Dim * Dim, Eigen::Dynamic>::Zero(Dim * Dim, n);
+    for (Index q = 0; q < nq; ++q)
+      for (Index a = bq_offsets[q]; a < bq_offsets[q + 1]; ++a) {
+        const Index i = bq_index[a];
+        if (!band[i]) continue;
+        const Vec<Dim> wn = boundary.weight[q] * spread[a] * boundary.normal[q];
+        bs.col(i) += wn;
+        const Mat m = wn * box.displacement(x.col(i), boundary.point[q]).transpose();
+        bm.col(i) += Eigen::Map<const Eigen::Matrix<Real, Dim * Dim, 1>>(m.data());
+      }
+    zmax = mmax = 0;
+    for (Index i = 0; i < n; ++i) {
+      if (!band[i]) continue;
+      Vec<Dim> S = bs.col(i);
+      Mat M = Mat::Zero();
+      for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+        const Index j = nl.neighbor(k);
+        if (j == i) continue;
+        S += area.col(k);
+        M += area.col(k) * box.displacement(x.col(i), x.col(j)).transpose();
+      }
+      const Index r = row_of[i] * nc;
+      b.segment<Dim>(r) = -S;
+      zmax = std::max(zmax, S.norm() / std::pow(volume[i], d_exp));
+      if (moment[i]) {
+        const Mat E =
+            2 * volume[i] * Mat::Identity() - M - 2 * Eigen::Map<const Mat>(bm.col(i).data());
+        b.segment<Dim * Dim>(r + Dim) =
+            scale[i] * Eigen::Map<const Eigen::Matrix<Real, Dim * Dim, 1>>(E.data());
+        mmax = std::max(mmax, E.norm() / volume[i]);
+      }
+    }
+  };
+  Eigen::VectorXd b;
+  defects(b, stats_.closure_before, stats_.defect_before);
+
+  // C, column by column: pairs (j > i, both in the band), then the no-slip support entries.
+  std::vector<Eigen::Triplet<Real>> t;
+  std::vector<Index> pair_col(static_cast<std::size_t>(nl.pairs()), -1);
+  Index ncol = 0;
+  for (Index i = 0; i < n; ++i) {
+    if (!band[i]) continue;
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      const Index j = nl.neighbor(k);
+      if (j <= i || !band[j]) continue;
+      pair_col[k] = ncol;
+      const Vec<Dim> r = box.displacement(x.col(i), x.col(j));
+      for (int c = 0; c < Dim; ++c, ++ncol) {
+        t.emplace_back(row_of[i] * nc + c, ncol, 1.0);
+        t.emplace_back(row_of[j] * nc + c, ncol, -1.0);
+        // delta_ij r_ij^T in row i and delta_ji r_ji^T = delta_ij r_ij^T in row j
+        for (int e = 0; e < Dim; ++e) {
+          if (moment[i]) t.emplace_back(row_of[i] * nc + Dim + c + Dim * e, ncol, scale[i] * r[e]);
+          if (moment[j]) t.emplace_back(row_of[j] * nc + Dim + c + Dim * e, ncol, scale[j] * r[e]);
+        }
+      }
+    }
+  }
+  std::vector<Index> entry_col(spread.size(), -1);
+  for (Index q = 0; q < nq; ++q) {
+    if (!no_slip(q)) continue;
+    const Vec<Dim> nrm = boundary.normal[q];
+    for (Index a = bq_offsets[q]; a < bq_offsets[q + 1]; ++a, ++ncol) {
+      const Index i = bq_index[a];
+      entry_col[a] = ncol;
+      const Vec<Dim> dq = box.displacement(x.col(i), boundary.point[q]);
+      for (int c = 0; c < Dim; ++c) {
+        t.emplace_back(row_of[i] * nc + c, ncol, nrm[c]);
+        if (moment[i])
+          for (int e = 0; e < Dim; ++e)
+            t.emplace_back(row_of[i] * nc + Dim + c + Dim * e, ncol, 2 * scale[i] * nrm[c] * dq[e]);
+      }
+      t.emplace_back(nr * nc + q_of[q], ncol, 1.0);
+    }
+  }
+  const Index ncon = nr * nc + nwq;
+  Eigen::SparseMatrix<Real> C(ncon, ncol);
+  C.setFromTriplets(t.begin(), t.end());
+  Eigen::SparseMatrix<Real> K = C * C.transpose();
+  Real dmax = 0;
+  for (Index r = 0; r < ncon; ++r) dmax = std::max(dmax, K.coeff(r, r));
+  // The left null space of C (per connected part of the band: the discrete divergence theorem
+  // for linear functions, with the fixed areas to the rest of the cloud; and the constraint rows
+  // left empty) takes a shift eta; eta (C C^T + eta I)^-1, applied three times, is then the
+  // projection onto that null space (it damps an eigenvalue sigma by (eta / (sigma + eta))^3).
+  // That part of b, which no change can meet (a cloud that misses the theorem: jittered, or
+  // graded with free far-field rows), is removed, and the rest is solved with refinement
+  // against the unshifted C C^T.
+  const Real eta = 1e-10 * dmax;
+  Eigen::SparseMatrix<Real> Ks = K;
+  for (Index r = 0; r < ncon; ++r) Ks.coeffRef(r, r) += eta;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<Real>> ldlt(Ks);
+  if (ldlt.info() != Eigen::Success)
+    throw GeometryError(
+        "scheme.viscous_area = consistent_walls_conservative: the factorisation of the wall "
+        "band's system failed; use scheme.viscous_area = same");
+  // The incompatible part is taken out of the first-moment targets only, so that closures and
+  // sum_i beta_iq = 1 stay exact: the smallest D, zero off the moment rows, with N^T (b - D) = 0
+  // for a basis N of the null space (eta (C C^T + eta I)^-1 cubed applied to random probes,
+  // orthonormalised): D = P_m N (N^T P_m N)^+ N^T b. The null vectors without a moment part
+  // (a constant closure multiplier per part of the band) are orthogonal to b already: every row
+  // starts closed.
+  auto project = [&](Eigen::VectorXd v) {
+    for (int it = 0; it < 3; ++it) v = eta * ldlt.solve(v);
+    return v;
+  };
+  auto moment_part = [&](Eigen::VectorXd v) {
+    for (Index row = 0; row < nr; ++row) v.segment<Dim>(row * nc).setZero();
+    v.tail(nwq).setZero();
+    return v;
+  };
+  const Real bmax = std::max(b.lpNorm<Eigen::Infinity>(), Real(1e-300));
+  Eigen::MatrixXd Nb;
+  for (int probes = 4 * nc;; probes *= 2) {
+    std::mt19937_64 gen(7);
+    std::normal_distribution<Real> g01(0, 1);
+    Eigen::MatrixXd Z(ncon, probes);
+    for (int m = 0; m < probes; ++m) {
+      Eigen::VectorXd z(ncon);
+      for (Index r = 0; r < ncon; ++r) z[r] = g01(gen);
+      Z.col(m) = project(z);
+    }
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Z);
+    qr.setThreshold(1e-8);
+    const Index rank = qr.rank();
+    Nb = qr.householderQ() * Eigen::MatrixXd::Identity(ncon, rank);
+    if (rank < probes || probes >= ncon) break;
+  }
+  Eigen::MatrixXd PN(ncon, Nb.cols());
+  for (Index m = 0; m < Nb.cols(); ++m) PN.col(m) = moment_part(Nb.col(m));
+  const Eigen::MatrixXd G = Nb.transpose() * PN;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (G + G.transpose()));
+  const Eigen::VectorXd nb = Nb.transpose() * b;
+  Eigen::VectorXd alpha = Eigen::VectorXd::Zero(Nb.cols());
+  const Real gmax = es.eigenvalues().size() ? es.eigenvalues().maxCoeff() : 0;
+  for (Index m = 0; m < es.eigenvalues().size(); ++m)
+    if (es.eigenvalues()[m] > 1e-10 * gmax)
+      alpha += es.eigenvectors().col(m) * (es.eigenvectors().col(m).dot(nb) / es.eigenvalues()[m]);
+  const Eigen::VectorXd shift = PN * alpha;
+  b -= shift;
+  stats_.incompatible = shift.lpNorm<Eigen::Infinity>() / bmax;
+  Eigen::VectorXd lam = Eigen::VectorXd::Zero(ncon);
+  for (int it = 0; it <= refinements; ++it) {
+    const Eigen::VectorXd res = b - C * (C.transpose() * lam);
+    lam += ldlt.solve(res);
+    stats_.iterations = it + 1;
+  }
+  const Eigen::VectorXd dx = C.transpose() * lam;
+
+  double change = 0, beta = 0;
+  for (Index i = 0; i < n; ++i)
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      if (pair_col[k] < 0) continue;
+      const Vec<Dim> d = dx.segment<Dim>(pair_col[k]);
+      area.col(k) += d;
+      area.col(nl.reverse(k)) -= d;
+      change = std::max(change, d.norm());
+    }
+  for (Index q = 0; q < nq; ++q)
+    for (Index a = bq_offsets[q]; a < bq_offsets[q + 1]; ++a)
+      if (entry_col[a] >= 0) {
+        const Real du = dx[entry_col[a]] / boundary.weight[q];
+        spread[a] += du;
+        beta = std::max(beta, std::abs(du));
+      }
+  defects(b, stats_.closure_after, stats_.defect_after);
+  stats_.max_relative_change = amax > 0 ? change / amax : 0;
+  stats_.compatibility = beta;
+  stats_.closed_rows = nr;
+  stats_.solves = 1;
+}
+
+template class WallSpreadCorrection<2>;
+template class WallSpreadCorrection<3>;
 
 }  // namespace mlsale

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "neighbors/neighbor_list.hpp"
+#include "particles/boundary.hpp"
 
 namespace mlsale {
 
@@ -57,6 +58,9 @@ struct AreaCorrectionStats {
   long closed_rows = 0;
   double closure_before = 0;
   double closure_after = 0;
+  // consistent_walls_conservative: the share of the band's right-hand side (largest entry) in
+  // the null space of its system, which no change can meet and which is left out
+  double incompatible = 0;
 };
 
 template <int Dim>
@@ -177,6 +181,51 @@ class AreaClosure {
 
   const NeighborList<Dim>* nl_ = nullptr;
   std::vector<char> live_;
+  AreaCorrectionStats stats_;
+};
+
+// Consistent and conservative wall rows for the diffusive sum (scheme.viscous_area =
+// consistent_walls_conservative, docs/viscous.md). With G_ij - F_i and the wall term
+// sum_q w_q beta_iq (D_b - D_i) . n_q, summed over the rows the diffusive update is
+//   sum_q w_q D_b . n_q (sum_i beta_iq) - sum_i D_i . c_i,  c_i = sum_j A_ij + sum_q w_q beta_iq
+//   n_q,
+// and for a linear flux row i is exact when its first moment, with the wall term, is 2 V_i I.
+// So consistency (first moment) and conservation (c_i = 0 and sum_i beta_iq = 1) are linear
+// conditions on the areas AND on the weights beta_iq that spread the wall flux to the rows.
+// consistent_walls_closed asked the areas alone to meet both on the wall rows: the wall rows'
+// first moments need O(1) changes that the closure then has to undo through the areas of the
+// next rows (42 % of the largest area, and those rows open). Here the spreading weights, which
+// start at the MLS N_i(x_q) of Eq. 13, are unknowns too: the smallest change of (delta_ij,
+// w_q (beta_iq - N_i(x_q))) in the sum of squares that closes every row of the wall band (the
+// rows in a no-slip point's support and one layer of neighbours), makes the first moments of
+// the band exact (wall term included) and keeps sum_i beta_iq = 1 at every no-slip point.
+// Rows off the band keep their areas bit for bit. Start: consistent_conservative's areas (every
+// row closed with N, first moments exact off the walls). Summed over a band the conditions are
+// the discrete divergence theorem for linear functions (exact on the box lattices and the
+// cylinder's rings); the left null space it gives is handled by a tiny shift and iterative
+// refinement of the sparse LDL^T of C C^T (a null component of the multipliers moves nothing,
+// C^T v = 0), so a cloud that misses the theorem keeps its closure exact and the least-squares
+// first moments. One sparse factorisation per fixed cloud.
+template <int Dim>
+class WallSpreadCorrection {
+ public:
+  using Field = Eigen::Matrix<Real, Dim, Eigen::Dynamic>;
+  // area: consistent_conservative's, corrected in place (antisymmetric on entry and exit).
+  // spread: one entry per boundary support entry (bq_offsets/bq_index order), N_i(x_q) on entry,
+  // beta_iq on exit (changed at no-slip points only). constrained: rows whose first moment
+  // `consistent` made exact (kept exact if they are in the band).
+  void apply(const NeighborList<Dim>& nl, const Box<Dim>& box, const Field& x,
+             const Eigen::VectorXd& volume, const Boundary<Dim>& boundary,
+             const std::vector<Index>& bq_offsets, const std::vector<Index>& bq_index,
+             const std::vector<char>& constrained, Field& area, std::vector<Real>& spread);
+  // Statistics: defect_before/after the first moments of the band's constrained rows (as
+  // AreaCorrection's), closure_before/after the largest |c_i| / V_i^((Dim-1)/Dim) of the band,
+  // closed_rows the band's rows, max_relative_change of the areas, compatibility the largest
+  // |beta_iq - N_i(x_q)|, iterations the refinement steps.
+  const AreaCorrectionStats& stats() const { return stats_; }
+  static constexpr int refinements = 4;
+
+ private:
   AreaCorrectionStats stats_;
 };
 

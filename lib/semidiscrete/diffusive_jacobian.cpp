@@ -318,7 +318,7 @@ void DiffusiveTerm<Dim>::add_wall_jacobian(const TermContext<Dim>& c, const Real
     // d/dw_a: dwb = (1 - mask) N_a; dG[v][d] = g_a[d] + pen ((1-mask_v) - 1) N_a n[d].
     for (Index a = geom.bq_begin(q); a < geom.bq_end(q); ++a) {
       const Index j = geom.bq_particle(a);
-      const Real wN = b.weight[q] * geom.bq_value(a);
+      const Real wN = b.weight[q] * geom.bq_viscous_spread(a);
       for (Index a2 = geom.bq_begin(q); a2 < geom.bq_end(q); ++a2) {
         const Index m = geom.bq_particle(a2);
         const Real Nm = geom.bq_viscous_value(a2);

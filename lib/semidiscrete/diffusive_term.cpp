@@ -175,7 +175,7 @@ void DiffusiveTerm<Dim>::add_walls(const TermContext<Dim>& c, Real* ydot) const 
     diffusive_flux<Dim, Real>(wb.data(), G.data(), vc, iso, Db.data());
     for (Index a = geom.bq_begin(q); a < geom.bq_end(q); ++a) {
       const Index j = geom.bq_particle(a);
-      const Real wN = b.weight[q] * geom.bq_value(a);
+      const Real wN = b.weight[q] * geom.bq_viscous_spread(a);
       Flux F = Db;
       if (minus_fi) {
         Flux Dj;

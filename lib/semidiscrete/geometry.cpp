@@ -13,12 +13,29 @@ namespace {
 // the compact flux is exact for a quadratic velocity (the Poiseuille parabola) where the
 // gradients are. Degree-1 MLS gradients are that on symmetric supports (lattice interiors), not
 // on the supports the walls truncate: those rows, and the wall points, get degree 2.
-int wall_viscous_degree(const SchemeSettings& s) {
+// consistent_walls_conservative makes the wall band's first moments exact the same way (with
+// its own spreading weights), so it takes degree 2 there too, where the cloud has no-slip walls.
+template <int Dim>
+bool has_no_slip(const Boundary<Dim>& b) {
+  for (Index q = 0; q < b.size(); ++q)
+    if (b.conditions[b.condition[q]].type == BoundaryType::no_slip_wall) return true;
+  return false;
+}
+template <int Dim>
+int wall_viscous_degree(const SchemeSettings& s, const Boundary<Dim>& b) {
   const AreaForm form = s.viscous_area.value_or(s.area);
   const int v = s.effective_viscous_degree();
-  return form == AreaForm::consistent_closed && s.approx.gradient == GradientStrategy::mls
-             ? std::max(2, v)
-             : v;
+  const bool walls_exact = form == AreaForm::consistent_closed ||
+                           (form == AreaForm::consistent_walls_conservative && has_no_slip(b));
+  return walls_exact && s.approx.gradient == GradientStrategy::mls ? std::max(2, v) : v;
+}
+// Without no-slip points consistent_walls_conservative is consistent_conservative: no second
+// area set then (periodic and slip-walled clouds keep the scheme's areas bit for bit).
+template <int Dim>
+bool needs_viscous_area_set(const SchemeSettings& s, const Boundary<Dim>& b) {
+  if (!s.viscous_area || *s.viscous_area == s.area) return false;
+  return !(*s.viscous_area == AreaForm::consistent_walls_conservative &&
+           s.area == AreaForm::consistent_conservative && !has_no_slip(b));
 }
 }  // namespace
 
@@ -28,11 +45,11 @@ Geometry<Dim>::Geometry(const Box<Dim>& box, const Boundary<Dim>& boundary, cons
       boundary_(boundary),
       scheme_(s),
       kernel_(s.approx.kernel, Dim),
-      wall_viscous_degree_(wall_viscous_degree(s)),
+      wall_viscous_degree_(wall_viscous_degree(s, boundary)),
       separate_viscous_(s.approx.gradient == GradientStrategy::mls &&
                         (s.effective_viscous_degree() != s.approx.degree ||
                          wall_viscous_degree_ != s.approx.degree)),
-      separate_viscous_area_(s.viscous_area && *s.viscous_area != s.area) {}
+      separate_viscous_area_(needs_viscous_area_set(s, boundary)) {}
 
 template <int Dim>
 void Geometry<Dim>::update(const Positions& x, const Eigen::VectorXd& volume,
@@ -150,8 +167,9 @@ void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::
     }
   }
 
+  const bool spread = form == AreaForm::consistent_walls_conservative;
   const bool interior_only =
-      form == AreaForm::consistent || form == AreaForm::consistent_conservative;
+      form == AreaForm::consistent || form == AreaForm::consistent_conservative || spread;
   if (interior_only || form == AreaForm::consistent_walls ||
       form == AreaForm::consistent_walls_closed || form == AreaForm::consistent_closed) {
     std::vector<char> constrained(static_cast<std::size_t>(n), 1);
@@ -188,8 +206,16 @@ void Geometry<Dim>::build_areas(AreaForm form, const Positions& x, const Eigen::
       if (nq > 0) bsum = boundary_sum(n);
     }
     w.correction.apply(nl_, box_, x, volume, constrained, bmom, area, closed, bsum);
-    if (form == AreaForm::consistent_conservative && nq > 0)
+    if ((form == AreaForm::consistent_conservative || spread) && nq > 0)
       close_defect_rows(x, volume, constrained, w);
+    w.bq_spread.clear();
+    if (spread && nq > 0) {
+      // consistent_walls_conservative: the wall band's first moments made exact and its rows
+      // closed, with the viscous wall flux's spreading weights as unknowns beside the areas
+      w.bq_spread = w_.bq_value;
+      w.spread.apply(nl_, box_, x, volume, boundary_, bq_offsets_, bq_index_, constrained, area,
+                     w.bq_spread);
+    }
   } else if (form == AreaForm::closed) {
     w.closure.apply(nl_, volume,
                     nq > 0 ? boundary_sum(n) : Eigen::Matrix<Real, Dim, Eigen::Dynamic>(), area);

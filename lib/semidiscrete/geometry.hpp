@@ -24,8 +24,13 @@ struct PairWeights {
   Eigen::Matrix<Real, Dim, Eigen::Dynamic> area;
   AreaCorrection<Dim> correction;
   AreaClosure<Dim> closure;
+  // consistent_walls_conservative: the weights beta_iq that spread the viscous wall flux to the
+  // particles (bq order; empty otherwise: bq_value spreads it) and the solve that set them.
+  std::vector<Real> bq_spread;
+  WallSpreadCorrection<Dim> spread;
   // Statistics of the last correction of `form` (closed or one of the consistent forms).
   const AreaCorrectionStats& correction_stats(AreaForm form) const {
+    if (form == AreaForm::consistent_walls_conservative) return spread.stats();
     return form == AreaForm::closed ? closure.stats() : correction.stats();
   }
 };
@@ -63,12 +68,18 @@ class Geometry {
   Real bq_value(Index a) const { return w_.bq_value[a]; }
   Vec<Dim> bq_grad(Index a) const { return w_.bq_grad.col(a); }
   // The same at the degree of the viscous gradients: the value and gradient of (u, T) that the
-  // viscous wall flux reads at x_q. The flux is still spread to the particles by bq_value.
+  // viscous wall flux reads at x_q. The flux is spread to the particles by bq_viscous_spread.
   Real bq_viscous_value(Index a) const {
     return separate_viscous_ ? vw_.bq_value[a] : w_.bq_value[a];
   }
   Vec<Dim> bq_viscous_grad(Index a) const {
     return separate_viscous_ ? vw_.bq_grad.col(a) : w_.bq_grad.col(a);
+  }
+  // The weight with which the viscous wall flux at x_q goes to the a-th particle of its
+  // support: N_j(x_q) (bq_value), or beta_jq under consistent_walls_conservative diffusive
+  // areas (WallSpreadCorrection).
+  Real bq_viscous_spread(Index a) const {
+    return separate_viscous_area_ && !vw_.bq_spread.empty() ? vw_.bq_spread[a] : w_.bq_value[a];
   }
 
   // Particles in the support of a boundary quadrature point (their kernel sums and moments are
