@@ -200,12 +200,13 @@ class AreaClosure {
 // rows in a no-slip point's support and one layer of neighbours), makes the first moments of
 // the band exact (wall term included) and keeps sum_i beta_iq = 1 at every no-slip point.
 // Rows off the band keep their areas bit for bit. Start: consistent_conservative's areas (every
-// row closed with N, first moments exact off the walls). Summed over a band the conditions are
-// the discrete divergence theorem for linear functions (exact on the box lattices and the
-// cylinder's rings); the left null space it gives is handled by a tiny shift and iterative
-// refinement of the sparse LDL^T of C C^T (a null component of the multipliers moves nothing,
-// C^T v = 0), so a cloud that misses the theorem keeps its closure exact and the least-squares
-// first moments. One sparse factorisation per fixed cloud.
+// row closed with N, first moments exact off the walls). Summed over a connected part of the band
+// the conditions are the discrete divergence theorem for linear functions (exact on the box
+// lattices); where a cloud misses it (jittered, or the cylinder's free far-field rows) the part of
+// the first-moment targets in the null space of the band system is left out, a shift of the
+// moment targets only, so that closures and sum_i beta_iq = 1 stay exact (area_correction.cpp).
+// One sparse LDL^T of C C^T (shifted by 1e-10 of its largest diagonal, refined against the
+// unshifted one) per fixed cloud.
 template <int Dim>
 class WallSpreadCorrection {
  public:
