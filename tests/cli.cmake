@@ -268,11 +268,49 @@ if(MLSALE_MPI)
     --set t_diffusion=0.02)
   mlsale_mpi_test(mpi_sod_fixed_step 0 sod ci --set integrator.fixed_dt=1e-3)
   mlsale_mpi_test(mpi_sod 1e-12 sod ci)
+
+  # IMEX (ARKStep, GMRES with J v by differences, the diffusion preconditioner as restricted
+  # additive Schwarz over the halo) on 1, 2, 4 ranks against the serial run with the same
+  # solver (tests/cli/mpi_imex.sh). The preconditioner differs by rank count (each rank's local
+  # factor), so GMRES stops at other iterates: not bitwise. With a fixed step and tight Newton
+  # tolerances (rtol/atol set the Newton test's weights) the final states agree to 1e-10
+  # (measured 5.5e-12 relative on the conserved variables); adaptive (the cases' own
+  # tolerances), the velocity error against the exact solution to 1e-6 relative (measured
+  # 1.9e-10). GMRES iterations per Newton iteration may grow by 30 % from 1 to 4 ranks (issue
+  # 21's target; measured 0 % at these sizes, 30 % on Taylor-Green 64^2 at Re 1).
+  function(mlsale_mpi_imex_test name mode rtol driver case)
+    add_test(NAME ${name} COMMAND bash ${MLSALE_CLI}/mpi_imex.sh ${PROJECT_BINARY_DIR}
+      ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/${name} ${MLSALE_MPIEXEC} ${mode} ${rtol} 1.3
+      ${driver} --case ${PROJECT_SOURCE_DIR}/cases/${driver}/${case}.toml
+      --set integrator.method=imex --set integrator.linear_solver=gmres ${ARGN})
+    set_tests_properties(${name} PROPERTIES LABELS "regression;cli;mpi"
+      ENVIRONMENT "OMP_NUM_THREADS=1" PROCESSORS 2)
+  endfunction()
+  set(MLSALE_MPI_TIGHT --set integrator.rtol=1e-10 --set integrator.atol=1e-12)
+  mlsale_mpi_imex_test(mpi_imex_taylor_green_fixed_step fixed 1e-10 taylor_green ci
+    --set integrator.fixed_dt=5e-3 ${MLSALE_MPI_TIGHT})
+  mlsale_mpi_imex_test(mpi_imex_couette_fixed_step fixed 1e-10 couette ci
+    --set integrator.fixed_dt=1e-3 ${MLSALE_MPI_TIGHT})
+  mlsale_mpi_imex_test(mpi_imex_taylor_green adaptive 1e-6 taylor_green ci)
+  mlsale_mpi_imex_test(mpi_imex_couette adaptive 1e-6 couette ci)
+  # The block-Jacobi alternative (MLSALE_MPI_PRECONDITIONER): each rank factors its owned block.
+  # Fixed step: 5.5e-12 (conserved) from the serial run; GMRES iterations per Newton +23 % at
+  # 4 ranks here (and +250 % on Taylor-Green 64^2 at Re 1, hence not the default).
+  mlsale_mpi_imex_test(mpi_imex_couette_block_jacobi fixed 1e-10 couette ci
+    --set integrator.fixed_dt=1e-3 ${MLSALE_MPI_TIGHT})
+  set_tests_properties(mpi_imex_couette_block_jacobi PROPERTIES
+    ENVIRONMENT "OMP_NUM_THREADS=1;MLSALE_MPI_PRECONDITIONER=block_jacobi")
+
+  # Restarts across rank counts: written on 4 ranks, read on 2 and 1 (tests/cli/mpi_restart.sh).
+  add_test(NAME mpi_restart COMMAND bash ${MLSALE_CLI}/mpi_restart.sh ${PROJECT_BINARY_DIR}
+    ${PROJECT_SOURCE_DIR} ${MLSALE_CLI_OUT}/mpi_restart ${MLSALE_MPIEXEC})
+  set_tests_properties(mpi_restart PROPERTIES LABELS "regression;cli;mpi"
+    ENVIRONMENT "OMP_NUM_THREADS=1" PROCESSORS 2)
 endif()
 # What MPI runs refuse in this version: a configuration error (exit 2) on every rank, before any
 # step, and mpirun passes the exit status on.
 if(MLSALE_MPI)
-  foreach(entry "imex:integrator.method=imex:explicit only"
+  foreach(entry "steady:integrator.method=steady:integrator.method = steady"
       "lagrangian:scheme.transport=lagrangian:fixed cloud")
     string(REPLACE ":" ";" parts "${entry}")
     list(GET parts 0 what)
@@ -284,4 +322,11 @@ if(MLSALE_MPI)
     set_tests_properties(mpi_refuses_${what} PROPERTIES LABELS "regression;cli;mpi"
       ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   endforeach()
+  # IMEX runs matrix-free on MPI: what needs the assembled Jacobian is refused, naming the key.
+  mlsale_cli_test(mpi_refuses_imex_direct 2 "integrator.linear_solver = direct" "^run:"
+    ${MLSALE_MPIEXEC} --oversubscribe -np 2 ${PROJECT_BINARY_DIR}/bin/taylor_green
+    --case ${PROJECT_SOURCE_DIR}/cases/taylor_green/ci.toml --set integrator.method=imex
+    --set integrator.linear_solver=direct)
+  set_tests_properties(mpi_refuses_imex_direct PROPERTIES LABELS "regression;cli;mpi"
+    ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endif()

@@ -10,6 +10,7 @@
 #include "driver/initial_state.hpp"
 #include "driver/method_choice.hpp"
 #include "driver/output_settings.hpp"
+#include "driver/restart.hpp"
 #include "driver/run_summary.hpp"
 #include "observers/conservation.hpp"
 #include "observers/progress.hpp"
@@ -31,6 +32,20 @@ int halo_layers() {
     return l;
   }
   return 2;
+}
+
+// The distributed diffusion preconditioner (DistributedOperator): schwarz (default) or
+// block_jacobi, from the environment variable MLSALE_MPI_PRECONDITIONER. Schwarz by default:
+// on Taylor-Green 64^2 at Re 1 (IMEX, adaptive) GMRES took 2.24 iterations per Newton
+// iteration serially, 2.82 / 2.90 at 2 / 4 ranks with Schwarz and 7.39 / 7.93 with
+// block-Jacobi (docs/scaling.md).
+template <int Dim>
+typename parallel::DistributedOperator<Dim>::Preconditioner mpi_preconditioner() {
+  using P = typename parallel::DistributedOperator<Dim>::Preconditioner;
+  const char* s = std::getenv("MLSALE_MPI_PRECONDITIONER");
+  if (!s || std::string(s) == "schwarz") return P::schwarz;
+  if (std::string(s) == "block_jacobi") return P::block_jacobi;
+  throw ConfigError("MLSALE_MPI_PRECONDITIONER must be block_jacobi or schwarz");
 }
 
 // Per rank, on rank 0: owned and halo particles, what one exchange sends, and the CPU seconds
@@ -63,8 +78,47 @@ void report_ranks(DriverContext& ctx, const parallel::DistributedOperator<Dim>& 
   mpi.set("ranks", dec.ranks());
   mpi.set("halo_layers", dec.layers());
   mpi.set("exchanges", dop.exchanges());
+  if (dop.has_preconditioner())
+    mpi.set("preconditioner",
+            dop.preconditioner() == parallel::DistributedOperator<Dim>::Preconditioner::schwarz
+                ? "schwarz"
+                : "block_jacobi");
   mpi.set("per_rank", per_rank);
   ctx.summary.set("mpi", mpi);
+}
+
+// What the distributed integrators cannot do yet, as a ConfigError naming the key. IMEX runs
+// matrix-free (GMRES, J v by differences, block-Jacobi of the diffusion preconditioner:
+// DistributedOperator); everything that needs the assembled Jacobian is serial.
+void check_distributed_method(const IntegratorSettings& is) {
+  const auto refuse = [](const std::string& what) {
+    throw ConfigError("MPI runs: " + what + " is not distributed yet (issue 21)");
+  };
+  if (is.method == IntegratorMethod::steady)
+    refuse("integrator.method = steady (KLU factors of the assembled steady Jacobian)");
+  if (is.method != IntegratorMethod::imex) return;
+  if (is.split == SplitKind::acoustic)
+    refuse("integrator.split = acoustic (its preconditioner is the assembled Jacobian)");
+  if (is.linear_solver == LinearSolverKind::direct)
+    refuse("integrator.linear_solver = direct (KLU on the assembled Jacobian); use gmres or auto");
+  if (is.preconditioner == PreconditionerKind::jacobian)
+    refuse("integrator.preconditioner = jacobian (KLU of I - gamma J); use diffusion or auto");
+  if (is.jtimes == JacobianTimes::assembled)
+    refuse("integrator.jtimes = assembled (the CSR Jacobian); use dq");
+}
+
+// This rank's owned part of a whole (serial-order) state, in the order of dec.owned().
+std::vector<Real> owned_of_global(const parallel::Decomposition& dec,
+                                  const std::vector<Real>& global) {
+  const int nvar = static_cast<int>(global.size() / static_cast<std::size_t>(dec.global_size()));
+  std::vector<Real> y(static_cast<std::size_t>(dec.owned_size() * nvar));
+  const std::vector<Index>& g = dec.local_to_global();
+  const std::vector<Index>& owned = dec.owned();
+  for (std::size_t k = 0; k < owned.size(); ++k) {
+    const auto at = global.begin() + g[static_cast<std::size_t>(owned[k])] * nvar;
+    std::copy(at, at + nvar, y.begin() + static_cast<std::ptrdiff_t>(k) * nvar);
+  }
+  return y;
 }
 
 }  // namespace
@@ -74,14 +128,18 @@ FlowResult<Dim> run_flow_case_distributed(DriverContext& ctx, const FlowCase<Dim
   const Params& P = ctx.params;
   std::ostream& out = ctx.report();
   const bool root = parallel::is_root();
-  if (!ctx.restart.empty())
-    throw ConfigError("--restart is not available on several MPI ranks yet (issue 21)");
   const SchemeSettings requested = scheme_from_parameters(P);
   if (ctx.writes_output() && root) preflight_output(ctx.output_path("h5"), ctx.force, ctx.restart);
-  const Real t0 = 0.0, t_end = P.get_real("t_end");
+  // A restart: every rank reads the (one, gathered) file and keeps its own part of the state
+  // once the decomposition is made, so the rank count of the run that wrote it does not matter.
+  std::optional<RestartPoint<Dim>> restart;
+  if (!ctx.restart.empty()) restart = read_restart<Dim>(ctx.restart);
+  const Real t0 = restart ? restart->time : 0.0, t_end = P.get_real("t_end");
+  const long steps_before = restart ? restart->steps : 0;
 
   // The whole cloud and its operator, on every rank.
-  const InitialCloud<Dim> ic = initial_cloud<Dim>(ctx, fc, requested, nullptr);
+  const InitialCloud<Dim> ic =
+      initial_cloud<Dim>(ctx, fc, requested, restart ? &*restart : nullptr);
   const SchemeSettings& scheme = ic.scheme;
   if (scheme.transport != Transport::eulerian)
     throw ConfigError(
@@ -92,9 +150,8 @@ FlowResult<Dim> run_flow_case_distributed(DriverContext& ctx, const FlowCase<Dim
       << scheme.to_toml();
   SemiDiscreteOperator<Dim> op(ic.cloud, fc.box, ic.boundary, scheme, fc.physics);
   IntegratorSettings is = choose_method(ctx, op, t0);
-  if (is.method != IntegratorMethod::explicit_)
-    throw ConfigError("MPI runs support integrator.method = explicit only in this version (got " +
-                      to_string(is.method) + ")");
+  check_distributed_method(is);
+  if (restart) resume_settings(is, *restart, out);
 
   // The decomposition, the local cloud and its operator, the distributed system.
   const Timer setup;
@@ -114,10 +171,20 @@ FlowResult<Dim> run_flow_case_distributed(DriverContext& ctx, const FlowCase<Dim
   local_op.set_diffusion_treatment(op.diffusion_treatment());
   local_op.set_split(op.split());
   parallel::DistributedOperator<Dim> dop(local_op, dec);
-  Integrator integ(dop, t0, dop.owned_part(local_op.initial_state()), is);
+  dop.set_preconditioner(mpi_preconditioner<Dim>());
+  Integrator integ(dop, t0,
+                   restart ? owned_of_global(dec, restart_state(op, *restart))
+                           : dop.owned_part(local_op.initial_state()),
+                   is);
   out << "integrator: " << integ.describe() << "\n";
   out << "MPI: " << dec.ranks() << " ranks, Morton decomposition, " << dec.layers()
-      << " halo layers, set-up " << setup.seconds() << " s\n";
+      << " halo layers, set-up " << setup.seconds() << " s";
+  if (is.method == IntegratorMethod::imex)
+    out << ", preconditioner "
+        << (dop.preconditioner() == parallel::DistributedOperator<Dim>::Preconditioner::schwarz
+                ? "restricted additive Schwarz (the local factor, halo exchanged)"
+                : "block-Jacobi (each rank's owned block)");
+  out << "\n";
   std::optional<SnapshotWriter> writer;
   if (root) writer = open_run_file<Dim>(ctx, scheme);
   SnapshotWriter* file = writer ? &*writer : nullptr;
@@ -150,8 +217,11 @@ FlowResult<Dim> run_flow_case_distributed(DriverContext& ctx, const FlowCase<Dim
   loop.name = ctx.name;
   loop.view = [&](Real at) {
     dec.gather_all(integ.state().data(), SemiDiscreteOperator<Dim>::nvar, global);
-    return RunView<Dim>(at, t_end, op, integ, 0, global);
+    return RunView<Dim>(at, t_end, op, integ, steps_before, global);
   };
+  // As the serial run: a fixed IMEX step resets ARKODE at every output time, where a restart
+  // starts afresh (flow_case.cpp, integrate()).
+  loop.reset_at_hard_stops = is.fixed_dt > 0 && is.method == IntegratorMethod::imex;
   loop.agree = [](Stop stop) {
     Real s[2] = {stop.target, stop.hard};
     parallel::broadcast(s, 2);

@@ -81,14 +81,22 @@ const void* DistributedOperator<Dim>::mpi_communicator() const {
 }
 
 template <int Dim>
-void DistributedOperator<Dim>::load(const Real* y) const {
+void DistributedOperator<Dim>::load_into(const Real* y, std::vector<Real>& local) const {
   const std::vector<Index>& owned = dec_.owned();
   for (std::size_t k = 0; k < owned.size(); ++k)
-    std::copy(y + k * nvar, y + (k + 1) * nvar, state_.begin() + owned[k] * nvar);
+    std::copy(y + k * nvar, y + (k + 1) * nvar, local.begin() + owned[k] * nvar);
   const double c0 = cpu_seconds();
-  dec_.exchange(state_.data(), nvar);
+  dec_.exchange(local.data(), nvar);
   communication_seconds_ += cpu_seconds() - c0;
   ++exchanges_;
+}
+
+template <int Dim>
+void DistributedOperator<Dim>::store_owned(const std::vector<Real>& local, Real* out) const {
+  const std::vector<Index>& owned = dec_.owned();
+  for (std::size_t k = 0; k < owned.size(); ++k)
+    std::copy(local.begin() + owned[k] * nvar, local.begin() + (owned[k] + 1) * nvar,
+              out + k * nvar);
 }
 
 template <int Dim>
@@ -117,10 +125,7 @@ template <class F>
 void DistributedOperator<Dim>::evaluate(const Real* y, Real* ydot, F&& f) {
   load(y);
   collectively([&] { f(state_.data(), dot_.data()); });
-  const std::vector<Index>& owned = dec_.owned();
-  for (std::size_t k = 0; k < owned.size(); ++k)
-    std::copy(dot_.begin() + owned[k] * nvar, dot_.begin() + (owned[k] + 1) * nvar,
-              ydot + k * nvar);
+  store_owned(dot_, ydot);
 }
 
 template <int Dim>
@@ -131,6 +136,90 @@ void DistributedOperator<Dim>::rhs_explicit(Real t, const Real* y, Real* ydot) {
 template <int Dim>
 void DistributedOperator<Dim>::rhs_implicit(Real t, const Real* y, Real* ydot) {
   evaluate(y, ydot, [&](const Real* u, Real* du) { local_.rhs_implicit(t, u, du); });
+}
+
+template <int Dim>
+void DistributedOperator<Dim>::extract_owned_block() {
+  const CsrMatrix& S = local_.preconditioner_matrix();
+  const std::vector<Index>& owned = dec_.owned();
+  std::vector<Index> row_of(static_cast<std::size_t>(S.rows), -1);  // local -> owned index
+  for (std::size_t k = 0; k < owned.size(); ++k) row_of[owned[k]] = static_cast<Index>(k);
+  const auto n = static_cast<Index>(owned.size());
+  const bool same_pattern = block_.rows == n && !block_.val.empty();
+  if (!same_pattern) {
+    // Owned local indices ascend, so each kept row stays sorted in the owned numbering.
+    block_ = csr_pattern(n, n, [&](Index k, std::vector<Index>& out) {
+      const Index i = owned[static_cast<std::size_t>(k)];
+      for (Index a = S.row_ptr[i]; a < S.row_ptr[i + 1]; ++a)
+        if (const Index m = row_of[S.col[a]]; m >= 0) out.push_back(m);
+    });
+    if (chol_) chol_->reset_pattern();
+    if (lu_) lu_->reset_pattern();
+  }
+  Index at = 0;
+  for (Index k = 0; k < n; ++k) {
+    const Index i = owned[static_cast<std::size_t>(k)];
+    for (Index a = S.row_ptr[i]; a < S.row_ptr[i + 1]; ++a)
+      if (row_of[S.col[a]] >= 0) block_.val[at++] = S.val[a];
+  }
+  if (at != block_.nnz())
+    throw Error("DistributedOperator: the preconditioner's pattern changed on a fixed cloud");
+}
+
+template <int Dim>
+void DistributedOperator<Dim>::preconditioner_setup(Real t, const Real* y, Real gamma) {
+  load(y);  // S reads V rho (and, for Sutherland's law, temperatures) of the halo too
+  collectively([&] {
+    local_.preconditioner_setup(t, state_.data(), gamma);
+    if (prec_kind_ == Preconditioner::schwarz) return;  // the local factor is the preconditioner
+    extract_owned_block();
+    const std::vector<Index>& owned = dec_.owned();
+    mass_.resize(owned.size());
+    for (std::size_t k = 0; k < owned.size(); ++k) mass_[k] = y[k * nvar];
+    // As DiffusionPreconditioner::setup: Cholesky while S_oo is positive definite (a principal
+    // block of the serial S, so it is wherever S is), KLU from the first failure on.
+    if (!lu_) {
+      if (!chol_) chol_ = std::make_unique<SparseCholesky>();
+      try {
+        chol_->factor(block_);
+        return;
+      } catch (const NumericalError&) {
+        chol_.reset();
+      }
+      lu_ = std::make_unique<SparseLu>();
+    }
+    lu_->factor(block_);
+  });
+}
+
+template <int Dim>
+void DistributedOperator<Dim>::preconditioner_solve(const Real* r, Real* z) {
+  if (prec_kind_ == Preconditioner::schwarz) {
+    // The residual's halo entries from their owners, the local solve, the owned rows kept
+    // (own buffers: state_'s halo must keep the last state for check_state).
+    r_local_.resize(state_.size());
+    z_local_.resize(state_.size());
+    load_into(r, r_local_);
+    local_.preconditioner_solve(r_local_.data(), z_local_.data());
+    store_owned(z_local_, z);
+    return;
+  }
+  if (!(chol_ && chol_->factored()) && !(lu_ && lu_->factored()))
+    throw Error("preconditioner_solve called before preconditioner_setup");
+  const std::size_t n = mass_.size();
+  constexpr int nrhs = nvar - 1;
+  rhs_.resize(n * nrhs);
+  for (std::size_t k = 0; k < n; ++k)
+    for (int v = 1; v < nvar; ++v) rhs_[(v - 1) * n + k] = r[k * nvar + v];
+  if (chol_)
+    chol_->solve(rhs_.data(), nrhs);
+  else
+    lu_->solve(rhs_.data(), nrhs);
+  // Mass rows have no diffusive flux (the identity); the others z = D S_oo^{-1} r.
+  for (std::size_t k = 0; k < n; ++k) {
+    z[k * nvar] = r[k * nvar];
+    for (int v = 1; v < nvar; ++v) z[k * nvar + v] = mass_[k] * rhs_[(v - 1) * n + k];
+  }
 }
 
 template <int Dim>
@@ -155,10 +244,7 @@ void DistributedOperator<Dim>::check_state(Real t, const Real* y) const {
 template <int Dim>
 std::vector<Real> DistributedOperator<Dim>::owned_part(const std::vector<Real>& local_state) const {
   std::vector<Real> y(static_cast<std::size_t>(size()));
-  const std::vector<Index>& owned = dec_.owned();
-  for (std::size_t k = 0; k < owned.size(); ++k)
-    std::copy(local_state.begin() + owned[k] * nvar, local_state.begin() + (owned[k] + 1) * nvar,
-              y.begin() + k * nvar);
+  store_owned(local_state, y.data());
   return y;
 }
 

@@ -9,9 +9,15 @@
 // Collective everywhere: every rank calls every method in the same order (ARKODE does: its
 // norms reduce over the ranks, and so does explicit_stable_dt). A NumericalError on one rank
 // is raised on every rank, so all cut the step or all stop.
-// Fixed (Eulerian) clouds and explicit integration only in this first version.
+// IMEX (ARKStep) runs matrix-free: f_I through the same exchange, J v by ARKODE's difference
+// quotient of f_I, and a block-Jacobi diffusion preconditioner (preconditioner_setup below).
+// Fixed (Eulerian) clouds only.
+#include <memory>
 #include <vector>
 
+#include "linalg/csr_matrix.hpp"
+#include "linalg/sparse_cholesky.hpp"
+#include "linalg/sparse_lu.hpp"
 #include "parallel/decomposition.hpp"
 #include "semidiscrete/operator.hpp"
 
@@ -53,8 +59,34 @@ class DistributedOperator : public OdeSystem {
   void rhs_explicit(Real t, const Real* y, Real* ydot) override;
   bool has_implicit() const override { return local_.has_implicit(); }
   void rhs_implicit(Real t, const Real* y, Real* ydot) override;
-  // No assembled Jacobian or preconditioner on MPI yet (IMEX is refused by the driver).
+  // No assembled Jacobian on MPI (its two-ring rows would need a distributed matrix): IMEX
+  // runs GMRES with J v by differences of f_I and the preconditioner below.
   bool has_jacobian() const override { return false; }
+  // The diffusion preconditioner (DiffusionPreconditioner, Eq. 15's two-point part), z = D
+  // S^{-1} r with S = D - gamma K, distributed. The local operator builds S on the local cloud
+  // through its public interface; its owned rows are the serial rows of S (the same pairs,
+  // scales and wall couplings: every owned row and its layer-1 neighbours have their whole
+  // support locally). Two ways to use it (set_preconditioner):
+  //   schwarz (default): restricted additive Schwarz with the halo as overlap. The local
+  //     operator's own factor of the whole local S is applied to the residual, whose halo
+  //     entries are exchanged from their owners first, and the owned rows are kept. One halo
+  //     exchange per GMRES iteration; the couplings across the cut stay in the preconditioner.
+  //   block_jacobi: this rank keeps the owned rows and owned columns of S, S_oo, drops the
+  //     halo columns (the couplings to other ranks' particles) and factors S_oo itself
+  //     (CHOLMOD, KLU when S_oo is not positive definite). No communication in the solve, but
+  //     the cut's couplings are left to GMRES: on Taylor-Green 64^2, Re 1, GMRES iterations per
+  //     Newton iteration went 2.24 (serial) -> 7.39 at 2 ranks, against 2.82 with Schwarz
+  //     (docs/scaling.md).
+  // At one rank both are the serial preconditioner.
+  enum class Preconditioner { block_jacobi, schwarz };
+  void set_preconditioner(Preconditioner p) { prec_kind_ = p; }
+  Preconditioner preconditioner() const { return prec_kind_; }
+  bool has_preconditioner() const override { return local_.has_preconditioner(); }
+  void preconditioner_setup(Real t, const Real* y, Real gamma) override;
+  void preconditioner_solve(const Real* r, Real* z) override;
+  // Nonzeros of this rank's block S_oo and of the local S it came from (0 before a setup).
+  Index preconditioner_block_nnz() const { return block_.nnz(); }
+  Index preconditioner_local_nnz() const { return local_.preconditioner_matrix().nnz(); }
   // min over ranks of the local cloud's limit (per-particle limits, exact copies on the halo:
   // the serial minimum bit for bit).
   Real explicit_stable_dt(Real t, const Real* y) const override;
@@ -71,8 +103,11 @@ class DistributedOperator : public OdeSystem {
   double communication_seconds() const { return communication_seconds_; }
 
  private:
-  // Owned entries of y into state_, then the halo exchange.
-  void load(const Real* y) const;
+  // Owned entries of y (owned order) into a local vector, then the halo exchange.
+  void load_into(const Real* y, std::vector<Real>& local) const;
+  void load(const Real* y) const { load_into(y, state_); }
+  // The owned rows of a local vector into out (owned order).
+  void store_owned(const std::vector<Real>& local, Real* out) const;
   // load(y), f(local state, local result) collectively, the owned rows of the result to ydot.
   template <class F>
   void evaluate(const Real* y, Real* ydot, F&& f);
@@ -80,8 +115,18 @@ class DistributedOperator : public OdeSystem {
   template <class F>
   void collectively(F&& f) const;
 
+  // The owned block of the local operator's scalar preconditioner matrix into block_.
+  void extract_owned_block();
+
   SemiDiscreteOperator<Dim>& local_;
   const Decomposition& dec_;
+  // Block-Jacobi preconditioner: S_oo, its factor, D = V rho of the owned particles.
+  CsrMatrix block_;
+  std::unique_ptr<SparseCholesky> chol_;
+  std::unique_ptr<SparseLu> lu_;  // once S_oo was found not positive definite
+  std::vector<Real> mass_, rhs_;
+  std::vector<Real> r_local_, z_local_;  // Schwarz: residual and correction on the local cloud
+  Preconditioner prec_kind_ = Preconditioner::schwarz;
   mutable std::vector<Real> state_, dot_;
   mutable long exchanges_ = 0;
   mutable double compute_seconds_ = 0, communication_seconds_ = 0;

@@ -35,7 +35,8 @@ const StepFunctions kArkStepFunctions = {
 
 int rhs_implicit_cb(realtype t, N_Vector y, N_Vector ydot, void* data) {
   auto* d = static_cast<ArkodeStepper*>(data);
-  return d->guarded([&] { d->system().rhs_implicit(t, NV_DATA_S(y), NV_DATA_S(ydot)); });
+  return d->guarded(
+      [&] { d->system().rhs_implicit(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)); });
 }
 
 int newton_conv_test_cb(SUNNonlinearSolver nls, N_Vector, N_Vector del, realtype tol, N_Vector ewt,

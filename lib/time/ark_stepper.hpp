@@ -25,7 +25,15 @@ class ArkStepper final : public ArkodeStepper {
   bool starts_at_step_cap() const override { return true; }
   void on_step_accepted() override { ls_->adapt_setup_frequency(); }
   bool refresh_pattern() override { return ls_->refresh_pattern(); }
-  void on_reset() override { ls_->forget_jacobian(); }
+  // A reset starts the Newton history afresh too: a restart from this point has no carried
+  // convergence rate, so the uninterrupted run must not keep one either (with a fixed step and
+  // tight tolerances the carried crate_ left a restart 2e-10 (pressure) from the uninterrupted
+  // run, serial and MPI alike).
+  void on_reset() override {
+    ls_->forget_jacobian();
+    crate_ = 1;
+    delp_ = 0;
+  }
   void add_stats(IntegratorStats& s) const override;
   void describe_tables(std::ostream& o) const override;
   void describe_solver(std::ostream& o) const override { ls_->describe(o); }

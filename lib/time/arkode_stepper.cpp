@@ -97,10 +97,10 @@ N_Vector ArkodeStepper::state_vector() {
   if (const void* comm = sys_.mpi_communicator()) {
 #ifdef MLSALE_MPI
     // A distributed system (lib/parallel): this rank's n_ entries of a global vector; ARKODE's
-    // norms and dot products then reduce over the ranks. ERKStep only so far: the implicit
-    // steppers' linear solvers assemble serial matrices.
-    if (std::string(fns_.prefix) != "ERKStep")
-      throw ConfigError("MPI runs support the explicit method only (integrator.method = explicit)");
+    // norms and dot products, and so SPGMR's Gram-Schmidt and ARKStep's Newton test, then
+    // reduce over the ranks. The implicit stepper runs matrix-free there (GMRES, J v by
+    // differences of f_I, the system's own preconditioner): the assembled-matrix paths of
+    // linear_solver.cpp are serial, and the system reports has_jacobian() false.
     y_nv_.reset(N_VMake_Parallel(*static_cast<const MPI_Comm*>(comm), n_, sys_.global_size(),
                                  y_.data(), context_.ctx));
     if (!y_nv_) throw NumericalError("N_VMake_Parallel failed");
@@ -113,6 +113,17 @@ N_Vector ArkodeStepper::state_vector() {
   y_nv_.reset(N_VMake_Serial(n_, y_.data(), context_.ctx));
   if (!y_nv_) throw NumericalError("N_VMake_Serial failed");
   return y_nv_.get();
+}
+
+double ArkodeStepper::agreed_max(double value) const {
+#ifdef MLSALE_MPI
+  if (const void* comm = sys_.mpi_communicator()) {
+    double out = value;
+    MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_MAX, *static_cast<const MPI_Comm*>(comm));
+    return out;
+  }
+#endif
+  return value;
 }
 
 void ArkodeStepper::adopt_memory(void* mem, const char* create_call) {

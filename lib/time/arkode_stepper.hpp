@@ -78,6 +78,10 @@ class ArkodeStepper : public Stepper {
   void* memory() const { return mem_; }
   long num_steps() const;
   double step_seconds() const { return step_seconds_; }
+  // The largest value over the ranks of a distributed system (MPI_Allreduce), the value itself
+  // for a serial one. Collective: a decision taken from a rank's own measurements (timings)
+  // must be the same on every rank, or the ranks' ARKODE calls (and exchanges) part ways.
+  double agreed_max(double value) const;
   // The implicit steppers' linear solver (its callbacks reach it through user_data).
   virtual NewtonLinearSolver* linear_solver() { return nullptr; }
   // Runs f for a callback and returns its SUNDIALS flag: 0, 1 (recoverable: ARKODE cuts the

@@ -238,7 +238,8 @@ void NewtonLinearSolver::adapt_setup_frequency() {
   const double setup = factor_seconds_ / static_cast<double>(own_setups_);
   const double step =
       std::max(stepper_.step_seconds() - factor_seconds_, 1e-9) / static_cast<double>(steps);
-  const double want = std::ceil(setup / (kOwnPrecSetupShare * step));
+  // Each rank measures its own times; all take the largest frequency (a distributed system).
+  const double want = stepper_.agreed_max(std::ceil(setup / (kOwnPrecSetupShare * step)));
   const int msbp = static_cast<int>(std::clamp<double>(want, kDefaultLSetupFrequency, 100000));
   if (msbp == lsetup_frequency_) return;
   if (ARKStepSetLSetupFrequency(mem_, msbp) == ARK_SUCCESS) lsetup_frequency_ = msbp;
@@ -331,7 +332,7 @@ int NewtonLinearSolver::jacobian_cb(realtype t, N_Vector y, N_Vector, SUNMatrix 
                                     N_Vector, N_Vector, N_Vector) {
   NewtonLinearSolver& d = from(data);
   return d.stepper_.guarded([&] {
-    d.evaluate_jacobian(t, NV_DATA_S(y));
+    d.evaluate_jacobian(t, N_VGetArrayPointer(y));
     d.write_pattern(Jac);
     std::copy(d.J_.val.begin(), d.J_.val.end(), SM_DATA_S(Jac));
   });
@@ -345,7 +346,7 @@ int NewtonLinearSolver::prec_setup_cb(realtype t, N_Vector y, N_Vector, booleant
   int flag = 0;
   int r = d.stepper_.guarded([&] {
     if (!jok || !d.have_J_) {
-      d.evaluate_jacobian(t, NV_DATA_S(y));
+      d.evaluate_jacobian(t, N_VGetArrayPointer(y));
       ++d.own_jac_evals_;
       *jcur = SUNTRUE;
     } else {
@@ -387,7 +388,7 @@ int NewtonLinearSolver::own_prec_setup_cb(realtype t, N_Vector y, N_Vector, bool
   *jcur = SUNTRUE;
   return d.stepper_.guarded([&] {
     Timer timer;
-    d.sys_.preconditioner_setup(t, NV_DATA_S(y), gamma);
+    d.sys_.preconditioner_setup(t, N_VGetArrayPointer(y), gamma);
     d.factor_seconds_ += timer.seconds();
     ++d.own_setups_;
     d.setup_gamma_ = gamma;
@@ -399,7 +400,7 @@ int NewtonLinearSolver::own_prec_solve_cb(realtype, N_Vector, N_Vector, N_Vector
   NewtonLinearSolver& d = from(data);
   return d.stepper_.guarded([&] {
     Timer timer;
-    d.sys_.preconditioner_solve(NV_DATA_S(r), NV_DATA_S(z));
+    d.sys_.preconditioner_solve(N_VGetArrayPointer(r), N_VGetArrayPointer(z));
     d.prec_solve_seconds_ += timer.seconds();
   });
 }
@@ -412,11 +413,11 @@ int NewtonLinearSolver::jtimes_partial_cb(N_Vector v, N_Vector Jv, realtype t, N
   NewtonLinearSolver& d = from(data);
   return d.stepper_.guarded([&] {
     const Index n = d.n_, m = d.sys_.implicit_unknowns();
-    const Real* vv = NV_DATA_S(v);
-    const Real* yy = NV_DATA_S(y);
-    const Real* f0 = NV_DATA_S(fy);
-    Real* yp = NV_DATA_S(tmp);
-    Real* out = NV_DATA_S(Jv);
+    const Real* vv = N_VGetArrayPointer(v);
+    const Real* yy = N_VGetArrayPointer(y);
+    const Real* f0 = N_VGetArrayPointer(fy);
+    Real* yp = N_VGetArrayPointer(tmp);
+    Real* out = N_VGetArrayPointer(Jv);
     double vn = 0, yn = 0;
     for (Index k = 0; k < m; ++k) {
       vn += vv[k] * vv[k];
@@ -441,11 +442,11 @@ int NewtonLinearSolver::jtimes_cb(N_Vector v, N_Vector Jv, realtype t, N_Vector 
   NewtonLinearSolver& d = from(data);
   return d.stepper_.guarded([&] {
     if (!d.have_J_) {
-      d.evaluate_jacobian(t, NV_DATA_S(y));
+      d.evaluate_jacobian(t, N_VGetArrayPointer(y));
       ++d.own_jac_evals_;
     }
-    const Real* vv = NV_DATA_S(v);
-    Real* out = NV_DATA_S(Jv);
+    const Real* vv = N_VGetArrayPointer(v);
+    Real* out = N_VGetArrayPointer(Jv);
     const CsrMatrix& J = d.J_;
     for (Index i = 0; i < d.n_; ++i) {
       Real s = 0;
