@@ -270,7 +270,7 @@ if(MLSALE_MPI)
   mlsale_mpi_test(mpi_sod 1e-12 sod ci)
 
   # IMEX (ARKStep, GMRES with J v by differences, the diffusion preconditioner as restricted
-  # additive Schwarz over the halo) on 1, 2, 4 ranks against the serial run with the same
+  # additive Schwarz over the halo) on 2 and 4 ranks against the serial run with the same
   # solver (tests/cli/mpi_imex.sh). The preconditioner differs by rank count (each rank's local
   # factor), so GMRES stops at other iterates: not bitwise. With a fixed step and tight Newton
   # tolerances (rtol/atol set the Newton test's weights) the final states agree to 1e-10

@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # mpi_imex.sh BIN SRC WORK MPIRUN MODE RTOL GROWTH CASE_ARGS...: an IMEX driver run (ARKStep,
-# GMRES, diffusion preconditioner) on 1, 2 and 4 MPI ranks (oversubscribed) against the serial
-# run. The ranks' preconditioner is block-Jacobi (each rank factors its owned block of the serial
-# matrix), so it differs with the rank count and results are not bitwise (docs/scaling.md).
+# GMRES, diffusion preconditioner) on 2 and 4 MPI ranks (oversubscribed) against the serial
+# run. (-np 1 takes the serial path, mpi_sameness.sh checks it: not repeated here.) The
+# ranks' preconditioner (Schwarz: each rank's factor of its local matrix; block-Jacobi: of its
+# owned block) differs with the rank count, so results are not bitwise (docs/scaling.md).
 #   MODE fixed:    the same steps, and the final snapshot within RTOL of the serial one
 #                  (snapshot_tool compare: max |a - b| <= RTOL max |a|, field by field)
 #   MODE adaptive: the relative L2 velocity error against the exact solution (velocity_rel_l2)
 #                  within RTOL (relative) of the serial one; every run passes the case's own
 #                  check (check.velocity_rel, exit status 0)
-# Both: GMRES iterations per Newton iteration at 4 ranks at most GROWTH times those at 1 rank;
+# Both: GMRES iterations per Newton iteration at 4 ranks at most GROWTH times the serial run's;
 # the table of iterations is printed. The first argument of CASE_ARGS is the driver.
 set -euo pipefail
 bin=$1 src=$2 work=$3 mpirun=$4 mode=$5 rtol=$6 growth=$7
@@ -23,12 +24,13 @@ print(s["t_end"], st["steps"], st["newton_iters"], st["linear_iters"], s.get("ve
 "$bin/bin/$driver" "$@" --out "$work/serial" --summary-json >"$work/serial.json" \
   2>"$work/serial.log"
 read -r t_end steps newton linear verr <<<"$(field <"$work/serial.json")"
-echo "serial: t_end $t_end, $steps steps, $newton Newton, $linear GMRES iterations, velocity_rel_l2 $verr"
 declare -A per_newton
-for np in 1 2 4; do
+per_newton[1]=$(python3 -c "print($linear / $newton)")
+echo "serial: t_end $t_end, $steps steps, $newton Newton, $linear GMRES iterations (${per_newton[1]} per Newton), velocity_rel_l2 $verr"
+for np in 2 4; do
   "$mpirun" --oversubscribe -np $np "$bin/bin/$driver" "$@" --out "$work/np$np" --summary-json \
     >"$work/np$np.json" 2>"$work/np$np.log"
-  [ "$np" = 1 ] || grep -q "^MPI: $np ranks" "$work/np$np.log"
+  grep -q "^MPI: $np ranks" "$work/np$np.log"
   read -r t s n l v <<<"$(field <"$work/np$np.json")"
   per_newton[$np]=$(python3 -c "print($l / $n)")
   echo "np $np: t_end $t, $s steps, $n Newton, $l GMRES iterations (${per_newton[$np]} per Newton), velocity_rel_l2 $v"
@@ -54,6 +56,6 @@ done
 python3 -c "
 import sys
 g = ${per_newton[4]} / ${per_newton[1]}
-print('GMRES iterations per Newton iteration, 4 ranks / 1 rank: %.3f (at most $growth)' % g)
+print('GMRES iterations per Newton iteration, 4 ranks / serial: %.3f (at most $growth)' % g)
 sys.exit(0 if g <= $growth else 1)"
 echo "mpi_imex.sh: ok"
