@@ -10,7 +10,8 @@
 // norms reduce over the ranks, and so does explicit_stable_dt). A NumericalError on one rank
 // is raised on every rank, so all cut the step or all stop.
 // IMEX (ARKStep) runs matrix-free: f_I through the same exchange, J v by ARKODE's difference
-// quotient of f_I, and a block-Jacobi diffusion preconditioner (preconditioner_setup below).
+// quotient of f_I, and the diffusion preconditioner distributed (restricted additive Schwarz over
+// the halo, or block-Jacobi; preconditioner_setup below).
 // Fixed (Eulerian) clouds only.
 #include <memory>
 #include <vector>
