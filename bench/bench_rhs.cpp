@@ -1,7 +1,8 @@
 // Explicit RHS throughput of the MLS-SPH-ALE operator (particle updates per second) on a
 // jittered periodic cloud (2D or 3D) with a smooth state, HLLC and linear MLS reconstruction, for
-// 1 and 2 threads. Usage: bench_rhs [max_particles=1000000] [max_threads=2] [dim=2]
-// (3D: 16^3, 32^3, 64^3 up to max_particles)
+// 1 and 2 threads. Usage: bench_rhs [max_particles=1000000] [max_threads=2] [dim=2] [per_pair=0]
+// (3D: 16^3, 32^3, 64^3 up to max_particles; per_pair=1 sends every pair through the per-pair
+// flux code instead of the batched kernel, the A/B of the same binary)
 // rhs_s is wall clock per evaluation; cpu_s is the process CPU time per evaluation (all threads),
 // the figure to compare on a shared machine; updates/s/thread is particles / cpu_s. nbrs is the
 // neighbour-list entries per particle (self included); kB/particle the resident memory the cloud
@@ -88,6 +89,9 @@ int main(int argc, char** argv) {
   const Index max_n = argc > 1 ? std::atol(argv[1]) : 1000000;
   const int max_threads = argc > 2 ? std::atoi(argv[2]) : 2;
   const int dim = argc > 3 ? std::atoi(argv[3]) : 2;
+  const bool per_pair = argc > 4 && std::atoi(argv[4]) != 0;
+  AdvectiveTerm<2>::batched_kernels = !per_pair;
+  AdvectiveTerm<3>::batched_kernels = !per_pair;
   if (dim == 3)
     run<3>(max_n, max_threads);
   else

@@ -57,24 +57,20 @@ constexpr int W = base::W;
 using base::Inputs;
 
 // |A_ij| G_ij of pairs q .. q + W - 1 with the widest instructions the processor has.
-template <bool LowMach>
-void hllc_2d(const Inputs& in, Index q, const Real* w, Real* const out[4]) {
+template <int Dim, bool LowMach>
+void hllc(const Inputs<Dim>& in, Index q, const Real* w, Real* const out[Dim + 2]) {
 #ifdef MLSALE_BATCH_AVX2
   static const bool avx2 = __builtin_cpu_supports("avx2");
   if (avx2) {
-    const avx2::Inputs a{in.prim,
-                         in.grad,
-                         in.phi,
-                         in.i,
-                         in.j,
-                         in.anorm,
-                         {in.n[0], in.n[1]},
-                         {in.half[0], in.half[1]},
-                         in.gas};
-    return avx2::hllc_2d<LowMach>(a, q, w, out);
+    avx2::Inputs<Dim> a{in.prim, in.grad, in.phi, in.i, in.j, in.anorm, {}, {}, in.gas};
+    for (int k = 0; k < Dim; ++k) {
+      a.n[k] = in.n[k];
+      a.half[k] = in.half[k];
+    }
+    return avx2::hllc<Dim, LowMach>(a, q, w, out);
   }
 #endif
-  base::hllc_2d<LowMach>(in, q, w, out);
+  base::hllc<Dim, LowMach>(in, q, w, out);
 }
 
 }  // namespace batch
@@ -275,36 +271,37 @@ void AdvectiveTerm<Dim>::table_fluxes(const TermContext<Dim>& c, const MotionTer
   const bool low_mach = c.scheme.low_mach != LowMachFix::none;
   const Reconstruction recon = c.scheme.reconstruction;
   Index q = begin;
-  if constexpr (Dim == 2) {
-    // The batched kernel covers the default scheme (HLLC with Einfeldt speeds, first-order or
-    // linear reconstruction, with or without the low-Mach fix); other choices take the per-pair
-    // path below.
-    if (batched_kernels && riemann_ == RiemannSolver::hllc && recon != Reconstruction::quadratic &&
-        c.scheme.limiter != Limiter::gizmo) {
-      const batch::Inputs in{c.prim.data(),
-                             recon == Reconstruction::linear ? grad_.data() : nullptr,
-                             phi_.data(),
-                             t.i.data(),
-                             t.j.data(),
-                             t.anorm.data(),
-                             {t.n.col(0).data(), t.n.col(1).data()},
-                             {t.half.col(0).data(), t.half.col(1).data()},
-                             gas};
-      Real* const out[4] = {pair_aflux_.col(0).data(), pair_aflux_.col(1).data(),
-                            pair_aflux_.col(2).data(), pair_aflux_.col(3).data()};
-      alignas(32) Real w[2 * batch::W];
-      for (; q + batch::W <= end; q += batch::W) {
-        for (int l = 0; l < batch::W; ++l) {
-          const Vec<Dim> wij =
-              motion.interface_velocity(t.i[q + l], t.j[q + l], t.n.row(q + l).transpose());
-          w[l] = wij[0];
-          w[batch::W + l] = wij[1];
-        }
-        if (low_mach)
-          batch::hllc_2d<true>(in, q, w, out);
-        else
-          batch::hllc_2d<false>(in, q, w, out);
+  // The batched kernel covers the default scheme (HLLC with Einfeldt speeds, first-order or
+  // linear reconstruction, with or without the low-Mach fix) in 2D and 3D; other choices take
+  // the per-pair path below.
+  if (batched_kernels && riemann_ == RiemannSolver::hllc && recon != Reconstruction::quadratic &&
+      c.scheme.limiter != Limiter::gizmo) {
+    batch::Inputs<Dim> in{c.prim.data(),
+                          recon == Reconstruction::linear ? grad_.data() : nullptr,
+                          phi_.data(),
+                          t.i.data(),
+                          t.j.data(),
+                          t.anorm.data(),
+                          {},
+                          {},
+                          gas};
+    for (int a = 0; a < Dim; ++a) {
+      in.n[a] = t.n.col(a).data();
+      in.half[a] = t.half.col(a).data();
+    }
+    Real* out[nvar];
+    for (int v = 0; v < nvar; ++v) out[v] = pair_aflux_.col(v).data();
+    alignas(32) Real w[Dim * batch::W];
+    for (; q + batch::W <= end; q += batch::W) {
+      for (int l = 0; l < batch::W; ++l) {
+        const Vec<Dim> wij =
+            motion.interface_velocity(t.i[q + l], t.j[q + l], t.n.row(q + l).transpose());
+        for (int a = 0; a < Dim; ++a) w[batch::W * a + l] = wij[a];
       }
+      if (low_mach)
+        batch::hllc<Dim, true>(in, q, w, out);
+      else
+        batch::hllc<Dim, false>(in, q, w, out);
     }
   }
   // The remaining pairs one at a time (face_states: the reconstruction of docs/riemann.md).

@@ -45,16 +45,21 @@ MLSALE_LANES vd vmin(vd a, vd b) { return sel(b < a, b, a); }
 MLSALE_LANES vd vmax(vd a, vd b) { return sel(a < b, b, a); }
 MLSALE_LANES vm finite(vd x) { return (x - x) == 0.0; }
 
-// 2D: nvar = 4, (rho, u, v, p) primitive and (rho, rho u, rho v, rho E) conserved.
+// Dim = 2: nvar = 4, (rho, u, v, p) primitive and (rho, rho u, rho v, rho E) conserved;
+// Dim = 3: nvar = 5 with w and rho w. Sums over the components run left to right from the first,
+// as Eigen's fixed-size dot() and squaredNorm() do ((a0 b0 + a1 b1) + a2 b2), and extrapolations
+// from 0 as AdvectiveTerm::extrapolate's loop does; in 2D these are the operations the 2D kernel
+// always did.
+template <int Dim>
 struct Inputs {
-  const Real* prim;  // 4 per particle
-  const Real* grad;  // 8 per particle (d q_v/d x_a at v + 4 a), nullptr: first order
-  const Real* phi;   // 4 per particle
+  const Real* prim;  // nvar per particle
+  const Real* grad;  // nvar Dim per particle (d q_v/d x_a at v + nvar a), nullptr: first order
+  const Real* phi;   // nvar per particle
   const std::int32_t* i;
   const std::int32_t* j;
   const Real* anorm;
-  const Real* n[2];     // component a of pair q at n[a][q]
-  const Real* half[2];  // the same
+  const Real* n[Dim];     // component a of pair q at n[a][q]
+  const Real* half[Dim];  // the same
   const IdealGas& gas;
 };
 
@@ -69,93 +74,112 @@ MLSALE_LANES vd gather(const Real* base, const Index* idx, int stride, int v) {
   return vd{base[stride * idx[0] + v], base[stride * idx[1] + v], base[stride * idx[2] + v],
             base[stride * idx[3] + v]};
 }
+// sum_a a[a] b[a], left to right (Vec<Dim>::dot)
+template <int Dim>
+MLSALE_LANES vd dot(const vd* a, const vd* b) {
+  vd s = a[0] * b[0];
+  for (int k = 1; k < Dim; ++k) s = s + a[k] * b[k];
+  return s;
+}
 
-struct Side {  // riemann_detail::SideState<2> in lanes
-  vd rho, u0, u1, un, p, c, H;
+template <int Dim>
+struct Side {  // riemann_detail::SideState<Dim> in lanes
+  vd rho, u[Dim], un, p, c, H;
 };
 
-MLSALE_LANES Side side_state(const vd U[4], vd n0, vd n1, Real gamma) {
-  Side s;
+template <int Dim>
+MLSALE_LANES Side<Dim> side_state(const vd* U, const vd* n, Real gamma) {
+  Side<Dim> s;
   s.rho = U[0];
-  s.u0 = U[1] / s.rho;
-  s.u1 = U[2] / s.rho;
-  s.un = s.u0 * n0 + s.u1 * n1;
-  s.p = (gamma - 1.0) * (U[3] - 0.5 * (U[1] * U[1] + U[2] * U[2]) / U[0]);  // Euler::pressure
+  for (int a = 0; a < Dim; ++a) s.u[a] = U[1 + a] / s.rho;
+  s.un = dot<Dim>(s.u, n);
+  s.p = (gamma - 1.0) * (U[Dim + 1] - 0.5 * dot<Dim>(U + 1, U + 1) / U[0]);  // Euler::pressure
   s.c = vsqrt(gamma * s.p / s.rho);
-  s.H = (U[3] + s.p) / s.rho;
+  s.H = (U[Dim + 1] + s.p) / s.rho;
   return s;
 }
 
 // |A_ij| G_ij of the table pairs q .. q + W - 1: component v of lane l into out[v][q + l], w the
 // interface velocities (component a of lane l at w[W a + l]).
-template <bool LowMach>
-void hllc_2d(const Inputs& in, Index q, const Real* w, Real* const out[4]) {
+template <int Dim, bool LowMach>
+void hllc(const Inputs<Dim>& in, Index q, const Real* w, Real* const out[Dim + 2]) {
   static_assert(W == 4, "the gathers below name four lanes");
+  constexpr int nvar = Dim + 2, E = Dim + 1;
   const Real gamma = in.gas.gamma;
   const Index ii[4] = {in.i[q], in.i[q + 1], in.i[q + 2], in.i[q + 3]};
   const Index jj[4] = {in.j[q], in.j[q + 1], in.j[q + 2], in.j[q + 3]};
-  const vd n0 = load(in.n[0] + q), n1 = load(in.n[1] + q);
-  const vd an = load(in.anorm + q), w0 = load(w), w1 = load(w + W);
-  vd qi[4], qj[4], qL[4], qR[4];
-  for (int v = 0; v < 4; ++v) {
-    qi[v] = gather(in.prim, ii, 4, v);
-    qj[v] = gather(in.prim, jj, 4, v);
+  vd n[Dim], wv[Dim];
+  for (int a = 0; a < Dim; ++a) {
+    n[a] = load(in.n[a] + q);
+    wv[a] = load(w + W * a);
+  }
+  const vd an = load(in.anorm + q);
+  vd qi[nvar], qj[nvar], qL[nvar], qR[nvar];
+  for (int v = 0; v < nvar; ++v) {
+    qi[v] = gather(in.prim, ii, nvar, v);
+    qj[v] = gather(in.prim, jj, nvar, v);
   }
   if (in.grad) {
-    // Linear reconstruction (AdvectiveTerm::extrapolate): q + phi (0 + g_0 s_0 + g_1 s_1),
+    // Linear reconstruction (AdvectiveTerm::extrapolate): q + phi (0 + g_0 s_0 + g_1 s_1 ...),
     // s = half from i and -half from j; then the positivity fallback to first order.
-    const vd h0 = load(in.half[0] + q), h1 = load(in.half[1] + q);
-    for (int v = 0; v < 4; ++v) {
-      const vd dL = (0.0 + gather(in.grad, ii, 8, v) * h0) + gather(in.grad, ii, 8, 4 + v) * h1;
-      const vd dR = (0.0 + gather(in.grad, jj, 8, v) * -h0) + gather(in.grad, jj, 8, 4 + v) * -h1;
-      qL[v] = qi[v] + gather(in.phi, ii, 4, v) * dL;
-      qR[v] = qj[v] + gather(in.phi, jj, 4, v) * dR;
+    vd h[Dim];
+    for (int a = 0; a < Dim; ++a) h[a] = load(in.half[a] + q);
+    for (int v = 0; v < nvar; ++v) {
+      vd dL = 0.0 + gather(in.grad, ii, nvar * Dim, v) * h[0];
+      vd dR = 0.0 + gather(in.grad, jj, nvar * Dim, v) * -h[0];
+      for (int a = 1; a < Dim; ++a) {
+        dL = dL + gather(in.grad, ii, nvar * Dim, nvar * a + v) * h[a];
+        dR = dR + gather(in.grad, jj, nvar * Dim, nvar * a + v) * -h[a];
+      }
+      qL[v] = qi[v] + gather(in.phi, ii, nvar, v) * dL;
+      qR[v] = qj[v] + gather(in.phi, jj, nvar, v) * dR;
     }
-    vm ok = (qL[0] > 0.0) & (qL[3] > 0.0) & (qR[0] > 0.0) & (qR[3] > 0.0);
-    for (int v = 0; v < 4; ++v) ok &= finite(qL[v]) & finite(qR[v]);
-    for (int v = 0; v < 4; ++v) {
+    vm ok = (qL[0] > 0.0) & (qL[E] > 0.0) & (qR[0] > 0.0) & (qR[E] > 0.0);
+    for (int v = 0; v < nvar; ++v) ok &= finite(qL[v]) & finite(qR[v]);
+    for (int v = 0; v < nvar; ++v) {
       qL[v] = sel(ok, qL[v], qi[v]);
       qR[v] = sel(ok, qR[v], qj[v]);
     }
   } else {
-    for (int v = 0; v < 4; ++v) {
+    for (int v = 0; v < nvar; ++v) {
       qL[v] = qi[v];
       qR[v] = qj[v];
     }
   }
-  if (LowMach) {  // thornber_correct<2>
-    const vd mL = vsqrt(qL[1] * qL[1] + qL[2] * qL[2]) / vsqrt(gamma * qL[3] / qL[0]);
-    const vd mR = vsqrt(qR[1] * qR[1] + qR[2] * qR[2]) / vsqrt(gamma * qR[3] / qR[0]);
+  if (LowMach) {  // thornber_correct<Dim>
+    const vd mL = vsqrt(dot<Dim>(qL + 1, qL + 1)) / vsqrt(gamma * qL[E] / qL[0]);
+    const vd mR = vsqrt(dot<Dim>(qR + 1, qR + 1)) / vsqrt(gamma * qR[E] / qR[0]);
     const vd z = vmin(splat(1.0), vmax(mL, mR));
-    for (int a = 1; a <= 2; ++a) {
+    for (int a = 1; a <= Dim; ++a) {
       const vd mean = 0.5 * (qL[a] + qR[a]), jump = (0.5 * z) * (qL[a] - qR[a]);
       qL[a] = mean + jump;
       qR[a] = mean - jump;
     }
   }
   // Euler::to_conserved
-  vd UL[4], UR[4];
+  vd UL[nvar], UR[nvar];
   UL[0] = qL[0];
-  UL[1] = qL[0] * qL[1];
-  UL[2] = qL[0] * qL[2];
-  UL[3] = qL[3] / (gamma - 1.0) + 0.5 * qL[0] * (qL[1] * qL[1] + qL[2] * qL[2]);
   UR[0] = qR[0];
-  UR[1] = qR[0] * qR[1];
-  UR[2] = qR[0] * qR[2];
-  UR[3] = qR[3] / (gamma - 1.0) + 0.5 * qR[0] * (qR[1] * qR[1] + qR[2] * qR[2]);
+  for (int a = 1; a <= Dim; ++a) {
+    UL[a] = qL[0] * qL[a];
+    UR[a] = qR[0] * qR[a];
+  }
+  UL[E] = qL[E] / (gamma - 1.0) + 0.5 * qL[0] * dot<Dim>(qL + 1, qL + 1);
+  UR[E] = qR[E] / (gamma - 1.0) + 0.5 * qR[0] * dot<Dim>(qR + 1, qR + 1);
 
   // Hllc::flux with Einfeldt speeds. Its fallback to Einfeldt speeds when S* leaves (S_L, S_R)
   // recomputes the same speeds here, so it is left out.
-  const Side L = side_state(UL, n0, n1, gamma), R = side_state(UR, n0, n1, gamma);
-  const vd xi = w0 * n0 + w1 * n1;
+  const Side<Dim> L = side_state<Dim>(UL, n, gamma), R = side_state<Dim>(UR, n, gamma);
+  const vd xi = dot<Dim>(wv, n);
   vd SL, SR;
   {  // RoeAverage
     const vd sl = vsqrt(L.rho), sr = vsqrt(R.rho);
     const vd inv = 1.0 / (sl + sr);
-    const vd u0 = (sl * L.u0 + sr * R.u0) * inv, u1 = (sl * L.u1 + sr * R.u1) * inv;
+    vd u[Dim];
+    for (int a = 0; a < Dim; ++a) u[a] = (sl * L.u[a] + sr * R.u[a]) * inv;
     const vd H = (sl * L.H + sr * R.H) * inv;
-    const vd un = u0 * n0 + u1 * n1;
-    const vd c = vsqrt(vmax((gamma - 1.0) * (H - 0.5 * (u0 * u0 + u1 * u1)), splat(1e-300)));
+    const vd un = dot<Dim>(u, n);
+    const vd c = vsqrt(vmax((gamma - 1.0) * (H - 0.5 * dot<Dim>(u, u)), splat(1e-300)));
     SL = vmin(L.un - L.c, un - c);
     SR = vmax(R.un + R.c, un + c);
   }
@@ -167,26 +191,24 @@ void hllc_2d(const Inputs& in, Index q, const Real* w, Real* const out[4]) {
   const vm outer_l = xi <= SL, outer_r = ~outer_l & (xi >= SR);
   const vm star = ~(outer_l | outer_r);
   const vm use_l = outer_l | (star & (xi <= Sstar));
-  vd U[4];
-  for (int v = 0; v < 4; ++v) U[v] = sel(use_l, UL[v], UR[v]);
+  vd U[nvar], ku[Dim];
+  for (int v = 0; v < nvar; ++v) U[v] = sel(use_l, UL[v], UR[v]);
+  for (int a = 0; a < Dim; ++a) ku[a] = sel(use_l, L.u[a], R.u[a]);
   const vd rho = sel(use_l, L.rho, R.rho), un = sel(use_l, L.un, R.un);
   const vd p = sel(use_l, L.p, R.p), S = sel(use_l, SL, SR);
-  const vd ku0 = sel(use_l, L.u0, R.u0), ku1 = sel(use_l, L.u1, R.u1);
   // Euler::flux(U, p, n)
-  const vd fun = (U[1] * n0 + U[2] * n1) / U[0];
-  vd F[4];
+  const vd fun = dot<Dim>(U + 1, n) / U[0];
+  vd F[nvar];
   F[0] = U[0] * fun;
-  F[1] = U[1] * fun + p * n0;
-  F[2] = U[2] * fun + p * n1;
-  F[3] = (U[3] + p) * fun;
+  for (int a = 0; a < Dim; ++a) F[1 + a] = U[1 + a] * fun + p * n[a];
+  F[E] = (U[E] + p) * fun;
   // Star state of side K
   const vd f = rho * (S - un) / (S - Sstar);
-  vd Us[4];
+  vd Us[nvar];
   Us[0] = f;
-  Us[1] = f * (ku0 + (Sstar - un) * n0);
-  Us[2] = f * (ku1 + (Sstar - un) * n1);
-  Us[3] = f * (U[3] / rho + (Sstar - un) * (Sstar + p / (rho * (S - un))));
-  for (int v = 0; v < 4; ++v) {
+  for (int a = 0; a < Dim; ++a) Us[1 + a] = f * (ku[a] + (Sstar - un) * n[a]);
+  Us[E] = f * (U[E] / rho + (Sstar - un) * (Sstar + p / (rho * (S - un))));
+  for (int v = 0; v < nvar; ++v) {
     const vd G = sel(star, F[v] + S * (Us[v] - U[v]) - xi * Us[v], F[v] - xi * U[v]);
     store(out[v] + q, an * G);
   }
