@@ -105,7 +105,7 @@ void NeighborList<Dim>::build(const Box<Dim>& box, const Positions& x, const Eig
       const Index j = nbr_[k];
       const auto first = nbr_.begin() + offsets_[j];
       const auto last = nbr_.begin() + offsets_[j + 1];
-      reverse_[k] = std::lower_bound(first, last, i) - nbr_.begin();
+      reverse_[k] = static_cast<std::int32_t>(std::lower_bound(first, last, i) - first);
     }
   }
   x_ref_ = x;

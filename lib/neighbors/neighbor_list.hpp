@@ -3,6 +3,7 @@
 // Verlet skin. The list is symmetric: j is a neighbour of i iff i is one of j, with the pair
 // radius kappa * max(h_i, h_j) + skin, which is what the antisymmetric areas A_ij need. Each row
 // is sorted and contains i itself, so rows are also the sparsity pattern of one-ring operators.
+#include <cstdint>
 #include <vector>
 
 #include "core/types.hpp"
@@ -58,7 +59,7 @@ class NeighborList {
   Index end(Index i) const { return offsets_[i + 1]; }
   Index neighbor(Index k) const { return nbr_[k]; }
   // Position in row j of the entry for i, for the pair stored at k = (i, j).
-  Index reverse(Index k) const { return reverse_[k]; }
+  Index reverse(Index k) const { return offsets_[nbr_[k]] + reverse_[k]; }
   const std::vector<Index>& offsets() const { return offsets_; }
   const std::vector<Index>& indices() const { return nbr_; }
   const Box<Dim>& box() const { return box_; }
@@ -75,7 +76,9 @@ class NeighborList {
   Eigen::VectorXd h_ref_;
   std::vector<Index> offsets_;
   std::vector<Index> nbr_;
-  std::vector<Index> reverse_;
+  // reverse(k) - begin(j): the offset within row j (32 bits: half the memory of a global
+  // position, which needs 64 bits beyond 2^31 list entries)
+  std::vector<std::int32_t> reverse_;
   CellList<Dim> cells_;
   long builds_ = 0;
 };

@@ -214,6 +214,8 @@ void AdvectiveTerm<Dim>::update_pair_table(const TermContext<Dim>& c) const {
     t.row_begin[static_cast<std::size_t>(i) + 1] += t.row_begin[static_cast<std::size_t>(i)];
   }
   const Index np = first.back();
+  if (np >= (Index{1} << 30))  // row_entry holds 2 p + 1 in 32 bits
+    throw Error("AdvectiveTerm: more than 2^30 interacting pairs");
   t.i.resize(static_cast<std::size_t>(np));
   t.j.resize(static_cast<std::size_t>(np));
   t.anorm.resize(static_cast<std::size_t>(np));
@@ -223,7 +225,7 @@ void AdvectiveTerm<Dim>::update_pair_table(const TermContext<Dim>& c) const {
   t.asum_norm.assign(static_cast<std::size_t>(n), 0);
   t.asum_dir.setZero(Dim, n);
   // Pair ids in row order: pair_of[k] for the entry k = (i, j > i), -1 for no interaction.
-  std::vector<Index> pair_of(static_cast<std::size_t>(nl.pairs()), -1);
+  std::vector<std::int32_t> pair_of(static_cast<std::size_t>(nl.pairs()), -1);
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     Index q = first[static_cast<std::size_t>(i)];
@@ -233,7 +235,7 @@ void AdvectiveTerm<Dim>::update_pair_table(const TermContext<Dim>& c) const {
       const Vec<Dim> A = c.geom.area(k);
       const Real Anorm = A.norm();
       if (!(Anorm > 0)) continue;
-      pair_of[static_cast<std::size_t>(k)] = q;
+      pair_of[static_cast<std::size_t>(k)] = static_cast<std::int32_t>(q);
       t.i[static_cast<std::size_t>(q)] = static_cast<std::int32_t>(i);
       t.j[static_cast<std::size_t>(q)] = static_cast<std::int32_t>(j);
       t.anorm[static_cast<std::size_t>(q)] = Anorm;
@@ -252,7 +254,9 @@ void AdvectiveTerm<Dim>::update_pair_table(const TermContext<Dim>& c) const {
       const Vec<Dim> A = c.geom.area(k);
       if (!(A.norm() > 0)) continue;
       const Index id = pair_of[static_cast<std::size_t>(j > i ? k : nl.reverse(k))];
-      if (id >= 0) t.row_entry[static_cast<std::size_t>(e++)] = j > i ? 2 * id + 1 : 2 * id;
+      if (id >= 0)
+        t.row_entry[static_cast<std::size_t>(e++)] =
+            static_cast<std::int32_t>(j > i ? 2 * id + 1 : 2 * id);
       A_sum += A;
     }
     const Real An = A_sum.norm();

@@ -74,8 +74,10 @@ class AdvectiveTerm {
     // them): A_ij / |A_ij| and (x_j - x_i)/2, minimum image.
     Eigen::Matrix<Real, Eigen::Dynamic, Dim> n, half;
     // Row i's interacting pairs, in the order of its neighbour row: 2 p + 1 where i is the
-    // pair's first particle (the row subtracts the stored flux), 2 p where it is the second.
-    std::vector<Index> row_begin, row_entry;
+    // pair's first particle (the row subtracts the stored flux), 2 p where it is the second
+    // (32 bits: fewer than 2^30 pairs, checked when the table is built).
+    std::vector<Index> row_begin;
+    std::vector<std::int32_t> row_entry;
     // F_i's area sum_j A_ij (g_minus_fi) as norm and direction, per row.
     std::vector<Real> asum_norm;
     Eigen::Matrix<Real, Dim, Eigen::Dynamic> asum_dir;
