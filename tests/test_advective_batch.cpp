@@ -103,14 +103,20 @@ TEST_CASE("advective batched kernel: a limiter's factors enter both paths alike"
   const IdealGas gas;
   auto p = testing::unit_cloud<2>(20, 0.3, true, 1.3);
   rough_state(p, gas, 5);
+  auto p3 = testing::unit_cloud<3>(7, 0.3, true, 1.3);
+  rough_state(p3, gas, 6);
   SchemeSettings s;
   s.limiter = Limiter::barth_jespersen;
   const auto a = rhs(p, s, gas, true), b = rhs(p, s, gas, false);
+  const auto a3 = rhs(p3, s, gas, true), b3 = rhs(p3, s, gas, false);
 #if defined(__FMA__)
-  Real scale = 0;
+  Real scale = 0, scale3 = 0;
   for (Real v : a) scale = std::max(scale, std::abs(v));
+  for (Real v : a3) scale3 = std::max(scale3, std::abs(v));
   for (std::size_t k = 0; k < a.size(); ++k) CHECK(std::abs(a[k] - b[k]) <= 1e-12 * scale);
+  for (std::size_t k = 0; k < a3.size(); ++k) CHECK(std::abs(a3[k] - b3[k]) <= 1e-12 * scale3);
 #else
   CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(Real)) == 0);
+  CHECK(std::memcmp(a3.data(), b3.data(), a3.size() * sizeof(Real)) == 0);
 #endif
 }
