@@ -6,7 +6,7 @@
 # Default N: 32 64 100 (100^3 = 10^6 particles, ~16 GB). It checks `free` first and skips a run
 # whose estimate (17 kB a particle + 0.1 GB) leaves less than 4 GB of the machine's available
 # memory (other engineers share it), and stops a run (reported as stopped) when the machine's
-# available memory falls below 1.5 GB while it runs. Outputs go to out/three_d/.
+# available memory falls below 3 GB while it runs. Outputs go to out/three_d/.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 bin="${MLSALE_BUILD_DIR:-$here/build}/bin"
@@ -33,15 +33,19 @@ for N in "${sizes[@]}"; do
   run=$!
   stopped=0
   while kill -0 "$run" 2>/dev/null; do
-    if [ "$(awk '/MemAvailable/ {print $2}' /proc/meminfo)" -lt 1500000 ]; then
+    if [ "$(awk '/MemAvailable/ {print $2}' /proc/meminfo)" -lt 3000000 ]; then
       pkill -P "$run" || true  # the solver under /usr/bin/time
       stopped=1
     fi
     sleep 2
   done
-  wait "$run" || true
+  status=0
+  wait "$run" || status=$?
   if [ "$stopped" = 1 ]; then
-    echo "N=$N: stopped, the machine's available memory fell below 1.5 GB"
+    echo "N=$N: stopped, the machine's available memory fell below 3 GB"
+    continue
+  elif [ "$status" != 0 ]; then
+    echo "N=$N: failed with status $status ($out/log_$N)"
     continue
   fi
   read -r user sys peak wall <"$out/time_$N"
