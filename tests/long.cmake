@@ -58,7 +58,7 @@ mlsale_long_test(long_poiseuille_duct poiseuille
 # model's O(Ma^2) deviation floors the error near 1e-3: docs/verification.md): every observed
 # velocity order >= 1.8 over 24^3 -> 32^3 (measured: relative L2 1.83, L1 1.97, L2 1.83; 2.49 over
 # 16 -> 24; Linf, not a ladder measure, 1.50), relative error <= 4.5e-3 at every rung (measured
-# 3.76e-3 at 16); 600 CPU s.
+# 3.76e-3 at 16); 546 s with 2 threads (the machine shared), the same errors as the 1-thread runs.
 mlsale_long_test(long_beltrami_order_mach005 beltrami
   --case ${PROJECT_SOURCE_DIR}/cases/beltrami/default.toml --set mach=0.05 --set scheme.degree=2
   --ladder 16,24,32 --set check.min_order=1.8 --set check.velocity_rel=4.5e-3)
