@@ -620,7 +620,7 @@ TEST_CASE("consistent_walls_conservative: the wall band closes and has exact fir
                 << st.defect_before << "), sum of beta - 1 " << unity << ", largest beta - N "
                 << spread_change << ", area change " << st.max_relative_change
                 << ", incompatible share " << st.incompatible << ", band rows " << st.closed_rows);
-    CHECK(z < 1e-11);  // round-off of the band solve: measured up to 9.3e-13
+    CHECK(z < 1e-11);      // round-off of the band solve: measured up to 9.3e-13
     CHECK(unity < 1e-11);  // measured up to 1.7e-12
     CHECK(anti == 0.0);
     CHECK(off_band_changed == 0);
